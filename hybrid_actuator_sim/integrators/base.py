@@ -1,0 +1,156 @@
+"""Base class of the fixed-step integrators: the per-step hooks of MODEL.md §5.
+
+A method fills one hook, ``_step_impl``; the base's :meth:`FixedStepIntegrator.step` does
+the bookkeeping around it, in the reference order: hold the reed commands (from the state
+at the step's start) and the drive (at the step's end), take the step, apply the post-step
+constraints, check the state is finite, advance t and the drive phase.
+"""
+
+import math
+
+import numpy as np
+
+from ..model.derived import input_gains
+from ..model.dynamics import Commands, apply_constraints, held_commands
+from ..model.state import initial_state
+
+__all__ = ['FixedStepIntegrator']
+
+_TWO_PI = 2.0 * math.pi
+
+
+class FixedStepIntegrator:
+    """Integrate a batch of independent cases of the actuator model at a fixed step.
+
+    Parameters
+    ----------
+    derived : Derived
+        Quantities of the parameter set (:func:`hybrid_actuator_sim.model.derive`).
+    commands : Commands
+        Operating point per case; its shape sets ``n_cases``.
+    step_s : float
+        Fixed step h [s].
+    y0 : ndarray, shape (n_cases, n_states), optional
+        Initial state; default the rest state of MODEL.md §3.10.
+
+    Attributes
+    ----------
+    t : float
+        Simulation time [s].
+    y : ndarray, shape (n_cases, n_states)
+    phase : ndarray, shape (n_cases,)
+        Drive phase [rad], accumulated so a frequency change keeps the drive continuous.
+    status : str
+        'running' or 'failed'; ``message`` says why a case failed, ``failed`` which.
+    nstep, nfev : int
+        Steps taken and right-hand-side evaluations (per batch), for benchmarks.
+    """
+
+    name = None
+    order = None
+    n_stages = None
+    #: Largest step [s] the method is stable at on the reference sets (for input checks).
+    max_step_s = None
+    #: Step [s] used when none is given.
+    default_step_s = None
+
+    def __init__(self, derived, commands, step_s, y0=None):
+        if not (isinstance(step_s, (int, float)) and math.isfinite(step_s) and step_s > 0):
+            raise ValueError(f'step_s = {step_s!r}: must be a positive number of seconds')
+        if self.max_step_s is not None and step_s > self.max_step_s:
+            raise ValueError(f'step_s = {step_s:g} s: {self.name} is stable up to '
+                             f'{self.max_step_s:g} s on the reference sets')
+        self.d = derived
+        self.h = float(step_s)
+        self.t = 0.0
+        n_cases = np.shape(commands.frequency_hz)[0] if np.ndim(commands.frequency_hz) else 1
+        if y0 is None:
+            y0 = initial_state(derived, n_cases)
+        y0 = np.array(y0, dtype=float, ndmin=2)
+        n = derived.layout.n_states
+        if y0.ndim != 2 or y0.shape != (n_cases, n):
+            raise ValueError(f'y0 has shape {y0.shape}: expected ({n_cases}, {n})')
+        if not np.all(np.isfinite(y0)):
+            raise ValueError('y0 contains non-finite values')
+        self.y = y0
+        self.phase = np.zeros(n_cases)
+        self.status = 'running'
+        self.message = ''
+        self.failed = np.zeros(n_cases, dtype=bool)
+        self.nstep = 0
+        self.nfev = 0
+        self.set_commands(commands)
+
+    @property
+    def n_cases(self):
+        """Return the number of cases in the batch."""
+        return self.y.shape[0]
+
+    def set_commands(self, commands):
+        """Take new commands from the next step on; the drive phase stays continuous."""
+        n = self.n_cases
+        c = Commands.make(commands.frequency_hz, commands.amplitude, commands.load_mass_kg,
+                          commands.external_force_n, n_cases=n)
+        self.commands = c
+        self._G_ac, self._G_dc = input_gains(self.d.params, c.frequency_hz)
+        self._omega = _TWO_PI * c.frequency_hz
+        self._F_ext = c.force()
+        self._m_L = c.load_mass_kg
+        self._on_commands()
+
+    def _on_commands(self):
+        """Recompute anything a method caches from the commands (hook)."""
+
+    def step(self):
+        """Take one step of size h; on a non-finite state set status 'failed'."""
+        phase_end = self.phase + self._omega * self.h
+        held = held_commands(self.y, phase_end, self.commands.amplitude, self._G_ac,
+                             self._G_dc, self.d)
+        y = self._step_impl(self.y, self.h, held)
+        apply_constraints(y, self.d)
+        self.y = y
+        self.t += self.h
+        self.phase = np.mod(phase_end, _TWO_PI)
+        self.nstep += 1
+        if not np.all(np.isfinite(y)):
+            self._fail()
+
+    def _fail(self):
+        bad = ~np.all(np.isfinite(self.y), axis=1)
+        self.failed |= bad
+        case = int(np.flatnonzero(bad)[0])
+        comp = int(np.flatnonzero(~np.isfinite(self.y[case]))[0])
+        name = self.d.layout.names()[comp]
+        self.status = 'failed'
+        self.message = (f'non-finite state {name} in case {case} at t = {self.t:.6g} s '
+                        f'(step {self.h:g} s, method {self.name})')
+
+    def advance(self, duration_s, sampler=None):
+        """Integrate ``duration_s`` seconds (rounded to whole steps) and return the steps.
+
+        ``sampler(integrator)`` is called after every step, e.g. a trace recorder or
+        statistics accumulator. Stops early when the integration fails.
+        """
+        n = int(round(duration_s / self.h))
+        for _ in range(n):
+            self.step()
+            if sampler is not None:
+                sampler(self)
+            if self.status == 'failed':
+                break
+        return n
+
+    def select(self, keep):
+        """Keep only the cases ``keep`` (index array or mask) in the batch."""
+        self.y = self.y[keep]
+        self.phase = self.phase[keep]
+        self.failed = self.failed[keep]
+        c = self.commands
+        self.set_commands(Commands(c.frequency_hz[keep], c.amplitude[keep],
+                                   c.load_mass_kg[keep], c.external_force_n[keep]))
+        if not np.any(self.failed):
+            self.status, self.message = 'running', ''
+
+    def _step_impl(self, y, h, held):
+        """Return the state after one step from ``y`` with ``held`` commands (hook)."""
+        raise NotImplementedError

@@ -1,0 +1,193 @@
+"""The full right-hand side of MODEL.md §3, wired from the subsystem functions.
+
+``dynamics`` is the public, validating entry; ``rhs`` trusts its inputs and is what the
+integrators call. The per-step hooks of MODEL.md §5 live here too: the held commands (drive
+u and reed commands r_c, fixed through a step) and the post-step constraints (end stops,
+reed limits, shut-reed flows).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import subsystems as sub
+from .derived import G, input_gains
+from .state import SCALAR_STATES, layout_for
+
+__all__ = ['Commands', 'HeldCommands', 'held_commands', 'rhs', 'dynamics',
+           'apply_constraints', 'check_commands']
+
+_N_SCALAR = len(SCALAR_STATES)
+
+
+def _positive_or_zero_finite(name, value, high=np.inf, unit=''):
+    a = np.asarray(value, dtype=float)
+    if not np.all(np.isfinite(a)) or np.any(a < 0) or np.any(a > high):
+        raise ValueError(f'{name} = {value!r}{unit}: allowed range [0, {high:g}]')
+    return a
+
+
+def check_commands(frequency_hz, amplitude, load_mass_kg=0.0, external_force_n=0.0):
+    """Validate operating-point inputs; raise ``ValueError`` naming the bad one."""
+    f = _positive_or_zero_finite('frequency_hz', frequency_hz, unit=' Hz')
+    a = _positive_or_zero_finite('amplitude', amplitude, high=1.0)
+    m = _positive_or_zero_finite('load_mass_kg', load_mass_kg, unit=' kg')
+    F = np.asarray(external_force_n, dtype=float)
+    if not np.all(np.isfinite(F)):
+        raise ValueError(f'external_force_n = {external_force_n!r} N: must be finite')
+    return f, a, m, F
+
+
+@dataclass
+class Commands:
+    """Operating point of each case: arrays of shape (n_cases,) or floats.
+
+    Attributes
+    ----------
+    frequency_hz : pumping frequency f [Hz]; 0 stops the drive.
+    amplitude : commanded drive a as a fraction of the rated drive [0, 1].
+    load_mass_kg : hung mass m_L carried by the shaft [kg]; adds m_L g to F_ext.
+    external_force_n : further external force on the shaft [N], positive opposes extension.
+    """
+
+    frequency_hz: np.ndarray
+    amplitude: np.ndarray
+    load_mass_kg: np.ndarray
+    external_force_n: np.ndarray
+
+    @classmethod
+    def make(cls, frequency_hz, amplitude=1.0, load_mass_kg=0.0, external_force_n=0.0,
+             n_cases=None):
+        """Validate and broadcast the commands to ``n_cases`` (or to their common shape)."""
+        f, a, m, F = check_commands(frequency_hz, amplitude, load_mass_kg, external_force_n)
+        shape = np.broadcast_shapes(f.shape, a.shape, m.shape, F.shape,
+                                    () if n_cases is None else (n_cases,))
+        return cls(*(np.broadcast_to(x, shape).astype(float) for x in (f, a, m, F)))
+
+    def force(self):
+        """Return the total external force F_ext = m_L g + external_force_n [N]."""
+        return self.load_mass_kg * G + self.external_force_n
+
+
+@dataclass
+class HeldCommands:
+    """What MODEL.md §5 holds through a step: drive u [V] and reed commands r_c [1]."""
+
+    u: np.ndarray
+    r_c_out: np.ndarray
+    r_c_in: np.ndarray
+
+
+def held_commands(y, phase_end, amplitude, G_ac, G_dc, d):
+    """Return the :class:`HeldCommands` for the step starting at state ``y``.
+
+    The reed commands come from the state at the step's start; the drive u from the drive
+    phase at the step's end (MODEL.md §5).
+    """
+    lay = d.layout
+    P_ch = y[..., lay.P_ch]
+    return HeldCommands(
+        u=sub.drive_signal(phase_end, amplitude, G_ac, G_dc, d),
+        r_c_out=sub.reed_command(P_ch - y[..., lay.P['port'].start], d),
+        r_c_in=sub.reed_command(y[..., lay.P_acc] - P_ch, d),
+    )
+
+
+def rhs(y, held, F_ext, m_L, d):
+    """Return dy/dt of MODEL.md §3 for state(s) ``y`` (no checks; integrators call this).
+
+    Parameters
+    ----------
+    y : ndarray, shape (n_states,) or (n_cases, n_states)
+    held : HeldCommands
+        Drive u and reed commands r_c, held through the step.
+    F_ext, m_L : float or ndarray, shape (n_cases,)
+        External force [N] and carried load mass [kg].
+    d : Derived
+    """
+    lay = d.layout
+    (V, x_p, v_p, x_L, v_L, P_acc, P_ch, P_h, m_out, m_in,
+     r_out, rdot_out, r_in, rdot_in) = np.moveaxis(y[..., :_N_SCALAR], -1, 0)
+    P = y[..., lay.P_lines]
+    Q = y[..., lay.Q_lines]
+    first, last = d.segment_first, d.segment_last
+    P_port1 = P[..., first[0]]
+
+    dy = np.empty_like(y)
+    dy[..., lay.V] = sub.input_lag(V, held.u, d)  # §3.1
+    dy[..., lay.x_p] = v_p
+    dy[..., lay.v_p] = sub.pump_piston(V, x_p, v_p, P_ch, d)  # §3.2
+    dy[..., lay.P_ch] = sub.chamber(P_ch, x_p, v_p, m_out, m_in, d)  # §3.3
+    dy[..., lay.P_h] = sub.driving_side(P_h, x_L, v_L, Q[..., last[2]], d)  # §3.4
+    dy[..., lay.x_L] = v_L
+    dy[..., lay.v_L] = sub.shaft(v_L, P_h, P[..., first[3]], F_ext, m_L, d)  # §3.5
+    dy[..., lay.r_out] = rdot_out
+    dy[..., lay.rdot_out] = sub.reed(r_out, rdot_out, held.r_c_out, d)  # §3.6
+    dy[..., lay.r_in] = rdot_in
+    dy[..., lay.rdot_in] = sub.reed(r_in, rdot_in, held.r_c_in, d)
+    dy[..., lay.m_out] = sub.discharge_flow(m_out, r_out, P_ch, P_port1, d)  # §3.7
+    dy[..., lay.m_in] = sub.intake_flow(m_in, r_in, P_acc, P_ch, d)
+    Q_in = (m_out / sub.density(P_port1, d), Q[..., last[0]], Q[..., last[1]], d.A_o * v_L)
+    P_end = (P[..., first[1]], P[..., first[2]], P_h, P_acc)
+    dy[..., lay.P_lines], dy[..., lay.Q_lines] = sub.line_lumps(
+        P, Q, Q_in, P_end, d.L_o - x_L, d)  # §3.8
+    dy[..., lay.P_acc] = sub.accumulator(Q[..., last[3]], m_in, d)  # §3.9
+    return dy
+
+
+def apply_constraints(y, d):
+    """Apply MODEL.md §5's post-step clamps to ``y`` in place, in the reference order.
+
+    1. End stops: x_L clipped to [x_L0, L_o - x_L0] (the 5 mm dead volume at each end keeps
+       the driving-side and driven-side volumes finite), v_L zeroed there.
+    2. Reed openings clipped to [0, 1].
+    3. A reed at or below r_min is shut: its port flow is set to zero.
+    4. A reed rate pushing past a limit is zeroed.
+    """
+    lay = d.layout
+    x_L = y[..., lay.x_L]
+    lo, hi = d.x_L0, d.L_o - d.x_L0
+    at_stop = (x_L <= lo) | (x_L >= hi)
+    if np.any(at_stop):
+        y[..., lay.x_L] = np.clip(x_L, lo, hi)
+        y[..., lay.v_L] = np.where(at_stop, 0.0, y[..., lay.v_L])
+    for r_i, rdot_i, m_i in ((lay.r_out, lay.rdot_out, lay.m_out),
+                             (lay.r_in, lay.rdot_in, lay.m_in)):
+        r = np.clip(y[..., r_i], 0.0, 1.0)
+        y[..., r_i] = r
+        y[..., m_i] = np.where(r <= d.r_min, 0.0, y[..., m_i])
+        rdot = y[..., rdot_i]
+        y[..., rdot_i] = np.where(((r <= 0.0) & (rdot < 0.0)) | ((r >= 1.0) & (rdot > 0.0)),
+                                  0.0, rdot)
+    return y
+
+
+def dynamics(t, y, commands, d):
+    """Return dy/dt at time t [s] for state(s) y under ``commands``, with checks.
+
+    The drive phase is 2 pi f t (constant frequency from t = 0) and the reed commands come
+    from ``y`` itself, i.e. the derivative at the start of a reference step.
+
+    Parameters
+    ----------
+    t : float
+    y : array_like, shape (n_states,) or (n_cases, n_states)
+    commands : Commands
+    d : Derived
+
+    Raises
+    ------
+    ValueError
+        If ``y`` has the wrong length for the lump counts or is not finite.
+    """
+    y = np.asarray(y, dtype=float)
+    n = layout_for(d.params).n_states
+    if y.ndim not in (1, 2) or y.shape[-1] != n:
+        raise ValueError(f'y has shape {y.shape}: expected (n_states,) or (n_cases, '
+                         f'n_states) with n_states = {n}')
+    if not np.all(np.isfinite(y)):
+        raise ValueError('y contains non-finite values')
+    G_ac, G_dc = input_gains(d.params, commands.frequency_hz)
+    held = held_commands(y, 2 * np.pi * commands.frequency_hz * t, commands.amplitude,
+                         G_ac, G_dc, d)
+    return rhs(y, held, commands.force(), commands.load_mass_kg, d)

@@ -1,0 +1,315 @@
+"""Physical parameters of the actuator (MODEL.md §4), validated on construction.
+
+One frozen dataclass holds every physical constant of a parameter set, in SI units. Each
+field carries its MODEL.md symbol, unit, description and allowed range as metadata, so the
+validation, the YAML loader, the CLI's ``--set key=value`` and the node's parameter
+descriptors all read the same table. Presets live as YAML under ``config/presets/``.
+"""
+
+from dataclasses import dataclass, field, fields, replace
+import math
+import os
+
+__all__ = [
+    'ActuatorParameters',
+    'INCH',
+    'PSI',
+    'LBF',
+    'parameter_info',
+    'preset_names',
+    'preset_path',
+    'load_preset',
+    'parse_override',
+]
+
+INCH = 0.0254  # m, as in the original code
+PSI = 6895.0  # Pa, as in the original code
+LBF = 0.454 * 9.81  # N, as in the original code
+
+_INF = math.inf
+
+
+def _p(default, unit, symbol, description, low=0.0, high=_INF, low_open=True, kind=float):
+    """Declare a parameter field with its unit, symbol and allowed range [low, high]."""
+    return field(default=default, metadata={
+        'unit': unit, 'symbol': symbol, 'description': description,
+        'low': low, 'high': high, 'low_open': low_open, 'kind': kind})
+
+
+@dataclass(frozen=True)
+class ActuatorParameters:
+    """All physical constants of one actuator, SI units (MODEL.md §4).
+
+    Defaults are the validated PMN-32%PT reference set (``pmn_pt``, 400 V input). Every
+    field is checked on construction; a value outside its range raises ``ValueError``
+    naming the parameter, the value and the allowed range.
+    """
+
+    # §3.1 drive and input circuit
+    rated_voltage: float = _p(400.0, 'V', 'V_rated', 'rated peak drive voltage')
+    free_strain: float = _p(1200e-6, '1', 'eps_free', 'free strain at the rated drive')
+    input_lag: float = _p(10e-6, 's', 'tau', 'time constant of the input first-order lag')
+    input_model: str = _p('polynomial', '', 'G', "input response: 'polynomial' or "
+                          "'second_order'", kind=str)
+    input_polynomial: tuple = _p(
+        (7.831e-13, -1.179e-9, 4.972e-7, 4.297e-5, 0.9877), '1', 'G(f)',
+        'input gain polynomial in f [Hz], highest power first (G_ac = G_dc)', kind=tuple)
+    input_gain: float = _p(1.0, '1', 'K', 'second-order input: static gain of G_ac')
+    input_gain_dc: float = _p(1.0, '1', 'G_dc', 'second-order input: constant dc gain')
+    input_c2: float = _p(0.0, 's^2', 'c2', 'second-order input: c2 = 1/omega_n^2',
+                         low_open=False)
+    input_c1: float = _p(0.0, 's', 'c1', 'second-order input: c1 = 2 zeta/omega_n',
+                         low_open=False)
+    # §3.2 active material and pumping piston
+    active_length: float = _p(0.060, 'm', 'L_a', 'length of the active rod or stack')
+    active_diameter: float = _p(0.012, 'm', 'D_a', 'diameter of the active rod or stack')
+    active_modulus: float = _p(15e9, 'Pa', 'E_a', "Young's modulus of the active material")
+    active_density: float = _p(7900.0, 'kg/m^3', 'rho_a', 'density of the active material')
+    piston_mass: float = _p(0.1044, 'kg', 'm_p', 'pumping piston mass')
+    preload_stiffness: float = _p(1.6e6, 'N/m', 'K_s', 'preload disc-spring stiffness',
+                                  low_open=False)
+    pump_damping_ratio: float = _p(0.01, '1', 'zeta_p', 'damping ratio of the pump mode',
+                                   low_open=False)
+    diaphragm_modulus: float = _p(180e9, 'Pa', 'E', "diaphragm Young's modulus")
+    diaphragm_thickness: float = _p(2e-3 * INCH, 'm', 't', 'diaphragm plate thickness')
+    diaphragm_outer_radius: float = _p(0.65 * INCH, 'm', 'r_o', 'diaphragm outer radius')
+    diaphragm_poisson: float = _p(0.3, '1', 'nu_d', "diaphragm Poisson's ratio", high=0.5)
+    # §3.3 pumping chamber
+    chamber_diameter: float = _p(1.25 * INCH, 'm', 'D_ch', 'pumping chamber diameter')
+    chamber_length: float = _p(0.100 * INCH, 'm', 'L_ch', 'pumping chamber height')
+    # §3.4-3.5 output cylinder and shaft
+    cylinder_bore: float = _p(9 / 16 * INCH, 'm', 'D_o', 'output cylinder bore')
+    rod_diameter: float = _p(0.25 * INCH, 'm', 'D_i', 'output rod diameter', low_open=False)
+    cylinder_length: float = _p(2.8 * INCH, 'm', 'L_o', 'output cylinder stroke length')
+    dead_length: float = _p(5e-3, 'm', 'x_L0', 'dead-volume length at each end stop')
+    shaft_mass: float = _p(0.07, 'kg', 'm_L0', 'output piston and rod mass')
+    static_friction: float = _p(3 * LBF, 'N', 'F_s', 'static (stiction) friction force',
+                                low_open=False)
+    dynamic_friction: float = _p(1 * LBF, 'N', 'F_d', 'dynamic (Coulomb) friction force',
+                                 low_open=False)
+    stiction_velocity: float = _p(1e-3, 'm/s', 'v_min', 'Karnopp stick velocity band')
+    viscous_friction: float = _p(0.0, 'N s/m', 'c_L', 'viscous friction coefficient',
+                                 low_open=False)
+    # §3.7-3.9 lines, ports, accumulator
+    port_diameter: float = _p(0.15 * INCH, 'm', 'D_port', 'reed port diameter')
+    port_length: float = _p(0.5 * INCH, 'm', 'L_port', 'reed port length')
+    discharge_inertance_length: float = _p(0.1 * INCH, 'm', 'L_port,out',
+                                           'discharge port inertance length')
+    tube_diameter: float = _p(0.2 * INCH, 'm', 'D_t', 'manifold tube diameter')
+    tube_length: float = _p(1.4 * INCH, 'm', 'L_t', 'manifold tube length')
+    exit_diameter: float = _p(0.2 * INCH, 'm', 'D_te', 'tube exit diameter')
+    exit_length: float = _p(0.5 * INCH, 'm', 'L_te', 'tube exit length')
+    accumulator_diameter: float = _p(0.5 * INCH, 'm', 'D_acc', 'accumulator diameter')
+    accumulator_length: float = _p(0.5 * INCH, 'm', 'L_acc', 'accumulator length')
+    # oil
+    oil_density: float = _p(871.0, 'kg/m^3', 'rho0', 'oil density at the bias pressure')
+    viscosity: float = _p(31.5e-6, 'm^2/s', 'nu', 'oil kinematic viscosity')
+    bulk_modulus: float = _p(50e3 * PSI, 'Pa', 'beta', 'effective oil bulk modulus')
+    bias_pressure: float = _p(0.0, 'Pa', 'P_b', 'bias (pre-charge) pressure, gauge',
+                              low=-_INF)
+    gas_stiffness_ratio: float = _p(1e-3, '1', 'beta_gas/beta',
+                                    'accumulator gas stiffness relative to the oil')
+    # §3.6 reed valves
+    reed_modulus: float = _p(200e9, 'Pa', 'E_r', "reed Young's modulus")
+    reed_density: float = _p(7800.0, 'kg/m^3', 'rho_r', 'reed density')
+    reed_length: float = _p(0.30 * INCH, 'm', 'L_r', 'reed free length')
+    reed_width: float = _p(0.28 * INCH, 'm', 'b', 'reed width')
+    reed_thickness: float = _p(5e-3 * INCH, 'm', 't_r', 'reed thickness')
+    reed_damping: float = _p(4.0, '1', 'zeta_r', 'reed damping ratio', low_open=False)
+    reed_min_opening: float = _p(1e-4, '1', 'r_min', 'opening at or below which a reed is '
+                                 'shut', high=1.0)
+    reed_open_pressure: float = _p(5 * PSI, 'Pa', 'P_open', 'pressure difference that '
+                                   'opens a reed fully')
+    # minor losses
+    discharge_loss: float = _p(15.0, '1', 'K_v,out', 'discharge reed loss coefficient',
+                               low_open=False)
+    intake_loss: float = _p(10.0, '1', 'K_v,in', 'intake reed loss coefficient',
+                            low_open=False)
+    bend_loss: float = _p(0.75, '1', 'K_bend', 'bend loss coefficient', low_open=False)
+    entry_loss: float = _p(0.75, '1', 'K_entry', 'cylinder entry loss coefficient',
+                           low_open=False)
+    # §3.8 lump counts
+    lumps_port: int = _p(2, '1', 'N_port', 'lumps of the discharge port', low=1,
+                         low_open=False, high=64, kind=int)
+    lumps_tube: int = _p(8, '1', 'N_tube', 'lumps of the manifold tube', low=1,
+                         low_open=False, high=64, kind=int)
+    lumps_exit: int = _p(2, '1', 'N_exit', 'lumps of the tube exit', low=1,
+                         low_open=False, high=64, kind=int)
+    lumps_return: int = _p(2, '1', 'N_return', 'lumps of the cylinder driven side', low=1,
+                           low_open=False, high=64, kind=int)
+
+    def __post_init__(self):
+        for f in fields(self):
+            _validate(f, getattr(self, f.name))
+        if self.input_model not in ('polynomial', 'second_order'):
+            raise ValueError(f"input_model = {self.input_model!r}: allowed 'polynomial' or "
+                             "'second_order'")
+        if self.rod_diameter >= self.cylinder_bore:
+            raise ValueError(f'rod_diameter = {self.rod_diameter} m: must be below '
+                             f'cylinder_bore = {self.cylinder_bore} m')
+        if 2 * self.dead_length >= self.cylinder_length:
+            raise ValueError(f'dead_length = {self.dead_length} m: must be below half of '
+                             f'cylinder_length = {self.cylinder_length} m')
+        if self.chamber_diameter / 2 >= self.diaphragm_outer_radius:
+            raise ValueError(f'diaphragm_outer_radius = {self.diaphragm_outer_radius} m: '
+                             f'must exceed chamber_diameter/2 = {self.chamber_diameter / 2} m')
+
+    def with_overrides(self, **overrides):
+        """Return a copy with the named fields replaced (validated like construction)."""
+        names = {f.name for f in fields(self)}
+        unknown = sorted(set(overrides) - names)
+        if unknown:
+            raise ValueError(f'unknown parameter(s) {", ".join(unknown)}; allowed: '
+                             f'{", ".join(sorted(names))}')
+        return replace(self, **{k: _coerce(k, v) for k, v in overrides.items()})
+
+    def as_dict(self):
+        """Return the parameters as a plain dict (tuples stay tuples)."""
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+def parameter_info():
+    """Return ``{name: metadata}`` for every parameter: unit, symbol, description, range."""
+    return {f.name: dict(f.metadata, default=f.default)
+            for f in fields(ActuatorParameters)}
+
+
+def _range_text(meta):
+    lo = '(' if meta['low_open'] else '['
+    return f"{lo}{meta['low']:g}, {meta['high']:g}]"
+
+
+def _validate(f, value):
+    meta = f.metadata
+    kind = meta['kind']
+    if kind is str:
+        if not isinstance(value, str):
+            raise ValueError(f'{f.name} = {value!r}: must be a string')
+        return
+    if kind is tuple:
+        if (not isinstance(value, tuple) or not value
+                or not all(isinstance(c, (int, float)) and math.isfinite(c) for c in value)):
+            raise ValueError(f'{f.name} = {value!r}: must be a non-empty list of finite '
+                             'numbers')
+        return
+    if kind is int and (isinstance(value, bool) or not isinstance(value, int)):
+        raise ValueError(f'{f.name} = {value!r}: must be an integer in {_range_text(meta)}')
+    if kind is float and (isinstance(value, bool) or not isinstance(value, (int, float))):
+        raise ValueError(f'{f.name} = {value!r}: must be a number in {_range_text(meta)} '
+                         f"{meta['unit']}")
+    low, high = meta['low'], meta['high']
+    ok = math.isfinite(value) and value <= high and (
+        value > low if meta['low_open'] else value >= low)
+    if not ok:
+        raise ValueError(f"{f.name} = {value!r} {meta['unit']}: allowed range "
+                         f"{_range_text(meta)} ({meta['description']})")
+
+
+def _coerce(name, value):
+    """Convert a YAML or command-line value to the field's type (no range check here)."""
+    kind = parameter_info()[name]['kind']
+    if kind is tuple and isinstance(value, (list, tuple)):
+        return tuple(float(c) if not isinstance(c, bool) and isinstance(c, (int, float))
+                     else c for c in value)
+    if kind is float and isinstance(value, int) and not isinstance(value, bool):
+        return float(value)
+    if kind is int and isinstance(value, float) and value.is_integer():
+        return int(value)
+    return value
+
+
+def parse_override(text):
+    """Parse ``key=value`` into ``(key, value)``, with the value typed as the field is.
+
+    Raises ``ValueError`` naming the key when it is unknown or the value does not parse.
+    """
+    key, sep, raw = text.partition('=')
+    key = key.strip()
+    info = parameter_info()
+    if not sep or not key:
+        raise ValueError(f'{text!r}: expected key=value')
+    if key not in info:
+        raise ValueError(f'unknown parameter {key!r}; allowed: {", ".join(sorted(info))}')
+    kind = info[key]['kind']
+    raw = raw.strip()
+    try:
+        if kind is str:
+            value = raw
+        elif kind is tuple:
+            value = tuple(float(c) for c in raw.strip('[]()').split(','))
+        elif kind is int:
+            value = int(raw)
+        else:
+            value = float(raw)
+    except ValueError:
+        raise ValueError(f'{key} = {raw!r}: not a valid {kind.__name__}') from None
+    return key, value
+
+
+def _presets_dir():
+    """Return the folder holding the preset YAML (source tree or installed share)."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    candidates = [os.path.join(here, '..', '..', 'config', 'presets'),
+                  os.path.join(here, '..', 'config', 'presets')]
+    try:  # installed with colcon or pip data_files
+        import sys
+        candidates.append(os.path.join(sys.prefix, 'share', 'hybrid_actuator_sim', 'config',
+                                       'presets'))
+    except Exception:  # pragma: no cover - sys is always there
+        pass
+    for c in candidates:
+        if os.path.isdir(c):
+            return os.path.normpath(c)
+    raise FileNotFoundError('preset folder config/presets not found; looked in '
+                            + ', '.join(os.path.normpath(c) for c in candidates))
+
+
+def preset_names():
+    """Return the names of the shipped presets, sorted."""
+    return sorted(f[:-5] for f in os.listdir(_presets_dir()) if f.endswith('.yaml'))
+
+
+def preset_path(name_or_path):
+    """Return the YAML path of a preset given by name or by path."""
+    if os.path.sep in name_or_path or name_or_path.endswith(('.yaml', '.yml')):
+        if not os.path.isfile(name_or_path):
+            raise ValueError(f'preset file {name_or_path!r} does not exist')
+        return name_or_path
+    path = os.path.join(_presets_dir(), name_or_path + '.yaml')
+    if not os.path.isfile(path):
+        raise ValueError(f'unknown preset {name_or_path!r}; allowed: '
+                         f'{", ".join(preset_names())} or a path to a YAML file')
+    return path
+
+
+def load_preset(name_or_path, **overrides):
+    """Load a preset YAML by name (``config/presets/NAME.yaml``) or path.
+
+    The file holds ``parameters:`` (a mapping of field names to SI values) and free-text
+    ``description`` and ``source``; an unknown key is an error. ``overrides`` replace
+    individual fields after loading.
+
+    Returns
+    -------
+    ActuatorParameters
+    """
+    import yaml
+
+    path = preset_path(name_or_path)
+    with open(path, encoding='utf-8') as fh:
+        try:
+            doc = yaml.safe_load(fh)
+        except yaml.YAMLError as exc:
+            raise ValueError(f'preset {path}: not valid YAML ({exc})') from None
+    if not isinstance(doc, dict) or not isinstance(doc.get('parameters'), dict):
+        raise ValueError(f'preset {path}: expected a mapping with a "parameters" mapping')
+    extra = sorted(set(doc) - {'name', 'description', 'source', 'parameters', 'provenance'})
+    if extra:
+        raise ValueError(f'preset {path}: unknown top-level key(s) {", ".join(extra)}; '
+                         'allowed: name, description, source, parameters, provenance')
+    values = dict(doc['parameters'])
+    values.update(overrides)
+    try:
+        return ActuatorParameters().with_overrides(**values)
+    except ValueError as exc:
+        raise ValueError(f'preset {path}: {exc}') from None

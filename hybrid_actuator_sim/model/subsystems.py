@@ -1,0 +1,147 @@
+"""One function per subsystem of MODEL.md §3: each returns the derivatives of its states.
+
+Every function takes plain floats or numpy arrays (a batch of cases broadcasts) and the
+:class:`~hybrid_actuator_sim.model.derived.Derived` quantities ``d``. Locals are spelled as
+in MODEL.md. These are the readable definitions; the fast integrators are tested against
+them.
+"""
+
+import numpy as np
+
+__all__ = [
+    'density',
+    'drive_signal',
+    'input_lag',
+    'pump_piston',
+    'chamber',
+    'driving_side',
+    'shaft',
+    'reed_command',
+    'reed',
+    'discharge_flow',
+    'intake_flow',
+    'line_lumps',
+    'accumulator',
+]
+
+
+def density(P, d):
+    """Return rho(P) = rho0 exp((P - P_b)/beta), kg/m^3 (MODEL.md §3)."""
+    return d.rho0 * np.exp((P - d.P_b) / d.beta)
+
+
+def drive_signal(phase, amplitude, G_ac, G_dc, d):
+    """Return u = |V_rated a (G_dc - G_ac cos(phase)) / 2|, V (MODEL.md §3.1).
+
+    ``phase`` = 2 pi f t for a constant frequency; the integrators carry it as an
+    accumulated phase so a frequency change does not jump the signal.
+    """
+    return np.abs(0.5 * d.V_rated * amplitude * (G_dc - G_ac * np.cos(phase)))
+
+
+def input_lag(V, u, d):
+    """Return dV/dt = (u - V)/tau (MODEL.md §3.1)."""
+    return (u - V) / d.tau
+
+
+def pump_piston(V, x_p, v_p, P_ch, d):
+    """Return dv_p/dt of the active material and pumping piston (MODEL.md §3.2).
+
+    ``(m_p + m_a/3) dv_p/dt = K_a (x_free - x_p) - P_ch A_ch - K_s x_p - c_p v_p`` with
+    ``x_free = d_A V L_a``.
+    """
+    x_free = d.d_A * V * d.L_a
+    return (d.K_a * (x_free - x_p) - P_ch * d.A_ch - d.K_s * x_p - d.c_p * v_p) / d.m_eff
+
+
+def chamber(P_ch, x_p, v_p, m_out, m_in, d):
+    """Return dP_ch/dt of the compressible pumping chamber (MODEL.md §3.3)."""
+    rho_ch = density(P_ch, d)
+    return d.beta * (rho_ch * d.A_ch * v_p - m_out + m_in) / (rho_ch * d.A_ch * (d.L_ch - x_p))
+
+
+def driving_side(P_h, x_L, v_L, Q_h, d):
+    """Return dP_h/dt of the cylinder's driving side (MODEL.md §3.4)."""
+    return d.beta * (Q_h - d.A_o * v_L) / (d.A_o * x_L)
+
+
+def shaft(v_L, P_h, P_l1, F_ext, m_L, d):
+    """Return dv_L/dt of the output shaft with Karnopp stiction (MODEL.md §3.5).
+
+    ``F = (P_h - P_l1) A_o - F_ext``; while |v_L| < v_min the friction cancels F up to
+    +-F_s (zero acceleration, velocity kept as in the original), else it is F_d sign(v_L).
+    """
+    F = (P_h - P_l1) * d.A_o - F_ext
+    F_f = np.where(np.abs(v_L) < d.v_min, np.clip(F, -d.F_s, d.F_s), d.F_d * np.sign(v_L))
+    return (F - F_f - d.c_L * v_L) / (d.m_L0 + m_L)
+
+
+def reed_command(dP, d):
+    """Return the commanded opening r_c = clip(dP/P_open, -1, 1) (MODEL.md §3.6)."""
+    return np.clip(dP / d.P_open, -1.0, 1.0)
+
+
+def reed(r, rdot, r_c, d):
+    """Return d^2r/dt^2 = omega_r^2 (r_c - r) - 2 zeta_r omega_r dr/dt (MODEL.md §3.6)."""
+    w = d.omega_r
+    return w * w * (r_c - r) - 2.0 * d.zeta_r * w * rdot
+
+
+def discharge_flow(m_out, r_out, P_ch, P_port1, d):
+    """Return dm_out/dt through the discharge reed port (MODEL.md §3.7).
+
+    Zero while the reed is shut (r_out <= r_min): the K_v/r loss would be unbounded.
+    """
+    open_ = r_out > d.r_min
+    rho_bar = density(0.5 * (P_ch + P_port1), d)
+    v = m_out / (rho_bar * d.A_port)
+    loss = d.K_v_out / np.maximum(r_out, d.r_min) * 0.5 * rho_bar * np.abs(v) * v
+    return np.where(open_, (d.A_port / d.L_port_out) * ((P_ch - P_port1) - loss), 0.0)
+
+
+def intake_flow(m_in, r_in, P_acc, P_ch, d):
+    """Return dm_in/dt through the manifold tube and intake reed port (MODEL.md §3.7)."""
+    open_ = r_in > d.r_min
+    v = m_in / (d.rho0 * d.A_port)
+    K = d.K_ec * (d.A_port / d.A_t) ** 2 + d.K_bend + d.K_v_in / np.maximum(r_in, d.r_min)
+    dm = ((P_acc - P_ch) - d.intake_laminar * m_in - K * 0.5 * d.rho0 * np.abs(v) * v) \
+        / d.intake_inertance
+    return np.where(open_, dm, 0.0)
+
+
+def line_lumps(P, Q, Q_in, P_end, L_return, d):
+    """Return (dP/dt, dQ/dt) of all line lumps (MODEL.md §3.8).
+
+    Parameters
+    ----------
+    P, Q : ndarray, shape (..., n_lumps)
+        Lump pressures [Pa] and volume flows [m^3/s], segments concatenated.
+    Q_in : sequence of 4 arrays, shape (...)
+        Inflow of each segment's first lump [m^3/s].
+    P_end : sequence of 4 arrays, shape (...)
+        Pressure beyond each segment's last lump [Pa].
+    L_return : ndarray, shape (...)
+        Current driven-side length L_o - x_L [m].
+    """
+    first, last = d.segment_first, d.segment_last
+    Q_up = np.empty_like(Q)
+    Q_up[..., 1:] = Q[..., :-1]
+    P_down = np.empty_like(P)
+    P_down[..., :-1] = P[..., 1:]
+    for k in range(4):
+        Q_up[..., first[k]] = Q_in[k]
+        P_down[..., last[k]] = P_end[k]
+    length = np.broadcast_to(d.lump_length, P.shape).copy()
+    length[..., first[3]:] = (np.asarray(L_return) / d.n_return)[..., None]
+    A = d.lump_area
+    volume = A * length
+    dP = d.beta * (Q_up - Q) / volume
+    dQ = (A / (density(P, d) * length)) * (P - P_down) - d.lump_laminar * Q \
+        - 0.5 * d.lump_end_loss * np.abs(Q) * Q / volume
+    return dP, dQ
+
+
+def accumulator(Q_l, m_in, d):
+    """Return dP_acc/dt = K_acc (Q_l - m_in/rho0) / A_acc^2 (MODEL.md §3.9)."""
+    return d.K_acc * (Q_l - m_in / d.rho0) / (d.A_acc * d.A_acc)
+
