@@ -5,10 +5,11 @@
 
 from .base import FixedStepIntegrator
 from .rk4 import RK4, rk4_step
+from .staggered import Staggered
 
-__all__ = ['FixedStepIntegrator', 'RK4', 'rk4_step', 'METHODS', 'make_integrator']
+__all__ = ['FixedStepIntegrator', 'RK4', 'Staggered', 'rk4_step', 'METHODS', 'make_integrator']
 
-METHODS = {cls.name: cls for cls in (RK4,)}
+METHODS = {cls.name: cls for cls in (RK4, Staggered)}
 
 
 def make_integrator(method, derived, commands, step_s=None, y0=None):

@@ -14,9 +14,11 @@ from ..model.derived import input_gains
 from ..model.dynamics import Commands, apply_constraints, held_commands
 from ..model.state import initial_state
 
-__all__ = ['FixedStepIntegrator']
+__all__ = ['FixedStepIntegrator', 'MIN_STEPS_PER_CYCLE']
 
 _TWO_PI = 2.0 * math.pi
+#: Fewest steps per pumping cycle for a frequency to count as resolved by the step.
+MIN_STEPS_PER_CYCLE = 20
 
 
 class FixedStepIntegrator:
@@ -51,6 +53,8 @@ class FixedStepIntegrator:
     n_stages = None
     #: Largest step [s] the method is stable at on the reference sets (for input checks).
     max_step_s = None
+    #: Whether one integrator steps many cases at once (numpy batch) or one case.
+    batched = True
     #: Step [s] used when none is given.
     default_step_s = None
 
@@ -91,6 +95,11 @@ class FixedStepIntegrator:
         n = self.n_cases
         c = Commands.make(commands.frequency_hz, commands.amplitude, commands.load_mass_kg,
                           commands.external_force_n, n_cases=n)
+        f_max = 1.0 / (MIN_STEPS_PER_CYCLE * self.h)
+        if np.any(c.frequency_hz > f_max):
+            raise ValueError(f'frequency_hz = {np.max(c.frequency_hz):g} Hz: a step of '
+                             f'{self.h:g} s resolves at most {f_max:g} Hz '
+                             f'({MIN_STEPS_PER_CYCLE} steps per cycle)')
         self.commands = c
         self._G_ac, self._G_dc = input_gains(self.d.params, c.frequency_hz)
         self._omega = _TWO_PI * c.frequency_hz
@@ -125,20 +134,31 @@ class FixedStepIntegrator:
         self.message = (f'non-finite state {name} in case {case} at t = {self.t:.6g} s '
                         f'(step {self.h:g} s, method {self.name})')
 
-    def advance(self, duration_s, sampler=None):
-        """Integrate ``duration_s`` seconds (rounded to whole steps) and return the steps.
+    def steps_for(self, duration_s):
+        """Return the whole number of steps nearest to ``duration_s`` seconds."""
+        return int(round(duration_s / self.h))
 
-        ``sampler(integrator)`` is called after every step, e.g. a trace recorder or
-        statistics accumulator. Stops early when the integration fails.
+    def advance(self, duration_s, record_every=0):
+        """Integrate ``duration_s`` seconds (rounded to whole steps); return the samples.
+
+        Every ``record_every``-th state is recorded (0: none). Stops early when the
+        integration fails (see ``status``).
+
+        Returns
+        -------
+        t : ndarray, shape (n_samples,)
+            Sample times [s].
+        y : ndarray, shape (n_samples, n_cases, n_states)
         """
-        n = int(round(duration_s / self.h))
-        for _ in range(n):
+        ts, ys = [], []
+        for k in range(1, self.steps_for(duration_s) + 1):
             self.step()
-            if sampler is not None:
-                sampler(self)
+            if record_every and k % record_every == 0:
+                ts.append(self.t)
+                ys.append(self.y.copy())
             if self.status == 'failed':
                 break
-        return n
+        return _as_samples(ts, ys, self.n_cases, self.d.layout.n_states)
 
     def select(self, keep):
         """Keep only the cases ``keep`` (index array or mask) in the batch."""
@@ -154,3 +174,8 @@ class FixedStepIntegrator:
     def _step_impl(self, y, h, held):
         """Return the state after one step from ``y`` with ``held`` commands (hook)."""
         raise NotImplementedError
+
+
+def _as_samples(ts, ys, n_cases, n_states):
+    """Return recorded samples as arrays of shapes (n,) and (n, n_cases, n_states)."""
+    return np.array(ts, dtype=float), np.array(ys, dtype=float).reshape(-1, n_cases, n_states)

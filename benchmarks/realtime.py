@@ -1,0 +1,122 @@
+"""Real-time factor and accuracy of the real-time method against RK4 at 1 us.
+
+For every preset at 100, 200, ... 1000 Hz (no load, full amplitude, 20 cycles from rest):
+the real-time factor (simulated seconds per wall second, one core) of the ``staggered``
+method with its real-time lump counts, its mean-velocity error and its peak
+chamber-pressure error against the reference RK4 at 1 us with the preset's own lumps.
+
+The RK4 reference is slow (about 10 minutes for all presets, as a batch per preset); it is
+cached in ``benchmarks/rk4_reference.json`` and recomputed with ``--refresh`` or when the
+cached settings differ. Usage::
+
+    python benchmarks/realtime.py [--presets a,b] [--step 1e-5] [--refresh]
+"""
+
+import argparse
+import json
+import os
+import sys
+import time
+
+import numpy as np
+
+from hybrid_actuator_sim.analysis.sweep import run_sweep
+from hybrid_actuator_sim.integrators import make_integrator
+from hybrid_actuator_sim.integrators.staggered import realtime_lumps
+from hybrid_actuator_sim.model import Commands, derive, load_preset, preset_names
+
+FREQUENCIES = [100.0 * k for k in range(1, 11)]
+CYCLES = 20
+CACHE = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'rk4_reference.json')
+
+
+def reference(presets, refresh):
+    """Return {preset: {f: (mean velocity, peak P_ch)}} from RK4 at 1 us (cached)."""
+    cache = {}
+    if os.path.exists(CACHE) and not refresh:
+        with open(CACHE, encoding='utf-8') as fh:
+            cache = json.load(fh)
+        if cache.get('cycles') != CYCLES or cache.get('frequencies') != FREQUENCIES:
+            cache = {}
+    cache.setdefault('cycles', CYCLES)
+    cache.setdefault('frequencies', FREQUENCIES)
+    results = cache.setdefault('results', {})
+    for name in presets:
+        if name in results:
+            continue
+        print(f'computing RK4 1 us reference for {name} ...', file=sys.stderr)
+        rows = run_sweep(load_preset(name), FREQUENCIES, cycles=CYCLES, method='rk4',
+                         step_s=1e-6, preset=name)
+        results[name] = {str(r['frequency_hz']): [r['mean_velocity_m_s'],
+                                                  r['peak_chamber_pressure_pa']] for r in rows}
+        with open(CACHE, 'w', encoding='utf-8') as fh:
+            json.dump(cache, fh, indent=1)
+    return results
+
+
+def fast_run(params, f, step_s):
+    """Return (mean velocity, peak P_ch, real-time factor) of one staggered run."""
+    d = derive(params)
+    lay = d.layout
+    integ = make_integrator('staggered', d, Commands.make(f, 1.0), step_s)
+    duration = CYCLES / f
+    tic = time.perf_counter()
+    t, y = integ.advance(duration, record_every=1)
+    wall = time.perf_counter() - tic
+    t = np.r_[0.0, t]
+    x = np.r_[d.x_L0, y[:, 0, lay.x_L]]
+    tc = t - t.mean()
+    v = float(np.dot(tc, x - x.mean()) / np.dot(tc, tc))
+    return v, float(y[:, 0, lay.P_ch].max()), duration / wall
+
+
+def pure_speed(params, f, step_s, duration=0.2):
+    """Return the real-time factor without recording (what the node pays per tick)."""
+    integ = make_integrator('staggered', derive(params), Commands.make(f, 1.0), step_s)
+    tic = time.perf_counter()
+    integ.advance(duration)
+    return duration / (time.perf_counter() - tic)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    ap.add_argument('--presets', default=','.join(preset_names()))
+    ap.add_argument('--step', type=float, default=None,
+                    help='staggered step [s] (default: the method default)')
+    ap.add_argument('--refresh', action='store_true', help='recompute the RK4 reference')
+    args = ap.parse_args(argv)
+    from hybrid_actuator_sim.integrators import Staggered
+    step = args.step or Staggered.default_step_s
+    presets = args.presets.split(',')
+    ref = reference(presets, args.refresh)
+    print(f'staggered, step {step:g} s, {CYCLES} cycles from rest, against RK4 1 us')
+    print(f'{"preset":24} {"lumps":>9} {"f [Hz]":>6} {"RTF":>6} {"RTF bare":>8} '
+          f'{"v_ref [mm/s]":>12} {"v err":>7} {"P_ch err":>8}')
+    worst = {'rtf': (np.inf, ''), 'v': (0.0, ''), 'p': (0.0, '')}
+    for name in presets:
+        base = load_preset(name)
+        lumps = realtime_lumps(base, step)
+        params = base.with_overrides(**lumps)
+        lump_text = '/'.join(str(v) for v in lumps.values())
+        for f in FREQUENCIES:
+            v_ref, p_ref = ref[name][str(f)]
+            v, p, rtf = fast_run(params, f, step)
+            bare = pure_speed(params, f, step)
+            ev, ep = 100 * (v / v_ref - 1), 100 * (p / p_ref - 1)
+            where = f'{name} {f:g} Hz'
+            print(f'{name:24} {lump_text:>9} {f:6g} {rtf:6.2f} {bare:8.2f} {1e3 * v_ref:12.2f} '
+                  f'{ev:+6.2f}% {ep:+7.2f}%')
+            if bare < worst['rtf'][0]:
+                worst['rtf'] = (bare, where)
+            if abs(ev) > abs(worst['v'][0]):
+                worst['v'] = (ev, where)
+            if abs(ep) > abs(worst['p'][0]):
+                worst['p'] = (ep, where)
+    print(f'worst real-time factor (no recording): {worst["rtf"][0]:.2f} ({worst["rtf"][1]})')
+    print(f'worst mean-velocity error: {worst["v"][0]:+.2f}% ({worst["v"][1]})')
+    print(f'worst peak chamber-pressure error: {worst["p"][0]:+.2f}% ({worst["p"][1]})')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

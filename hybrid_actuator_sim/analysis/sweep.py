@@ -1,0 +1,193 @@
+"""Frequency and load sweeps: many independent runs from rest, as one vectorised batch.
+
+Each case (frequency f, hung load m_L) runs ``cycles`` pumping cycles from the rest state;
+its figures are the mean velocity (slope over the whole run), the steady velocity (slope
+over the last half), the output flow, and the peak chamber and manifold pressures. The cases
+share one state array of shape (n_cases, n_states): a step costs about as much for ten cases
+as for one, so a sweep is far cheaper as a batch than case by case. Cases are ordered by
+duration and leave the batch when they finish. ``jobs > 1`` splits the batch over processes.
+"""
+
+from concurrent.futures import ProcessPoolExecutor
+import time
+
+import numpy as np
+
+from ..integrators import METHODS, make_integrator
+from ..model.derived import derive
+from ..model.dynamics import Commands
+from .metrics import SlopeAccumulator
+
+__all__ = ['CSV_COLUMNS', 'run_sweep', 'sweep_cases']
+
+#: Columns of a sweep row, in CSV order.
+CSV_COLUMNS = ('preset', 'frequency_hz', 'load_kg', 'amplitude', 'cycles', 'method', 'step_s',
+               'mean_velocity_m_s', 'steady_velocity_m_s', 'flow_m3_s',
+               'peak_chamber_pressure_pa', 'peak_manifold_pressure_pa', 'status', 'wall_s')
+
+_CHUNK_STEPS = 2000  # steps per recorded block (bounds memory; one progress call each)
+
+
+def sweep_cases(frequencies_hz, loads_kg=(0.0,)):
+    """Return the (frequency [Hz], load [kg]) pairs of a sweep: every load at every f."""
+    freqs = [float(f) for f in frequencies_hz]
+    loads = [float(m) for m in loads_kg]
+    for f in freqs:
+        if not f > 0 or not np.isfinite(f):
+            raise ValueError(f'frequency {f!r} Hz: a sweep needs frequencies > 0')
+    for m in loads:
+        if not m >= 0 or not np.isfinite(m):
+            raise ValueError(f'load {m!r} kg: allowed range [0, inf)')
+    if not freqs or not loads:
+        raise ValueError('a sweep needs at least one frequency and one load')
+    return [(f, m) for m in loads for f in freqs]
+
+
+def run_sweep(params, frequencies_hz, loads_kg=(0.0,), amplitude=1.0, cycles=10,
+              method='rk4', step_s=None, mode='batch', jobs=1, progress=None, preset=''):
+    """Run a sweep and return one dict per case with the keys of ``CSV_COLUMNS``.
+
+    Parameters
+    ----------
+    params : ActuatorParameters
+    frequencies_hz, loads_kg : sequences of float
+        Pumping frequencies f [Hz] (> 0) and hung loads m_L [kg] (>= 0); every pair runs.
+    amplitude : float
+        Drive amplitude a in [0, 1].
+    cycles : float
+        Pumping cycles per case, from rest.
+    method, step_s : str, float
+        Integrator and its step [s] (default: the method's own).
+    mode : {'batch', 'serial'}
+        One vectorised batch, or one case at a time (for comparison).
+    jobs : int
+        Processes to split the cases over (each runs its share as a batch).
+    progress : callable(done, total), optional
+        Called now and then with case-steps done and in all.
+    preset : str
+        Name recorded in the rows.
+    """
+    cases = sweep_cases(frequencies_hz, loads_kg)
+    if method not in METHODS:
+        raise ValueError(f'method = {method!r}: allowed {", ".join(sorted(METHODS))}')
+    if not cycles > 0:
+        raise ValueError(f'cycles = {cycles!r}: must be > 0')
+    if mode not in ('batch', 'serial'):
+        raise ValueError(f"mode = {mode!r}: allowed 'batch' or 'serial'")
+    if not (isinstance(jobs, int) and jobs >= 1):
+        raise ValueError(f'jobs = {jobs!r}: must be an integer >= 1')
+    step_s = METHODS[method].default_step_s if step_s is None else step_s
+    Commands.make(0.0, amplitude)  # validates amplitude before any work starts
+    common = dict(amplitude=amplitude, cycles=cycles, method=method, step_s=step_s,
+                  preset=preset)
+    if mode == 'serial':
+        groups = [[c] for c in cases]
+    elif jobs > 1:
+        groups = _balanced_groups(cases, cycles, jobs)
+    else:
+        groups = [cases]
+    total = sum(round(cycles / f / step_s) for f, _ in cases)
+    done = [0]
+
+    def report(n):
+        done[0] += n
+        if progress is not None:
+            progress(done[0], total)
+
+    if jobs > 1 and len(groups) > 1:
+        with ProcessPoolExecutor(max_workers=jobs) as pool:
+            futures = [pool.submit(_run_batch, params, g, **common) for g in groups]
+            rows = []
+            for fut in futures:
+                part = fut.result()
+                report(sum(round(cycles / r['frequency_hz'] / step_s) for r in part))
+                rows += part
+    else:
+        rows = [r for g in groups for r in _run_batch(params, g, progress=report, **common)]
+    key = {c: i for i, c in enumerate(cases)}
+    rows.sort(key=lambda r: key[(r['frequency_hz'], r['load_kg'])])
+    return rows
+
+
+def _balanced_groups(cases, cycles, jobs):
+    """Split cases into ``jobs`` groups of similar simulated duration (longest first)."""
+    groups = [[] for _ in range(jobs)]
+    load = [0.0] * jobs
+    for c in sorted(cases, key=lambda c: -cycles / c[0]):
+        i = load.index(min(load))
+        groups[i].append(c)
+        load[i] += cycles / c[0]
+    return [g for g in groups if g]
+
+
+def _run_batch(params, cases, amplitude, cycles, method, step_s, preset, progress=None):
+    """Run ``cases`` as one batch; return their rows (order of completion).
+
+    Single-case methods (``batched = False``) run the cases one after another.
+    """
+    if not METHODS[method].batched and len(cases) > 1:
+        return [r for c in cases for r in _run_batch(params, [c], amplitude, cycles, method,
+                                                      step_s, preset, progress)]
+    d = derive(params)
+    lay = d.layout
+    f = np.array([c[0] for c in cases])
+    m = np.array([c[1] for c in cases])
+    order = np.argsort(cycles / f, kind='stable')
+    f, m = f[order], m[order]
+    end_step = np.round(cycles / f / step_s).astype(int)
+    half_step = end_step // 2
+    integ = make_integrator(method, d, Commands.make(f, amplitude, m), step_s)
+    n = len(f)
+    y0 = integ.y
+    full = SlopeAccumulator(n, 0.0, y0[:, lay.x_L])
+    half = SlopeAccumulator(n, 0.0, y0[:, lay.x_L])
+    full.add([0.0], y0[None, :, lay.x_L])
+    half.add([0.0], y0[None, :, lay.x_L], (half_step == 0)[None, :])
+    peak_ch = y0[:, lay.P_ch].copy()
+    peak_h = y0[:, lay.P_h].copy()
+    rows = []
+    wall_share = np.zeros(n)
+    tic = time.perf_counter()
+    while len(f):
+        steps = min(int(end_step[0]) - integ.nstep, _CHUNK_STEPS)
+        first_step = integ.nstep + 1
+        t, y = integ.advance(steps * integ.h, record_every=1)
+        k = first_step + np.arange(len(t))
+        x = y[:, :, lay.x_L]
+        full.add(t, x)
+        half.add(t, x, k[:, None] >= half_step[None, :])
+        if len(t):
+            np.maximum(peak_ch, y[:, :, lay.P_ch].max(axis=0), out=peak_ch)
+            np.maximum(peak_h, y[:, :, lay.P_h].max(axis=0), out=peak_h)
+        toc = time.perf_counter()
+        wall_share += (toc - tic) / len(f)
+        tic = toc
+        if progress is not None:
+            progress(steps * len(f))
+        done = (end_step <= integ.nstep) | integ.failed
+        if not np.any(done):
+            continue
+        v_full, v_half = full.slope(), half.slope()
+        for i in np.flatnonzero(done):
+            ok = not integ.failed[i]
+            nan = float('nan')
+            rows.append({
+                'preset': preset, 'frequency_hz': float(f[i]), 'load_kg': float(m[i]),
+                'amplitude': float(amplitude), 'cycles': cycles, 'method': method,
+                'step_s': step_s,
+                'mean_velocity_m_s': float(v_full[i]) if ok else nan,
+                'steady_velocity_m_s': float(v_half[i]) if ok else nan,
+                'flow_m3_s': float(d.A_o * v_full[i]) if ok else nan,
+                'peak_chamber_pressure_pa': float(peak_ch[i]) if ok else nan,
+                'peak_manifold_pressure_pa': float(peak_h[i]) if ok else nan,
+                'status': 'ok' if ok else integ.message,
+                'wall_s': float(wall_share[i]),
+            })
+        keep = ~done
+        f, m, end_step, half_step = f[keep], m[keep], end_step[keep], half_step[keep]
+        peak_ch, peak_h, wall_share = peak_ch[keep], peak_h[keep], wall_share[keep]
+        full.select(keep)
+        half.select(keep)
+        if len(f):
+            integ.select(keep)
+    return rows

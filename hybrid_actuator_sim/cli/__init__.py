@@ -1,0 +1,1 @@
+"""Command-line tools: each is ``build_parser()`` plus ``main(argv=None) -> int``."""

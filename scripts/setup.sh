@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Create .venv (once) and install the package with its test, plot, MCAP and ROS 2 extras.
+# Sourced by scripts/run.sh and scripts/test.sh; safe to run again (pip skips what is there).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+if [ ! -x .venv/bin/python ]; then
+  python3 -m venv .venv
+fi
+.venv/bin/python -m pip install --quiet --disable-pip-version-check -e '.[test,plot,mcap,ros]'

@@ -1,0 +1,49 @@
+"""Packaging for pip and colcon (ament_python)."""
+
+from glob import glob
+import os
+
+from setuptools import find_packages, setup
+
+package_name = 'hybrid_actuator_sim'
+
+# PyPI wheels of ROS 2 (Kilted) for machines without a ROS install. Optional, so that a
+# sourced ROS install is never shadowed by wheels.
+ROS_WHEELS = [
+    'ros-rclpy', 'ros-std-msgs', 'ros-sensor-msgs', 'ros-diagnostic-msgs',
+    'ros-rosgraph-msgs', 'ros-std-srvs', 'ros-rmw-fastrtps-cpp',
+]
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test', 'test.*']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+        ('share/' + package_name + '/config', glob('config/*.yaml')),
+        ('share/' + package_name + '/config/presets', glob('config/presets/*.yaml')),
+    ],
+    install_requires=['setuptools', 'numpy', 'scipy', 'PyYAML'],
+    extras_require={
+        'test': ['pytest'],
+        'plot': ['matplotlib'],
+        'mcap': ['mcap', 'mcap-ros2-support'],
+        'ros': ROS_WHEELS,
+    },
+    zip_safe=True,
+    maintainer='hybrid_actuator_sim developers',
+    maintainer_email='hybrid-actuator-sim@example.org',
+    description='Real-time simulator of a compact hybrid electro-hydraulic actuator '
+                '(smart-material pump, reed valves, output cylinder) as a ROS 2 node.',
+    license='Apache-2.0',
+    entry_points={
+        'console_scripts': [
+            'hybrid-actuator-sweep = hybrid_actuator_sim.cli.sweep:main',
+        ],
+    },
+    python_requires='>=3.10',
+    long_description=open(os.path.join(os.path.dirname(__file__), 'README.md'),
+                          encoding='utf-8').read() if os.path.exists('README.md') else '',
+    long_description_content_type='text/markdown',
+)

@@ -1,0 +1,86 @@
+"""Physics limits with independent expectations (no fitted numbers)."""
+
+import numpy as np
+import pytest
+
+from hybrid_actuator_sim.analysis import run_sweep
+from hybrid_actuator_sim.model import derive, input_gains, load_preset
+
+from conftest import ONE_LUMP, simulate
+
+
+def test_low_frequency_flow_approaches_the_ideal_displacement_flow():
+    # Stiff fluid: compressibility costs nothing. Friction stays on: without it the shaft
+    # coasts after each stroke and draws oil on through both open reeds (+14 % at 50 Hz).
+    p = load_preset('pmn_pt', bulk_modulus=2 * 344.75e6, **ONE_LUMP)
+    f = 50.0
+    d, t, y = simulate(p, 'rk4', 2 / f, 4e-6, frequency_hz=f)
+    g_ac, _ = input_gains(p, f)
+    # Stroke of the piston under the preload spring: x_free K_a / (K_a + K_s).
+    stroke = p.free_strain * p.active_length * g_ac * d.K_a / (d.K_a + d.K_s)
+    ideal_velocity = d.A_ch * stroke * f / d.A_o
+    velocity = (y[-1, d.layout.x_L] - y[0, d.layout.x_L]) / t[-1]  # whole cycles
+    assert velocity == pytest.approx(ideal_velocity, rel=0.05)
+
+
+def test_held_shaft_pressure_saturates_below_the_stack_blocked_pressure():
+    # The reference RK4 cannot show this: its explicit K_v/r loss flips the sign of the
+    # closing reed's flow and pumps energy into the blocked line (P_h 5-16 MPa rising
+    # with the step). The staggered method's implicit loss update has no such leak.
+    p = load_preset('pmn_pt')
+    f = 600.0
+    d, t, y = simulate(p, 'staggered', 60 / f, 2e-6, frequency_hz=f, external_force_n=1e4)
+    lay = d.layout
+    g_ac, _ = input_gains(p, f)
+    blocked = d.K_a * p.free_strain * p.active_length * g_ac / d.A_ch
+    P_h = y[:, lay.P_h]
+    assert np.ptp(y[:, lay.x_L]) == 0.0  # held at its retracted stop
+    sixth = len(P_h) // 6
+    windows = [P_h[k * sixth:(k + 1) * sixth].max() for k in range(6)]
+    assert max(windows) < blocked
+    assert windows[0] > 0.5 * blocked  # it did climb
+    assert abs(windows[-1] - windows[-2]) < 0.02 * windows[-1]  # and saturated
+
+
+def test_mass_pumped_out_balances_what_reached_cylinder_and_accumulator(pmn):
+    d, t, y = simulate(pmn, 'rk4', 5 / 600, 1e-6, frequency_hz=600.0)
+    lay = d.layout
+    rho = d.rho0 * np.exp((y[:, lay.P_lines] - d.P_b) / d.beta)
+    volume = d.lump_area * d.lump_length
+    ret = slice(d.segment_first[3], None)
+    volume_ret = d.A_o * (d.L_o - y[:, [lay.x_L]]) / d.n_return
+    rho_h = d.rho0 * np.exp((y[:, lay.P_h] - d.P_b) / d.beta)
+    discharge_side = (rho[:, :ret.start] * volume[:ret.start]).sum(1) \
+        + rho_h * d.A_o * y[:, lay.x_L]
+    return_side = (rho[:, ret] * volume_ret).sum(1) \
+        + d.rho0 * y[:, lay.P_acc] * d.A_acc ** 2 / d.K_acc
+    pumped_out = np.trapezoid(y[:, lay.m_out], t)
+    drawn_in = np.trapezoid(y[:, lay.m_in], t)
+    assert pumped_out > 1e-4  # kg: the run did pump
+    assert discharge_side[-1] - discharge_side[0] == pytest.approx(pumped_out, rel=1e-3)
+    assert return_side[0] - return_side[-1] == pytest.approx(drawn_in, rel=1e-3)
+    rho_ch = d.rho0 * np.exp((y[:, lay.P_ch] - d.P_b) / d.beta)
+    chamber = rho_ch * d.A_ch * (d.L_ch - y[:, lay.x_p])
+    assert chamber[-1] - chamber[0] == pytest.approx(drawn_in - pumped_out, rel=5e-3)
+
+
+@pytest.mark.parametrize('pull_fraction, moves', [(0.9, False), (1.5, True)])
+def test_shaft_moves_only_above_the_static_friction_force(pull_fraction, moves):
+    p = load_preset('pmn_pt', **ONE_LUMP)
+    d = derive(p)
+    # A pull (negative F_ext) on the shaft with the drive off.
+    d, t, y = simulate(p, 'rk4', 5e-3, 2e-6, amplitude=0.0,
+                       external_force_n=-pull_fraction * p.static_friction)
+    travel = y[-1, d.layout.x_L] - y[0, d.layout.x_L]
+    if moves:
+        assert travel > 1e-7
+    else:
+        assert travel == 0.0
+
+
+def test_velocity_falls_monotonically_with_load():
+    p = load_preset('pmn_pt', **ONE_LUMP)
+    rows = run_sweep(p, [600.0], [0.0, 1.0, 2.0, 4.0], cycles=6, method='rk4', step_s=2e-6)
+    v = [r['mean_velocity_m_s'] for r in rows]
+    assert v[0] > 0.1
+    assert all(a > b for a, b in zip(v, v[1:]))
