@@ -1,0 +1,237 @@
+"""Source generator of the staggered method's hot loop, specialised to one parameter set.
+
+CPython spends most of a small-float loop on name lookups, list indexing and loop
+bookkeeping, not on arithmetic. So the loop is written out for the actual lump layout: every
+lump pressure and flow is a local (``P3``, ``Q3``), every constant a literal. The generated
+text is plain Python, compiled once per integrator with ``compile``/``exec``; it is the
+same scheme, line by line, as the module docstring of ``staggered.py`` describes, and the
+tests check it against the reference RK4.
+"""
+
+import math
+
+__all__ = ['generate_kernel']
+
+# Sub-cycle the driven-side lumps while h omega would exceed this (stable below 2).
+_RETURN_H_OMEGA = 1.5
+
+_HEAD = '''\
+def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_mass):
+    exp = _exp
+    sqrt = _sqrt
+    cos = _cos
+    (V, x_p, v_p, x_L, v_L, P_acc, P_ch, P_h, m_out, m_in,
+     r_out, rdot_out, r_in, rdot_in, {lump_names}) = s
+    ts = []
+    ys = []
+    k = 0
+    overflow = False
+    try:
+        for k in range(1, n_steps + 1):
+            # Held through the step (MODEL.md §5): r_c from the start state, u at the end.
+            dP = (P_ch - P{p0}) * {inv_P_open}
+            rc_out = 1.0 if dP > 1.0 else (-1.0 if dP < -1.0 else dP)
+            dP = (P_acc - P_ch) * {inv_P_open}
+            rc_in = 1.0 if dP > 1.0 else (-1.0 if dP < -1.0 else dP)
+            phase += dphase
+            u = u_dc - u_ac * cos(phase)
+            if u < 0.0:
+                u = -u
+            # §3.1 input lag, exact for constant u.
+            V = u + (V - u) * {e_lag}
+            # §3.6 reeds: exact transition for constant r_c, then the §5 clamps.
+            r_out_old = r_out
+            e = r_out - rc_out
+            r_out, rdot_out = rc_out + {R00} * e + {R01} * rdot_out, {R10} * e + {R11} * rdot_out
+            if r_out <= 0.0:
+                r_out = 0.0
+                if rdot_out < 0.0:
+                    rdot_out = 0.0
+            elif r_out >= 1.0:
+                r_out = 1.0
+                if rdot_out > 0.0:
+                    rdot_out = 0.0
+            r_in_old = r_in
+            e = r_in - rc_in
+            r_in, rdot_in = rc_in + {R00} * e + {R01} * rdot_in, {R10} * e + {R11} * rdot_in
+            if r_in <= 0.0:
+                r_in = 0.0
+                if rdot_in < 0.0:
+                    rdot_in = 0.0
+            elif r_in >= 1.0:
+                r_in = 1.0
+                if rdot_in > 0.0:
+                    rdot_in = 0.0
+            # --- kick: flows and velocities from the current pressures ---
+            # §3.2 pump piston, damping implicit.
+            v_p = (v_p + {pump_kick} * ({K_a} * ({dAL} * V - x_p) - P_ch * {A_ch}
+                                         - {K_s} * x_p)) * {pump_damp}
+            # §3.7 discharge port: K_v/r loss implicit in closed form; shut reed, no flow.
+            # The flow lives at the half step, so its loss sees the half-step opening.
+            P_port1 = P{p0}
+            if r_out > {r_min}:
+                x = (0.5 * (P_ch + P_port1) - {P_b}) * {inv_beta}
+                b = m_out + {out_kick} * (P_ch - P_port1)
+                r_mid = 0.5 * (r_out + r_out_old)
+                if r_mid < {r_min}:
+                    r_mid = {r_min}
+                q = {out_loss} / ({rho0} * exp(x) * r_mid) * (b if b > 0.0 else -b)
+                m_out = 2.0 * b / (1.0 + sqrt(1.0 + 4.0 * q))
+            else:
+                m_out = 0.0
+            # §3.7 intake path: laminar and quadratic losses implicit.
+            if r_in > {r_min}:
+                b = m_in + {in_kick} * (P_acc - P_ch)
+                r_mid = 0.5 * (r_in + r_in_old)
+                if r_mid < {r_min}:
+                    r_mid = {r_min}
+                q = {in_loss_scale} * ({in_loss_fixed} + {K_v_in} / r_mid) * (b if b > 0.0 else -b)
+                m_in = 2.0 * b / ({in_alpha} + sqrt({in_alpha_sq} + 4.0 * q))
+            else:
+                m_in = 0.0
+            # §3.8 lump flows of the fixed segments; rho(P) to second order.
+{fixed_kick}
+            # §3.5 shaft with Karnopp stiction, on the step's state.
+            F = (P_h - P{p3}) * {A_o} - F_ext
+            if -{v_min} < v_L < {v_min}:
+                if F > {F_s}:
+                    v_L += inv_mass * (F - {F_s} - {c_L} * v_L)
+                elif F < -{F_s}:
+                    v_L += inv_mass * (F + {F_s} - {c_L} * v_L)
+            else:
+                F_f = {F_d} if v_L > 0.0 else -{F_d}
+                v_new = v_L + inv_mass * (F - F_f - {c_L} * v_L)
+                # Coulomb friction cannot reverse the motion: stop in the band and stick.
+                if (v_new > 0.0) != (v_L > 0.0) and -{F_s} <= F <= {F_s}:
+                    v_new = 0.0
+                v_L = v_new
+            # §3.8 driven side: lump length (L_o - x_L)/N follows the shaft; sub-cycled
+            # when the lumps get short enough near the far stop to be unstable at h.
+            L_ret = ({L_o} - x_L) * {inv_n_ret}
+            n_sub = 1 if L_ret >= {L_crit} else int({L_crit} / L_ret) + 1
+            hs = {h} / n_sub
+            g = hs * {A_o} / ({rho0} * L_ret)
+            dr = hs * {beta} / ({A_o} * L_ret)
+            al = 1.0 + hs * {RA_ret}
+            ke = hs * {half_K_ret} / ({A_o} * L_ret)
+            q_in = {A_o} * v_L
+            Q_l = 0.0
+            for _ in range(n_sub):
+{return_sub}
+                Q_l += Q{l3}
+            Q_l /= n_sub
+            # --- drift: positions and pressures from the new flows ---
+            x_p += {h} * v_p
+            x_L += {h} * v_L
+            if x_L <= {x_lo}:
+                x_L = {x_lo}
+                v_L = 0.0
+            elif x_L >= {x_hi}:
+                x_L = {x_hi}
+                v_L = 0.0
+            rho_ch = {rho0} * exp((P_ch - {P_b}) * {inv_beta})
+            P_ch += {h_beta} * (rho_ch * {A_ch} * v_p - m_out + m_in) \\
+                / (rho_ch * {A_ch} * ({L_ch} - x_p))
+            P_h += {h_beta} * (Q{l2} - {A_o} * v_L) / ({A_o} * x_L)
+            x = (P_port1 - {P_b}) * {inv_beta}
+            q_up = m_out * (1.0 - x + 0.5 * x * x) * {inv_rho0}
+{fixed_drift}
+            P_acc += {acc_gain} * (Q_l - m_in * {inv_rho0})
+            if record_every and k % record_every == 0:
+                ts.append((k0 + k) * {h})
+                ys.append([V, x_p, v_p, x_L, v_L, P_acc, P_ch, P_h, m_out, m_in,
+                           r_out, rdot_out, r_in, rdot_in, {lump_names}])
+    except (OverflowError, ZeroDivisionError):
+        overflow = True  # a diverging state; the caller reports it as non-finite
+    return ([V, x_p, v_p, x_L, v_L, P_acc, P_ch, P_h, m_out, m_in,
+             r_out, rdot_out, r_in, rdot_in, {lump_names}], phase, k, ts, ys, overflow)
+'''
+
+
+def _lit(value):
+    """Return a float literal that round-trips exactly."""
+    return repr(float(value))
+
+
+def generate_kernel(d, h, reed_transition):
+    """Return ``(source, namespace)`` of the hot loop for derived quantities ``d``, step h.
+
+    ``reed_transition`` is the 2x2 transition (R00, R01, R10, R11) of the reed oscillator.
+    """
+    first, last = d.segment_first, d.segment_last
+    n = len(d.lump_area)
+    p0, p3 = first[0], first[3]
+    l2, l3 = last[2], last[3]
+    beta, rho0, P_b = d.beta, d.rho0, d.P_b
+    inv_beta = 1.0 / beta
+    lines = []
+    # Fixed-segment lump kicks: segments are concatenated, so the downstream pressure of
+    # lump j is P(j+1), except at the tube-exit end (P_h).
+    for j in range(p3):
+        a, length = float(d.lump_area[j]), float(d.lump_length[j])
+        p_next = 'P_h' if j == l2 else f'P{j + 1}'
+        lam = 1.0 + h * float(d.lump_laminar[j])
+        k_end = float(d.lump_end_loss[j])
+        lines.append(f'            x = (P{j} - {_lit(P_b)}) * {_lit(inv_beta)}')
+        lines.append(f'            b = Q{j} + {_lit(h * a / (rho0 * length))} * '
+                     f'(1.0 - x + 0.5 * x * x) * (P{j} - {p_next})')
+        if k_end:
+            end = h * 0.5 * k_end / (a * length)
+            lines.append(f'            q = {_lit(end)} * (b if b > 0.0 else -b)')
+            lines.append(f'            Q{j} = 2.0 * b / ({_lit(lam)} + sqrt({_lit(lam * lam)}'
+                         ' + 4.0 * q))')
+        else:
+            lines.append(f'            Q{j} = b * {_lit(1.0 / lam)}')
+    fixed_kick = '\n'.join(lines)
+    lines = []
+    for j in range(p3):
+        a, length = float(d.lump_area[j]), float(d.lump_length[j])
+        q_up = 'q_up' if j == p0 else f'Q{j - 1}'
+        lines.append(f'            P{j} += {_lit(h * beta / (a * length))} * ({q_up} - Q{j})')
+    fixed_drift = '\n'.join(lines)
+    lines = []
+    ind = '                '
+    for j in range(p3, n):
+        p_next = 'P_acc' if j == l3 else f'P{j + 1}'
+        lines.append(f'{ind}x = (P{j} - {_lit(P_b)}) * {_lit(inv_beta)}')
+        lines.append(f'{ind}b = Q{j} + g * (1.0 - x + 0.5 * x * x) * (P{j} - {p_next})')
+        if j == l3:
+            lines.append(f'{ind}q = ke * (b if b > 0.0 else -b)')
+            lines.append(f'{ind}Q{j} = 2.0 * b / (al + sqrt(al * al + 4.0 * q))')
+        else:
+            lines.append(f'{ind}Q{j} = b / al')
+    for j in range(p3, n):
+        q_up = 'q_in' if j == p3 else f'Q{j - 1}'
+        lines.append(f'{ind}P{j} += dr * ({q_up} - Q{j})')
+    return_sub = '\n'.join(lines)
+    n_ret = d.n_return
+    c = math.sqrt(beta / rho0)
+    # Highest driven-side mode: about 2c/L per lump for a ladder, c/L for a single lump.
+    L_crit = (c if n_ret == 1 else 2.0 * c) * h / _RETURN_H_OMEGA
+    R00, R01, R10, R11 = reed_transition
+    lump_names = ', '.join([f'P{j}' for j in range(n)] + [f'Q{j}' for j in range(n)])
+    in_alpha = 1.0 + h * d.intake_laminar / d.intake_inertance
+    values = dict(
+        lump_names=lump_names, p0=p0, p3=p3, l2=l2, l3=l3,
+        fixed_kick=fixed_kick, fixed_drift=fixed_drift, return_sub=return_sub,
+        inv_P_open=1.0 / d.P_open, e_lag=math.exp(-h / d.tau),
+        R00=R00, R01=R01, R10=R10, R11=R11,
+        pump_kick=h / d.m_eff, K_a=d.K_a, dAL=d.d_A * d.L_a, A_ch=d.A_ch, K_s=d.K_s,
+        pump_damp=1.0 / (1.0 + h * d.c_p / d.m_eff), r_min=d.r_min, P_b=P_b,
+        inv_beta=inv_beta, out_kick=h * d.A_port / d.L_port_out,
+        out_loss=h * d.A_port / d.L_port_out * d.K_v_out * 0.5 / (d.A_port * d.A_port),
+        rho0=rho0, inv_rho0=1.0 / rho0, in_kick=h / d.intake_inertance,
+        in_loss_scale=h / d.intake_inertance * 0.5 / (rho0 * d.A_port * d.A_port),
+        in_loss_fixed=d.K_ec * (d.A_port / d.A_t) ** 2 + d.K_bend, K_v_in=d.K_v_in,
+        in_alpha=in_alpha, in_alpha_sq=in_alpha * in_alpha,
+        A_o=d.A_o, v_min=d.v_min, F_s=d.F_s, F_d=d.F_d, c_L=d.c_L,
+        L_o=d.L_o, inv_n_ret=1.0 / n_ret, L_crit=L_crit, h=h, beta=beta,
+        RA_ret=float(d.lump_laminar[p3]), half_K_ret=0.5 * float(d.lump_end_loss[l3]),
+        x_lo=d.x_L0, x_hi=d.L_o - d.x_L0, h_beta=h * beta, L_ch=d.L_ch,
+        acc_gain=h * d.K_acc / (d.A_acc * d.A_acc),
+    )
+    text_keys = ('lump_names', 'fixed_kick', 'fixed_drift', 'return_sub', 'p0', 'p3', 'l2',
+                 'l3')
+    source = _HEAD.format(**{k: (v if k in text_keys else _lit(v)) for k, v in values.items()})
+    namespace = {'_exp': math.exp, '_sqrt': math.sqrt, '_cos': math.cos}
+    return source, namespace

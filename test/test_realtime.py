@@ -1,0 +1,112 @@
+"""The real-time method (staggered) against the reference RK4, and at the extremes."""
+
+import numpy as np
+import pytest
+
+from hybrid_actuator_sim.analysis import mean_velocity
+from hybrid_actuator_sim.integrators import Staggered, make_integrator
+from hybrid_actuator_sim.integrators.staggered import check_lump_stability, realtime_lumps
+from hybrid_actuator_sim.model import Commands, derive, input_gains, load_preset
+
+from conftest import simulate
+
+STEP = Staggered.default_step_s
+
+
+def realtime(name, **overrides):
+    """Return a preset with the lump counts the staggered method uses at its step."""
+    p = load_preset(name, **overrides)
+    return p.with_overrides(**realtime_lumps(p, STEP))
+
+
+def figures(d, t, y):
+    return mean_velocity(t, y[:, d.layout.x_L]), y[:, d.layout.P_ch].max()
+
+
+def test_converges_to_rk4_with_the_same_lumps(pmn):
+    # Same lumps, small step: the scheme itself, without the lump reduction.
+    f = 1000.0
+    ref = figures(*simulate(pmn, 'rk4', 5 / f, 1e-6, frequency_hz=f))
+    fast = figures(*simulate(pmn, 'staggered', 5 / f, 1e-6, frequency_hz=f))
+    assert fast[0] == pytest.approx(ref[0], rel=0.005)
+    assert fast[1] == pytest.approx(ref[1], rel=0.01)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize('name, f, cycles', [
+    ('pmn_pt',               600.0, 10),
+    ('terfenol_51mm_lvc623', 300.0, 6),
+])
+def test_agrees_with_rk4_within_the_real_time_tolerances(name, f, cycles):
+    ref = figures(*simulate(load_preset(name), 'rk4', cycles / f, 1e-6, frequency_hz=f))
+    fast = figures(*simulate(realtime(name), 'staggered', cycles / f, STEP, frequency_hz=f))
+    assert fast[0] == pytest.approx(ref[0], rel=0.02)  # mean velocity
+    assert fast[1] == pytest.approx(ref[1], rel=0.05)  # peak chamber pressure
+
+
+def _physical(d, y):
+    lay = d.layout
+    assert np.all(np.isfinite(y))
+    assert np.all((y[:, lay.x_L] >= d.x_L0) & (y[:, lay.x_L] <= d.L_o - d.x_L0))
+    for r in (lay.r_out, lay.r_in):
+        assert np.all((y[:, r] >= 0.0) & (y[:, r] <= 1.0))
+
+
+@pytest.mark.parametrize('name', ['pmn_pt', 'terfenol_102mm_lvc5050'])
+def test_1000_hz_full_amplitude_stays_finite_and_physical(name):
+    d, t, y = simulate(realtime(name), 'staggered', 20e-3, STEP, frequency_hz=1000.0)
+    _physical(d, y)
+    assert mean_velocity(t, y[:, d.layout.x_L]) > 0
+
+
+def test_heavy_load_stalls_the_shaft_and_stays_finite():
+    p = realtime('pmn_pt')
+    d = derive(p)
+    g_ac, _ = input_gains(p, 600.0)
+    stack_blocked_force = d.K_a * p.free_strain * p.active_length * g_ac / d.A_ch * d.A_o
+    d, t, y = simulate(p, 'staggered', 50e-3, STEP, frequency_hz=600.0,
+                       external_force_n=2 * stack_blocked_force)
+    _physical(d, y)
+    assert np.ptp(y[:, d.layout.x_L]) == 0.0  # never left the retracted stop
+
+
+def test_shaft_runs_into_the_far_stop_and_stays_there():
+    d, t, y = simulate(realtime('pmn_pt'), 'staggered', 0.6, STEP, frequency_hz=600.0)
+    _physical(d, y)
+    lay = d.layout
+    at_stop = y[:, lay.x_L] == d.L_o - d.x_L0
+    assert at_stop[-1] and at_stop.sum() > 1000  # held there for a while
+    assert np.all(y[at_stop, lay.v_L] == 0.0)
+
+
+def test_sudden_frequency_change_keeps_the_drive_phase_and_stays_finite():
+    d = derive(realtime('pmn_pt'))
+    integ = make_integrator('staggered', d, Commands.make(300.0, 1.0), STEP)
+    t1, y1 = integ.advance(10e-3, record_every=1)
+    phase_before = integ.phase[0]
+    integ.set_commands(Commands.make(900.0, 1.0))
+    t2, y2 = integ.advance(10e-3, record_every=1)
+    n = integ.steps_for(10e-3)
+    expected = np.mod(phase_before + 2 * np.pi * 900.0 * STEP * n, 2 * np.pi)
+    assert integ.phase[0] == pytest.approx(expected, abs=1e-9)
+    V = np.r_[y1[:, 0, d.layout.V], y2[:, 0, d.layout.V]]
+    jump = abs(V[len(t1)] - V[len(t1) - 1])
+    typical = np.max(np.abs(np.diff(V[len(t1):])))
+    assert jump <= typical  # no step in the drive at the switch
+    _physical(d, y2[:, 0, :])
+    assert integ.status == 'running'
+
+
+def test_unstable_lump_counts_are_refused():
+    with pytest.raises(ValueError, match=r'lumps_tube = 8: at a step of 1e-05 s.*at most 4'):
+        check_lump_stability(load_preset('pmn_pt'), 1e-5)
+    check_lump_stability(realtime('pmn_pt'), STEP)
+
+
+def test_diverging_state_is_a_status_not_a_crash():
+    d = derive(realtime('pmn_pt'))
+    integ = make_integrator('staggered', d, Commands.make(600.0, 1.0), STEP)
+    integ._s[d.layout.P_ch] = 1e308  # a state no physics reaches
+    integ.advance(1e-3)
+    assert integ.status == 'failed'
+    assert 'non-finite state' in integ.message and 'staggered' in integ.message
