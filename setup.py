@@ -40,6 +40,7 @@ setup(
     entry_points={
         'console_scripts': [
             'hybrid-actuator-sweep = hybrid_actuator_sim.cli.sweep:main',
+            'actuator_node = hybrid_actuator_sim.nodes.actuator_node:main',
         ],
     },
     python_requires='>=3.10',

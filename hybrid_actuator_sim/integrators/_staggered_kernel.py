@@ -71,22 +71,23 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
             P_port1 = P{p0}
             if r_out > {r_min}:
                 x = (0.5 * (P_ch + P_port1) - {P_b}) * {inv_beta}
-                b = m_out + {out_kick} * (P_ch - P_port1)
-                r_mid = 0.5 * (r_out + r_out_old)
-                if r_mid < {r_min}:
-                    r_mid = {r_min}
-                q = {out_loss} / ({rho0} * exp(x) * r_mid) * (b if b > 0.0 else -b)
+                # Opened during the step: the flow runs for the open fraction only.
+                th = 1.0 if r_out_old > {r_min} else (r_out - {r_min}) / (r_out - r_out_old)
+                b = m_out + th * {out_kick} * (P_ch - P_port1)
+                r_mid = 0.5 * (r_out + (r_out_old if r_out_old > {r_min} else {r_min}))
+                q = th * {out_loss} / ({rho0} * exp(x) * r_mid) * (b if b > 0.0 else -b)
                 m_out = 2.0 * b / (1.0 + sqrt(1.0 + 4.0 * q))
             else:
                 m_out = 0.0
             # §3.7 intake path: laminar and quadratic losses implicit.
             if r_in > {r_min}:
-                b = m_in + {in_kick} * (P_acc - P_ch)
-                r_mid = 0.5 * (r_in + r_in_old)
-                if r_mid < {r_min}:
-                    r_mid = {r_min}
-                q = {in_loss_scale} * ({in_loss_fixed} + {K_v_in} / r_mid) * (b if b > 0.0 else -b)
-                m_in = 2.0 * b / ({in_alpha} + sqrt({in_alpha_sq} + 4.0 * q))
+                th = 1.0 if r_in_old > {r_min} else (r_in - {r_min}) / (r_in - r_in_old)
+                b = m_in + th * {in_kick} * (P_acc - P_ch)
+                r_mid = 0.5 * (r_in + (r_in_old if r_in_old > {r_min} else {r_min}))
+                q = th * {in_loss_scale} * ({in_loss_fixed} + {K_v_in} / r_mid) \
+                    * (b if b > 0.0 else -b)
+                al = 1.0 + th * {in_alpha_m1}
+                m_in = 2.0 * b / (al + sqrt(al * al + 4.0 * q))
             else:
                 m_in = 0.0
             # §3.8 lump flows of the fixed segments; rho(P) to second order.
@@ -223,7 +224,7 @@ def generate_kernel(d, h, reed_transition):
         rho0=rho0, inv_rho0=1.0 / rho0, in_kick=h / d.intake_inertance,
         in_loss_scale=h / d.intake_inertance * 0.5 / (rho0 * d.A_port * d.A_port),
         in_loss_fixed=d.K_ec * (d.A_port / d.A_t) ** 2 + d.K_bend, K_v_in=d.K_v_in,
-        in_alpha=in_alpha, in_alpha_sq=in_alpha * in_alpha,
+        in_alpha_m1=in_alpha - 1.0,
         A_o=d.A_o, v_min=d.v_min, F_s=d.F_s, F_d=d.F_d, c_L=d.c_L,
         L_o=d.L_o, inv_n_ret=1.0 / n_ret, L_crit=L_crit, h=h, beta=beta,
         RA_ret=float(d.lump_laminar[p3]), half_K_ret=0.5 * float(d.lump_end_loss[l3]),

@@ -1,0 +1,70 @@
+"""Mapping the simulator's outputs to standard ROS 2 messages (SI units, REP 103)."""
+
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from sensor_msgs.msg import FluidPressure, JointState
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension
+
+from ..simulator import TRACE_SIGNALS
+
+__all__ = ['stamp', 'joint_states', 'valves', 'pressure', 'trace', 'diagnostics']
+
+
+def stamp(t_s):
+    """Return a builtin_interfaces/Time for simulation time t [s]."""
+    sec = int(t_s)
+    return Time(sec=sec, nanosec=int(round((t_s - sec) * 1e9)) % 1_000_000_000)
+
+
+def joint_states(out, time_msg):
+    """Return the output shaft and pump piston as a JointState."""
+    return JointState(header=_header(time_msg), name=['output_shaft', 'pump_piston'],
+                      position=[out.shaft_position, out.piston_position],
+                      velocity=[out.shaft_velocity, out.piston_velocity],
+                      effort=[out.hydraulic_force, out.material_force])
+
+
+def valves(out, time_msg):
+    """Return the reed openings (0..1) and their rates as a JointState."""
+    return JointState(header=_header(time_msg), name=['discharge_reed', 'intake_reed'],
+                      position=[out.r_out, out.r_in], velocity=[out.rdot_out, out.rdot_in],
+                      effort=[])
+
+
+def pressure(value_pa, time_msg, frame_id):
+    """Return a FluidPressure [Pa] (variance 0: a simulated, exact value)."""
+    msg = FluidPressure(fluid_pressure=value_pa, variance=0.0)
+    msg.header.stamp = time_msg
+    msg.header.frame_id = frame_id
+    return msg
+
+
+def trace(rows):
+    """Return a tick's sub-samples as Float64MultiArray, shape (samples, signals).
+
+    ``layout.dim[1].label`` lists the signal names in column order (SI units):
+    ``t,x_L,v_L,P_ch,P_h,P_l,P_acc,r_out,r_in,V``.
+    """
+    n, m = rows.shape
+    msg = Float64MultiArray()
+    msg.layout.dim = [MultiArrayDimension(label='sample', size=n, stride=n * m),
+                      MultiArrayDimension(label=','.join(TRACE_SIGNALS), size=m, stride=m)]
+    msg.data = rows.ravel().tolist()
+    return msg
+
+
+def diagnostics(time_msg, level, message, values):
+    """Return a DiagnosticArray with one status of the simulator."""
+    status = DiagnosticStatus(level=level, name='hybrid_actuator: simulator',
+                              hardware_id='hybrid_actuator_sim', message=message,
+                              values=[KeyValue(key=k, value=str(v)) for k, v in values.items()])
+    return DiagnosticArray(header=_header(time_msg), status=[status])
+
+
+def _header(time_msg):
+    msg = JointState().header
+    msg.stamp = time_msg
+    return msg
+
+
+OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR

@@ -1,0 +1,219 @@
+"""actuator_node: the simulated actuator as a ROS 2 node (see INTERFACE.md).
+
+The node maps messages and parameters to :class:`~hybrid_actuator_sim.simulator.
+ActuatorSimulator` and its outputs back to messages; pacing is
+:class:`~hybrid_actuator_sim.pacing.WallClockPacer`. Nothing else happens here.
+"""
+
+import time
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rcl_interfaces.msg import SetParametersResult
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import FluidPressure, JointState
+from std_msgs.msg import Float64, Float64MultiArray
+from std_srvs.srv import Trigger
+from diagnostic_msgs.msg import DiagnosticArray
+
+from ..integrators import METHODS
+from ..model.parameters import load_preset
+from ..pacing import WallClockPacer
+from ..simulator import ActuatorSimulator
+from . import _messages as msgs
+from ._declare import declare, declare_physics
+
+__all__ = ['ActuatorNode', 'main']
+
+# Reliable and deep enough that a recorder keeps every sample of a 1 kHz stream.
+STATE_QOS = QoSProfile(depth=100, history=HistoryPolicy.KEEP_LAST,
+                       reliability=ReliabilityPolicy.RELIABLE)
+DIAGNOSTICS_PERIOD_S = 1.0  # wall seconds between /diagnostics messages
+
+
+class ActuatorNode(Node):
+    """Simulated hybrid electro-hydraulic actuator (node name ``hybrid_actuator``)."""
+
+    def __init__(self, **kwargs):
+        super().__init__('hybrid_actuator', **kwargs)
+        self.simulator = self._build_simulator()
+        self._clock_mode = declare(self, 'clock_mode', 'wall',
+                                   "'wall': paced to the wall clock; 'sim': free-running on "
+                                   'simulation time, publishing /clock every tick',
+                                   read_only=True, constraints="'wall' or 'sim'")
+        if self._clock_mode not in ('wall', 'sim'):
+            self.get_logger().error(f"clock_mode = {self._clock_mode!r}: allowed 'wall' or "
+                                    "'sim'; using 'wall'")
+            self._clock_mode = 'wall'
+        max_catchup = declare(self, 'max_catchup_ticks', 50, 'ticks run back to back to '
+                              'catch up before the backlog is dropped', 1, 10000,
+                              read_only=True)
+        self._pacer = WallClockPacer(self._rate, max_catchup)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+
+        self._pub_joints = self.create_publisher(JointState, 'joint_states', STATE_QOS)
+        self._pub_valves = self.create_publisher(JointState, 'valves', STATE_QOS)
+        self._pub_p = {name: self.create_publisher(FluidPressure, f'pressure/{name}', STATE_QOS)
+                       for name in ('chamber', 'manifold', 'return', 'accumulator')}
+        self._pub_trace = self.create_publisher(Float64MultiArray, 'trace', STATE_QOS) \
+            if self.simulator.trace_every else None
+        self._pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self._pub_clock = self.create_publisher(Clock, '/clock', 10) \
+            if self._clock_mode == 'sim' else None
+
+        self.create_subscription(Float64, 'drive/frequency', self._on_frequency, 10)
+        self.create_subscription(Float64, 'drive/amplitude', self._on_amplitude, 10)
+        self.create_subscription(Float64, 'load/force', self._on_force, 10)
+        self.create_service(Trigger, '~/reset', self._on_reset)
+
+        period = 1.0 / self._rate if self._clock_mode == 'wall' else 0.0
+        self._tick_timer = self.create_timer(period, self._on_tick)
+        self._window = (time.monotonic(), self.simulator.t)
+        self._diag_timer = self.create_timer(DIAGNOSTICS_PERIOD_S, self._on_diagnostics)
+        self.get_logger().info(
+            f'{self._preset}: {self.simulator.method} at {self.simulator.step_s:g} s, lumps '
+            f'{self.simulator.derived.layout.lumps}, {self._rate:g} Hz, clock '
+            f'{self._clock_mode}; publish drive/frequency [Hz] and drive/amplitude [0..1]')
+
+    # --- construction ---------------------------------------------------------------
+    def _build_simulator(self):
+        self._preset = declare(self, 'preset', 'pmn_pt', 'physical parameter set: a name '
+                               'from config/presets or a YAML path', read_only=True)
+        try:
+            base = load_preset(self._preset)
+        except (ValueError, FileNotFoundError) as exc:
+            self.get_logger().error(f'preset: {exc}; using pmn_pt')
+            self._preset, base = 'pmn_pt', load_preset('pmn_pt')
+        overrides = declare_physics(self, base)
+        try:
+            params = base.with_overrides(**overrides)
+        except ValueError as exc:
+            self.get_logger().error(f'physics: {exc}; using the preset {self._preset} as is')
+            params = base
+        method = declare(self, 'integrator.method', 'staggered', 'integration method',
+                         read_only=True, constraints=' or '.join(sorted(METHODS)))
+        if method not in METHODS:
+            self.get_logger().error(f'integrator.method = {method!r}: allowed '
+                                    f'{", ".join(sorted(METHODS))}; using staggered')
+            method = 'staggered'
+        step = declare(self, 'integrator.step', METHODS[method].default_step_s,
+                       'integrator step [s]', 1e-7, 2e-5, read_only=True)
+        lumps = declare(self, 'integrator.lumps', 'realtime', "line lumps: 'realtime' (what "
+                        "the step affords) or 'preset'", read_only=True,
+                        constraints="'realtime' or 'preset'")
+        self._rate = declare(self, 'publish_rate', 1000.0, 'ticks and state messages per '
+                             'second of simulation time [Hz]', 1.0, 10000.0, read_only=True)
+        trace_rate = declare(self, 'trace.rate', 20000.0, 'sample rate of the high-rate '
+                             'trace topic [Hz]; 0 turns it off', 0.0, 1e6, read_only=True)
+        kwargs = dict(method=method, step_s=step, tick_s=1.0 / self._rate,
+                      trace_every=int(round(1.0 / (trace_rate * step))) if trace_rate else 0)
+        try:
+            sim = ActuatorSimulator(params, lumps=lumps, **kwargs)
+        except ValueError as exc:
+            self.get_logger().error(f'integrator: {exc}; using the defaults')
+            sim = ActuatorSimulator(params, tick_s=1.0 / self._rate,
+                                    trace_every=kwargs['trace_every'])
+        sim.set_load_mass(declare(self, 'load.mass', 0.0, 'hung load mass m_L [kg]: adds to '
+                                  'the moving mass and m_L g to the force', 0.0, 1000.0))
+        self._initial = (declare(self, 'drive.frequency', 0.0, 'pumping frequency [Hz], 0 '
+                                 'stops the drive', 0.0, sim.max_frequency_hz),
+                         declare(self, 'drive.amplitude', 0.0, 'drive amplitude, fraction of '
+                                 'the rated drive', 0.0, 1.0))
+        sim.set_frequency(self._initial[0])
+        sim.set_amplitude(self._initial[1])
+        return sim
+
+    # --- callbacks ------------------------------------------------------------------
+    def _on_set_parameters(self, params):
+        setters = {'drive.frequency': self.simulator.set_frequency,
+                   'drive.amplitude': self.simulator.set_amplitude,
+                   'load.mass': self.simulator.set_load_mass}
+        for p in params:
+            if p.name in setters:
+                try:
+                    setters[p.name](p.value)
+                except (ValueError, TypeError) as exc:
+                    return SetParametersResult(successful=False, reason=str(exc))
+        return SetParametersResult(successful=True)
+
+    def _command(self, setter, msg):
+        try:
+            setter(msg.data)
+        except ValueError as exc:
+            self.get_logger().error(f'refused: {exc}; keeping the last good command',
+                                    throttle_duration_sec=1.0)
+
+    def _on_frequency(self, msg):
+        self._command(self.simulator.set_frequency, msg)
+
+    def _on_amplitude(self, msg):
+        self._command(self.simulator.set_amplitude, msg)
+
+    def _on_force(self, msg):
+        self._command(self.simulator.set_force, msg)
+
+    def _on_reset(self, request, response):
+        self.simulator.reset()
+        response.success = True
+        response.message = f'reset to the rest state at t = {self.simulator.t:.6f} s'
+        return response
+
+    def _on_tick(self):
+        n = self._pacer.due(time.monotonic()) if self._clock_mode == 'wall' else 1
+        for _ in range(n):
+            healthy = self.simulator.healthy
+            rows = self.simulator.tick()
+            if healthy and not self.simulator.healthy:
+                self.get_logger().error(f'integration diverged: {self.simulator.last_error};'
+                                        ' drive stopped, call ~/reset')
+            self._publish(rows)
+
+    def _publish(self, rows):
+        out = self.simulator.outputs()
+        t = msgs.stamp(out.t)
+        if self._pub_clock is not None:
+            self._pub_clock.publish(Clock(clock=t))
+        self._pub_joints.publish(msgs.joint_states(out, t))
+        self._pub_valves.publish(msgs.valves(out, t))
+        for name, value in (('chamber', out.P_ch), ('manifold', out.P_h),
+                            ('return', out.P_l), ('accumulator', out.P_acc)):
+            self._pub_p[name].publish(msgs.pressure(value, t, name))
+        if self._pub_trace is not None and rows is not None:
+            self._pub_trace.publish(msgs.trace(rows))
+
+    def _on_diagnostics(self):
+        wall, sim_t = time.monotonic(), self.simulator.t
+        rtf = (sim_t - self._window[1]) / max(wall - self._window[0], 1e-9)
+        self._window = (wall, sim_t)
+        sim = self.simulator
+        if not sim.healthy:
+            level, text = msgs.ERROR, f'integration diverged: {sim.last_error}'
+        elif self._clock_mode == 'wall' and self._pacer.slipped:
+            level, text = msgs.WARN, (f'cannot keep up with the wall clock: '
+                                      f'{self._pacer.slipped} ticks dropped')
+        else:
+            level, text = msgs.OK, 'running'
+        values = {'real_time_factor': f'{rtf:.3f}', 'clock_mode': self._clock_mode,
+                  'method': sim.method, 'step_s': f'{sim.step_s:g}',
+                  'substeps_per_tick': sim.steps_per_tick, 'ticks': sim.ticks,
+                  'overruns': self._pacer.overruns, 'dropped_ticks': self._pacer.slipped,
+                  'integrator_status': sim.integrator.status,
+                  'simulation_time_s': f'{sim_t:.6f}'}
+        self._pub_diag.publish(msgs.diagnostics(msgs.stamp(sim_t), level, text, values))
+
+
+def main(args=None):
+    """Run the actuator node until shutdown (Ctrl-C or SIGTERM)."""
+    try:
+        with rclpy.init(args=args):
+            node = ActuatorNode()
+            rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    return 0
+
+
+if __name__ == '__main__':  # pragma: no cover
+    main()

@@ -1,0 +1,42 @@
+"""Pacing a tick loop to the wall clock, without drift, and saying when it cannot keep up.
+
+The pacer counts ticks against a fixed start time, so a late tick is caught up by running
+the owed ticks back to back (an overrun) and the simulation does not drift behind the
+clock. When more than ``max_catchup`` ticks are owed the backlog is dropped (a slip):
+simulation time then falls behind wall time for good, and the caller reports it.
+"""
+
+__all__ = ['WallClockPacer']
+
+
+class WallClockPacer:
+    """Count the ticks due at wall time ``now`` [s] for a tick rate [Hz]."""
+
+    def __init__(self, rate_hz, max_catchup=50):
+        if not rate_hz > 0:
+            raise ValueError(f'rate_hz = {rate_hz!r}: must be > 0')
+        self.period = 1.0 / rate_hz
+        self.max_catchup = int(max_catchup)
+        self.start = None
+        self.done = 0  # ticks run since start
+        self.overruns = 0  # calls that found more than one tick due
+        self.slipped = 0  # ticks dropped because the loop fell too far behind
+
+    def due(self, now):
+        """Return how many ticks to run now (0 if none is due yet)."""
+        if self.start is None:
+            self.start = now
+            self.done = 0
+            return 1 if self._mark(1) else 0
+        owed = int((now - self.start) / self.period) + 1 - self.done
+        if owed > self.max_catchup:
+            self.slipped += owed - self.max_catchup
+            self.start += (owed - self.max_catchup) * self.period
+            owed = self.max_catchup
+        if owed > 1:
+            self.overruns += 1
+        return self._mark(max(owed, 0))
+
+    def _mark(self, n):
+        self.done += n
+        return n

@@ -1,0 +1,213 @@
+"""The actuator as a virtual device: commands in, ticks of integration, named outputs.
+
+This is what the ROS node drives, with no ROS in it: it validates commands (a bad one
+raises ``ValueError`` naming the input and its range, and the last good command stays),
+integrates one tick at a time in sub-steps, keeps the drive phase continuous across
+frequency changes, stops the drive when the integration diverges, and computes the
+quantities a controller reads (shaft position from the retracted stop, hydraulic force,
+pressures, reed openings) from the state.
+"""
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+from .integrators import METHODS, make_integrator
+from .integrators.base import MIN_STEPS_PER_CYCLE
+from .integrators.staggered import realtime_lumps
+from .model.derived import derive
+from .model.dynamics import Commands
+
+__all__ = ['TRACE_SIGNALS', 'Outputs', 'ActuatorSimulator']
+
+#: Signals of the high-rate trace, in column order (SI units; t is simulation time [s]).
+TRACE_SIGNALS = ('t', 'x_L', 'v_L', 'P_ch', 'P_h', 'P_l', 'P_acc', 'r_out', 'r_in', 'V')
+
+
+@dataclass(frozen=True)
+class Outputs:
+    """What the device reports at one instant (SI units)."""
+
+    t: float  # simulation time [s]
+    shaft_position: float  # x_L - x_L0, from the retracted stop [m]
+    shaft_velocity: float  # [m/s]
+    hydraulic_force: float  # (P_h - P_l1) A_o [N]
+    piston_position: float  # x_p [m]
+    piston_velocity: float  # [m/s]
+    material_force: float  # K_a (x_free - x_p), force on the active material [N]
+    P_ch: float  # [Pa]
+    P_h: float  # manifold (driving side) [Pa]
+    P_l: float  # driven side, mean of its lumps [Pa]
+    P_acc: float  # [Pa]
+    r_out: float  # discharge reed opening [1]
+    rdot_out: float  # [1/s]
+    r_in: float  # intake reed opening [1]
+    rdot_in: float  # [1/s]
+
+
+class ActuatorSimulator:
+    """One actuator stepped in ticks.
+
+    Parameters
+    ----------
+    params : ActuatorParameters
+    method : str
+        Integrator name (``staggered`` for real time, ``rk4`` for the reference).
+    step_s : float, optional
+        Integrator step [s]; default the method's own.
+    lumps : {'realtime', 'preset'}
+        'realtime' replaces the lump counts by what the staggered method affords at its
+        step (``realtime_lumps``); 'preset' keeps the parameter set's own.
+    tick_s : float
+        Duration of one tick [s] (1/publish_rate); a whole number of steps.
+    trace_every : int
+        Record every n-th step into the tick's trace (0: no trace).
+    """
+
+    def __init__(self, params, method='staggered', step_s=None, lumps='realtime',
+                 tick_s=1e-3, trace_every=0):
+        if method not in METHODS:
+            raise ValueError(f'method = {method!r}: allowed {", ".join(sorted(METHODS))}')
+        if lumps not in ('realtime', 'preset'):
+            raise ValueError(f"lumps = {lumps!r}: allowed 'realtime' or 'preset'")
+        step_s = METHODS[method].default_step_s if step_s is None else float(step_s)
+        if method == 'staggered' and lumps == 'realtime':
+            params = params.with_overrides(**realtime_lumps(params, step_s))
+        n = tick_s / step_s
+        if not (n >= 1 and abs(n - round(n)) < 1e-6):
+            raise ValueError(f'tick {tick_s:g} s must be a whole number of steps of '
+                             f'{step_s:g} s')
+        self.params = params
+        self.derived = derive(params)
+        self.method = method
+        self.step_s = step_s
+        self.tick_s = float(tick_s)
+        self.steps_per_tick = int(round(n))
+        self.trace_every = int(trace_every)
+        self._commands = Commands.make(0.0, 0.0, n_cases=1)
+        self.last_error = ''
+        self.ticks = 0
+        self.reset()
+
+    # --- commands -------------------------------------------------------------------
+    @property
+    def max_frequency_hz(self):
+        """Return the highest frequency the step resolves [Hz]."""
+        return 1.0 / (MIN_STEPS_PER_CYCLE * self.step_s)
+
+    @property
+    def commands(self):
+        """Return the current :class:`Commands` (one case)."""
+        return self._commands
+
+    def set_frequency(self, frequency_hz):
+        """Set the pumping frequency f [Hz], 0 stops the drive; effective next tick."""
+        f = float(frequency_hz)
+        if not (math.isfinite(f) and 0.0 <= f <= self.max_frequency_hz):
+            raise ValueError(f'drive/frequency = {frequency_hz!r} Hz: allowed range '
+                             f'[0, {self.max_frequency_hz:g}] (the step {self.step_s:g} s '
+                             f'resolves at most {self.max_frequency_hz:g} Hz)')
+        self._update(frequency_hz=f)
+
+    def set_amplitude(self, amplitude):
+        """Set the drive amplitude a, a fraction of the rated drive in [0, 1]."""
+        a = float(amplitude)
+        if not (math.isfinite(a) and 0.0 <= a <= 1.0):
+            raise ValueError(f'drive/amplitude = {amplitude!r}: allowed range [0, 1]')
+        self._update(amplitude=a)
+
+    def set_force(self, force_n):
+        """Set the external force on the shaft [N], positive opposes extension."""
+        F = float(force_n)
+        if not math.isfinite(F):
+            raise ValueError(f'load/force = {force_n!r} N: must be a finite number')
+        self._update(external_force_n=F)
+
+    def set_load_mass(self, mass_kg):
+        """Set the hung load mass m_L [kg] (adds m_L to the moving mass and m_L g)."""
+        m = float(mass_kg)
+        if not (math.isfinite(m) and m >= 0.0):
+            raise ValueError(f'load mass = {mass_kg!r} kg: allowed range [0, inf)')
+        self._update(load_mass_kg=m)
+
+    def _update(self, **changes):
+        c = self._commands
+        values = dict(frequency_hz=float(c.frequency_hz[0]), amplitude=float(c.amplitude[0]),
+                      load_mass_kg=float(c.load_mass_kg[0]),
+                      external_force_n=float(c.external_force_n[0]))
+        values.update(changes)
+        self._commands = Commands.make(**values, n_cases=1)
+        self.integrator.set_commands(self._commands)
+
+    # --- stepping -------------------------------------------------------------------
+    @property
+    def t(self):
+        """Return the simulation time [s]."""
+        return self._t_offset + self.integrator.t
+
+    @property
+    def healthy(self):
+        """Return whether the integration is running (not diverged)."""
+        return self.integrator.status == 'running'
+
+    def tick(self):
+        """Integrate one tick; return ``trace`` rows (n, len(TRACE_SIGNALS)) or None.
+
+        If the integration diverges the drive is stopped and the state is kept as it was
+        at the start of the tick; ``healthy`` turns false until :meth:`reset`.
+        """
+        self.ticks += 1
+        if not self.healthy:
+            self._t_offset += self.tick_s  # time goes on; the device is halted
+            return None
+        before = self.integrator.y[0].copy()
+        t, y = self.integrator.advance(self.tick_s, record_every=self.trace_every)
+        if not self.healthy:
+            self.last_error = self.integrator.message
+            self._halted_state = before
+            self._update(amplitude=0.0)
+            return None
+        if not self.trace_every:
+            return None
+        return self._trace(t + self._t_offset, y[:, 0, :])
+
+    def _trace(self, t, y):
+        lay = self.derived.layout
+        P_l = y[:, lay.P['return']].mean(axis=1)
+        cols = [t, y[:, lay.x_L], y[:, lay.v_L], y[:, lay.P_ch], y[:, lay.P_h], P_l,
+                y[:, lay.P_acc], y[:, lay.r_out], y[:, lay.r_in], y[:, lay.V]]
+        return np.column_stack(cols)
+
+    def reset(self):
+        """Return to the rest state of MODEL.md §3.10; time and commands carry on."""
+        t = getattr(self, 'integrator', None)
+        self._t_offset = 0.0 if t is None else self.t
+        self.integrator = make_integrator(self.method, self.derived, self._commands,
+                                          self.step_s)
+        self._halted_state = None
+        self.last_error = ''
+
+    # --- outputs --------------------------------------------------------------------
+    def outputs(self):
+        """Return the :class:`Outputs` at the current time."""
+        d = self.derived
+        lay = d.layout
+        y = self.integrator.y[0] if self._halted_state is None else self._halted_state
+        P_ret = y[lay.P['return']]
+        x_free = d.d_A * y[lay.V] * d.L_a
+        return Outputs(
+            t=self.t,
+            shaft_position=float(y[lay.x_L] - d.x_L0), shaft_velocity=float(y[lay.v_L]),
+            hydraulic_force=float((y[lay.P_h] - P_ret[0]) * d.A_o),
+            piston_position=float(y[lay.x_p]), piston_velocity=float(y[lay.v_p]),
+            material_force=float(d.K_a * (x_free - y[lay.x_p])),
+            P_ch=float(y[lay.P_ch]), P_h=float(y[lay.P_h]), P_l=float(P_ret.mean()),
+            P_acc=float(y[lay.P_acc]), r_out=float(y[lay.r_out]),
+            rdot_out=float(y[lay.rdot_out]), r_in=float(y[lay.r_in]),
+            rdot_in=float(y[lay.rdot_in]))
+
+    @property
+    def stroke_m(self):
+        """Return the usable stroke L_o - 2 x_L0 [m]."""
+        return self.derived.L_o - 2.0 * self.derived.x_L0
