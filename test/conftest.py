@@ -1,10 +1,16 @@
-"""Shared helpers of the test suite: short runs of the model."""
+"""Shared helpers of the test suite: short runs of the model, ROS environment."""
+
+import os
 
 import numpy as np
 import pytest
 
 from hybrid_actuator_sim.integrators import make_integrator
 from hybrid_actuator_sim.model import Commands, derive, load_preset
+
+# ROS 2 tests talk over loopback only, on a domain of this run (ROS_NOTES.md).
+os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+os.environ.setdefault('ROS_DOMAIN_ID', str(100 + os.getpid() % 100))
 
 ONE_LUMP = dict(lumps_port=1, lumps_tube=1, lumps_exit=1, lumps_return=1)
 

@@ -5,6 +5,7 @@ ActuatorSimulator` and its outputs back to messages; pacing is
 :class:`~hybrid_actuator_sim.pacing.WallClockPacer`. Nothing else happens here.
 """
 
+import math
 import time
 
 import rclpy
@@ -31,6 +32,7 @@ __all__ = ['ActuatorNode', 'main']
 STATE_QOS = QoSProfile(depth=100, history=HistoryPolicy.KEEP_LAST,
                        reliability=ReliabilityPolicy.RELIABLE)
 DIAGNOSTICS_PERIOD_S = 1.0  # wall seconds between /diagnostics messages
+REFUSAL_LOG_PERIOD_S = 1.0  # wall seconds between log lines for one refused input
 
 
 class ActuatorNode(Node):
@@ -52,6 +54,7 @@ class ActuatorNode(Node):
                               read_only=True)
         self._pacer = WallClockPacer(self._rate, max_catchup)
         self.add_on_set_parameters_callback(self._on_set_parameters)
+        self._last_refusal = {}
 
         self._pub_joints = self.create_publisher(JointState, 'joint_states', STATE_QOS)
         self._pub_valves = self.create_publisher(JointState, 'valves', STATE_QOS)
@@ -138,21 +141,24 @@ class ActuatorNode(Node):
                     return SetParametersResult(successful=False, reason=str(exc))
         return SetParametersResult(successful=True)
 
-    def _command(self, setter, msg):
+    def _command(self, topic, setter, msg):
         try:
             setter(msg.data)
         except ValueError as exc:
-            self.get_logger().error(f'refused: {exc}; keeping the last good command',
-                                    throttle_duration_sec=1.0)
+            # One line per topic per second, so a flood on one input hides no other.
+            now = time.monotonic()
+            if now - self._last_refusal.get(topic, -math.inf) >= REFUSAL_LOG_PERIOD_S:
+                self._last_refusal[topic] = now
+                self.get_logger().error(f'refused: {exc}; keeping the last good command')
 
     def _on_frequency(self, msg):
-        self._command(self.simulator.set_frequency, msg)
+        self._command('drive/frequency', self.simulator.set_frequency, msg)
 
     def _on_amplitude(self, msg):
-        self._command(self.simulator.set_amplitude, msg)
+        self._command('drive/amplitude', self.simulator.set_amplitude, msg)
 
     def _on_force(self, msg):
-        self._command(self.simulator.set_force, msg)
+        self._command('load/force', self.simulator.set_force, msg)
 
     def _on_reset(self, request, response):
         self.simulator.reset()

@@ -1,0 +1,127 @@
+"""Real ROS 2 test helpers: start nodes as subprocesses, talk to them with an rclpy probe.
+
+Every wait is bounded; nodes are stopped (SIGINT, then SIGKILL) even when a test fails.
+"""
+
+import contextlib
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import rclpy
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+RELIABLE = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+BIN = os.path.dirname(sys.executable)
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def ros_env():
+    """Return the environment for child nodes: loopback discovery, our domain."""
+    env = dict(os.environ)
+    env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    env.setdefault('ROS_DOMAIN_ID', os.environ['ROS_DOMAIN_ID'])
+    return env
+
+
+@contextlib.contextmanager
+def running(executable, *ros_args, log_path, cwd=REPO):
+    """Run ``executable --ros-args ...`` for the block; yield the Popen; stop it after."""
+    cmd = [executable, '--ros-args', *ros_args]
+    with open(log_path, 'wb') as log:
+        proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=ros_env(),
+                                cwd=cwd, start_new_session=True)
+        try:
+            yield proc
+        finally:
+            stop(proc)
+
+
+def stop(proc, timeout=15.0):
+    """Stop a node with SIGINT (SIGKILL after ``timeout``); return its exit code."""
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+        try:
+            proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(5)
+    return proc.returncode
+
+
+class Probe:
+    """An rclpy node in the test process that records topics and sends commands."""
+
+    def __init__(self, name='test_probe'):
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = Node(name, context=self.context)
+        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.received = {}
+        self._pubs = {}
+
+    def close(self):
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)
+
+    def record(self, topic, msg_type, qos=RELIABLE):
+        """Start recording ``(wall time, msg)`` of a topic into ``received[topic]``."""
+        self.received[topic] = []
+        self.node.create_subscription(
+            msg_type, topic, lambda m: self.received[topic].append((time.monotonic(), m)), qos)
+
+    def spin(self, seconds):
+        """Process callbacks for ``seconds`` of wall time."""
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.executor.spin_once(timeout_sec=0.01)
+
+    def wait_for(self, predicate, timeout, what):
+        """Spin until ``predicate()`` holds; fail after ``timeout`` seconds naming ``what``."""
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            if predicate():
+                return
+            self.executor.spin_once(timeout_sec=0.01)
+        raise AssertionError(f'timed out after {timeout} s waiting for {what}')
+
+    def publish(self, topic, msg):
+        """Publish ``msg`` on ``topic`` (reliable, publisher created once)."""
+        if topic not in self._pubs:
+            self._pubs[topic] = self.node.create_publisher(type(msg), topic, 10)
+        self._pubs[topic].publish(msg)
+
+    def wait_for_subscribers(self, topic, timeout=10.0):
+        """Wait until the node under test subscribes to ``topic``."""
+        self.wait_for(lambda: self.node.count_subscribers(topic) > 0, timeout,
+                      f'a subscriber on {topic}')
+
+    def call(self, srv_type, name, request, timeout=10.0):
+        """Call a service and return its response."""
+        client = self.node.create_client(srv_type, name)
+        self.wait_for(client.service_is_ready, timeout, f'service {name}')
+        future = client.call_async(request)
+        self.wait_for(future.done, timeout, f'a response from {name}')
+        return future.result()
+
+
+def stamp_s(msg):
+    """Return a message's header stamp in seconds."""
+    return msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+
+
+def slope(t, x):
+    """Return the least-squares slope of x(t)."""
+    n = len(t)
+    mt, mx = sum(t) / n, sum(x) / n
+    return sum((a - mt) * (b - mx) for a, b in zip(t, x)) / sum((a - mt) ** 2 for a in t)
+
+
+def finite(value):
+    return isinstance(value, float) and math.isfinite(value)

@@ -1,0 +1,176 @@
+"""actuator_node with real rclpy: the executable as a subprocess, and in-process."""
+
+import math
+import os
+
+import pytest
+
+rclpy = pytest.importorskip('rclpy')
+
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
+from rosgraph_msgs.msg import Clock  # noqa: E402
+from sensor_msgs.msg import FluidPressure, JointState  # noqa: E402
+from std_msgs.msg import Float64, Float64MultiArray  # noqa: E402
+from std_srvs.srv import Trigger  # noqa: E402
+
+from hybrid_actuator_sim.analysis import run_sweep  # noqa: E402
+from hybrid_actuator_sim.integrators.staggered import realtime_lumps  # noqa: E402
+from hybrid_actuator_sim.model import load_preset  # noqa: E402
+from hybrid_actuator_sim.simulator import TRACE_SIGNALS  # noqa: E402
+
+from ros_helpers import BIN, REPO, Probe, running, slope, stamp_s, stop  # noqa: E402
+
+pytestmark = pytest.mark.ros
+NODE = os.path.join(BIN, 'actuator_node')
+CONFIG = os.path.join(REPO, 'config', 'pmn_pt.yaml')
+
+
+@pytest.fixture
+def probe():
+    p = Probe()
+    yield p
+    p.close()
+
+
+def _start(probe, tmp_path, *extra):
+    """Start the node with the PMN config; wait for its first joint_states."""
+    for topic, kind in (('joint_states', JointState), ('pressure/chamber', FluidPressure),
+                        ('valves', JointState), ('trace', Float64MultiArray),
+                        ('/diagnostics', DiagnosticArray)):
+        probe.record(topic, kind)
+    ctx = running(NODE, '--params-file', CONFIG, *extra, log_path=tmp_path / 'node.log')
+    proc = ctx.__enter__()
+    probe.wait_for(lambda: probe.received['joint_states'], 30.0, 'joint_states')
+    probe.wait_for_subscribers('drive/frequency')
+    return ctx, proc
+
+
+def _shaft(probe, since_stamp=0.0):
+    rows = [(stamp_s(m), m.position[0], m.velocity[0])
+            for _, m in probe.received['joint_states'] if stamp_s(m) >= since_stamp]
+    return [r[0] for r in rows], [r[1] for r in rows]
+
+
+def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
+    # What the sweep CLI reports for the same preset, method and frequency.
+    p = load_preset('pmn_pt')
+    p = p.with_overrides(**realtime_lumps(p, 1e-5))
+    ref = run_sweep(p, [600.0], cycles=120, method='staggered', step_s=1e-5)[0]
+    ctx, proc = _start(probe, tmp_path)
+    try:
+        # Messages arrive at the configured 1 kHz (simulation time) on every state topic.
+        probe.spin(2.0)
+        js = probe.received['joint_states']
+        span = stamp_s(js[-1][1]) - stamp_s(js[0][1])
+        assert (len(js) - 1) / span == pytest.approx(1000.0, rel=1e-3)
+        assert len(probe.received['pressure/chamber']) >= len(js) - 20
+        assert len(probe.received['valves']) >= len(js) - 20
+        _, x = _shaft(probe)
+        assert max(abs(v) for v in x) == 0.0  # drive off in the shipped config
+        # Amplitude first (no motion at f = 0), then frequency: the drive starts at phase 0.
+        probe.publish('drive/amplitude', Float64(data=1.0))
+        probe.spin(0.2)
+        t_cmd = stamp_s(probe.received['joint_states'][-1][1])
+        probe.publish('drive/frequency', Float64(data=600.0))
+        probe.wait_for(lambda: _shaft(probe, t_cmd)[1][-1] > 1e-4, 10.0, 'the shaft to move')
+        t, x = _shaft(probe, t_cmd)
+        t_start = next(a for a, b in zip(t, x) if b > 0.0) - 1e-3
+        probe.wait_for(lambda: _shaft(probe)[0][-1] > t_start + 0.2, 10.0, '0.2 s of motion')
+        t, x = _shaft(probe, t_start + 0.1)
+        window = [(a, b) for a, b in zip(t, x) if a <= t_start + 0.2]
+        v_node = slope([a for a, _ in window], [b for _, b in window])
+        assert v_node == pytest.approx(ref['steady_velocity_m_s'], rel=0.03)
+        # Bad commands: refused with a log line naming input and range; motion goes on
+        # at the last good command (the shaft is mid-stroke here, ~25 mm from the stop).
+        for topic, value in (('drive/frequency', -5.0), ('drive/amplitude', 2.0),
+                             ('load/force', math.inf)):
+            probe.publish(topic, Float64(data=value))
+        t_bad = stamp_s(probe.received['joint_states'][-1][1])
+        probe.wait_for(lambda: _shaft(probe)[0][-1] > t_bad + 0.06, 5.0, '60 ms more')
+        t, x = _shaft(probe, t_bad + 0.01)
+        assert slope(t, x) > 0.5 * v_node  # still pumping (a short window near the stop)
+        probe.spin(1.1)  # past the per-topic log throttle
+        probe.publish('drive/frequency', Float64(data=math.nan))
+        probe.spin(0.2)
+        # ~/reset puts the shaft back at the retracted stop.
+        assert x[-1] > 0.01
+        response = probe.call(Trigger, '/hybrid_actuator/reset', Trigger.Request())
+        assert response.success
+        t_reset = stamp_s(probe.received['joint_states'][-1][1])
+        probe.spin(0.05)
+        _, x = _shaft(probe, t_reset + 2e-3)
+        assert x[0] < 1e-3
+        # The trace carries the tick's sub-samples at 20 kHz, labelled.
+        tr = probe.received['trace'][-1][1]
+        assert tr.layout.dim[1].label == ','.join(TRACE_SIGNALS)
+        assert tr.layout.dim[0].size == 20 and len(tr.data) == 20 * len(TRACE_SIGNALS)
+        diag = probe.received['/diagnostics'][-1][1].status[0]
+        values = {kv.key: kv.value for kv in diag.values}
+        assert float(values['real_time_factor']) > 0.9
+        assert values['substeps_per_tick'] == '100'
+    finally:
+        ctx.__exit__(None, None, None)
+    assert proc.returncode == 0
+    log = (tmp_path / 'node.log').read_text()
+    assert 'drive/frequency = -5.0 Hz: allowed range [0, 5000]' in log
+    assert 'drive/frequency = nan Hz: allowed range' in log
+    assert 'drive/amplitude = 2.0: allowed range [0, 1]' in log
+    assert 'load/force = inf N: must be a finite number' in log
+
+
+def test_force_above_blocked_force_stalls_the_shaft(probe, tmp_path):
+    ctx, proc = _start(probe, tmp_path)
+    try:
+        probe.publish('load/force', Float64(data=1000.0))  # N; the stack blocks near 300 N
+        probe.publish('drive/amplitude', Float64(data=1.0))
+        probe.publish('drive/frequency', Float64(data=600.0))
+        probe.spin(1.5)
+        _, x = _shaft(probe)
+        assert max(x) < 1e-5
+        js = probe.received['joint_states'][-1][1]
+        assert js.effort[0] > 100.0  # the hydraulic force built up against the load
+    finally:
+        ctx.__exit__(None, None, None)
+    assert proc.returncode == 0
+
+
+def test_bad_parameters_are_refused_and_the_node_runs(probe, tmp_path):
+    ctx, proc = _start(probe, tmp_path, '-p', 'publish_rate:=0.0', '-p', 'preset:=nope',
+                       '-p', 'physics.lumps_tube:=0', '-p', 'clock_mode:=fast')
+    try:
+        probe.spin(0.5)
+        assert len(probe.received['joint_states']) > 100
+    finally:
+        ctx.__exit__(None, None, None)
+    assert proc.returncode == 0
+    log = (tmp_path / 'node.log').read_text()
+    assert 'parameter publish_rate: refused' in log and '[1, 10000]' in log
+    assert "preset: unknown preset 'nope'" in log
+    assert 'parameter physics.lumps_tube: refused' in log
+    assert "clock_mode = 'fast': allowed 'wall' or 'sim'" in log
+
+
+def test_in_process_sim_clock_publishes_clock_every_tick():
+    from rclpy.parameter import Parameter
+
+    from hybrid_actuator_sim.nodes.actuator_node import ActuatorNode
+
+    probe = Probe('sim_probe')
+    node = None
+    try:
+        node = ActuatorNode(context=probe.context, parameter_overrides=[
+            Parameter('clock_mode', value='sim'), Parameter('drive.frequency', value=500.0),
+            Parameter('drive.amplitude', value=1.0)])
+        probe.executor.add_node(node)
+        probe.record('/clock', Clock)
+        probe.record('joint_states', JointState)
+        probe.wait_for(lambda: len(probe.received['joint_states']) > 300, 30.0, 'sim ticks')
+        clocks = [c.clock.sec + c.clock.nanosec * 1e-9 for _, c in probe.received['/clock']]
+        steps = {round(b - a, 9) for a, b in zip(clocks, clocks[1:])}
+        assert steps == {0.001}
+        assert probe.received['joint_states'][-1][1].position[0] > 0.0
+    finally:
+        if node is not None:
+            probe.executor.remove_node(node)
+            node.destroy_node()
+        probe.close()
