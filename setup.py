@@ -41,6 +41,8 @@ setup(
         'console_scripts': [
             'hybrid-actuator-sweep = hybrid_actuator_sim.cli.sweep:main',
             'actuator_node = hybrid_actuator_sim.nodes.actuator_node:main',
+            'recorder_node = hybrid_actuator_sim.nodes.recorder_node:main',
+            'hybrid-actuator-report = hybrid_actuator_sim.cli.report:main',
         ],
     },
     python_requires='>=3.10',

@@ -97,10 +97,16 @@ class Probe:
             self._pubs[topic] = self.node.create_publisher(type(msg), topic, 10)
         self._pubs[topic].publish(msg)
 
-    def wait_for_subscribers(self, topic, timeout=10.0):
-        """Wait until the node under test subscribes to ``topic``."""
-        self.wait_for(lambda: self.node.count_subscribers(topic) > 0, timeout,
-                      f'a subscriber on {topic}')
+    def wait_for_subscribers(self, topic, msg_type, count=1, timeout=10.0):
+        """Wait until our publisher on ``topic`` is matched by ``count`` subscriptions.
+
+        Matching (not just graph presence) is what makes the first message arrive.
+        """
+        if topic not in self._pubs:
+            self._pubs[topic] = self.node.create_publisher(msg_type, topic, 10)
+        pub = self._pubs[topic]
+        self.wait_for(lambda: pub.get_subscription_count() >= count, timeout,
+                      f'{count} subscription(s) matched on {topic}')
 
     def call(self, srv_type, name, request, timeout=10.0):
         """Call a service and return its response."""

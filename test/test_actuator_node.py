@@ -41,7 +41,8 @@ def _start(probe, tmp_path, *extra):
     ctx = running(NODE, '--params-file', CONFIG, *extra, log_path=tmp_path / 'node.log')
     proc = ctx.__enter__()
     probe.wait_for(lambda: probe.received['joint_states'], 30.0, 'joint_states')
-    probe.wait_for_subscribers('drive/frequency')
+    for topic in ('drive/frequency', 'drive/amplitude', 'load/force'):
+        probe.wait_for_subscribers(topic, Float64, timeout=30.0)
     return ctx, proc
 
 

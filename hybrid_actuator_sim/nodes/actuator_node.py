@@ -6,12 +6,13 @@ ActuatorSimulator` and its outputs back to messages; pacing is
 """
 
 import math
+import sys
 import time
 
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rcl_interfaces.msg import SetParametersResult
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, JointState
@@ -28,9 +29,13 @@ from ._declare import declare, declare_physics
 
 __all__ = ['ActuatorNode', 'main']
 
-# Reliable and deep enough that a recorder keeps every sample of a 1 kHz stream.
-STATE_QOS = QoSProfile(depth=100, history=HistoryPolicy.KEEP_LAST,
-                       reliability=ReliabilityPolicy.RELIABLE)
+# Reliable, and transient-local with 5 s of history at 1 kHz: a recorder whose discovery
+# takes a while (1-2 s with several participants here) still gets every sample from the
+# first tick on. Volatile subscribers (controllers, plotters) match as usual.
+STATE_HISTORY = 5000
+STATE_QOS = QoSProfile(depth=STATE_HISTORY, history=HistoryPolicy.KEEP_LAST,
+                       reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
 DIAGNOSTICS_PERIOD_S = 1.0  # wall seconds between /diagnostics messages
 REFUSAL_LOG_PERIOD_S = 1.0  # wall seconds between log lines for one refused input
 
@@ -55,6 +60,7 @@ class ActuatorNode(Node):
         self._pacer = WallClockPacer(self._rate, max_catchup)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self._last_refusal = {}
+        self.published_ticks = 0  # state messages per topic so far
 
         self._pub_joints = self.create_publisher(JointState, 'joint_states', STATE_QOS)
         self._pub_valves = self.create_publisher(JointState, 'valves', STATE_QOS)
@@ -177,6 +183,7 @@ class ActuatorNode(Node):
             self._publish(rows)
 
     def _publish(self, rows):
+        self.published_ticks += 1
         out = self.simulator.outputs()
         t = msgs.stamp(out.t)
         if self._pub_clock is not None:
@@ -212,12 +219,16 @@ class ActuatorNode(Node):
 
 def main(args=None):
     """Run the actuator node until shutdown (Ctrl-C or SIGTERM)."""
+    node = None
     try:
         with rclpy.init(args=args):
             node = ActuatorNode()
             rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    if node is not None:  # the context is gone after SIGINT: plain stderr
+        print(f'actuator_node: published {node.published_ticks} ticks per state topic, '
+              f'last at t = {node.simulator.t:.6f} s', file=sys.stderr)
     return 0
 
 

@@ -1,0 +1,154 @@
+"""recorder_node: record actuator topics to MCAP as serialized CDR (see INTERFACE.md).
+
+Subscriptions take the messages as bytes (``raw=True``) and hand them to
+:class:`~hybrid_actuator_sim.logs.writer.McapLogWriter` unchanged: log time is the
+reception time, publish time the header stamp where the type has a header. Topics of the
+actuator are subscribed at once with their known types; any other configured topic is
+picked up with its type as soon as it appears in the graph.
+"""
+
+import datetime
+import os
+import sys
+import time
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from ..logs.schemas import has_header, message_definition
+from ..logs.writer import COMPRESSIONS, McapLogWriter, header_stamp_ns
+from ._declare import declare
+
+__all__ = ['ACTUATOR_TOPICS', 'RecorderNode', 'main']
+
+#: Every topic of actuator_node, inputs included, with its type.
+ACTUATOR_TOPICS = {
+    'joint_states': 'sensor_msgs/msg/JointState',
+    'valves': 'sensor_msgs/msg/JointState',
+    'pressure/chamber': 'sensor_msgs/msg/FluidPressure',
+    'pressure/manifold': 'sensor_msgs/msg/FluidPressure',
+    'pressure/return': 'sensor_msgs/msg/FluidPressure',
+    'pressure/accumulator': 'sensor_msgs/msg/FluidPressure',
+    'trace': 'std_msgs/msg/Float64MultiArray',
+    'drive/frequency': 'std_msgs/msg/Float64',
+    'drive/amplitude': 'std_msgs/msg/Float64',
+    'load/force': 'std_msgs/msg/Float64',
+    '/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray',
+    '/clock': 'rosgraph_msgs/msg/Clock',
+}
+#: State topics of actuator_node are transient-local: asking the same gets their history
+#: from before discovery completed. Every other topic (inputs from anyone's volatile
+#: publishers) is recorded volatile, which matches any publisher.
+LATCHED_TOPICS = ('joint_states', 'valves', 'pressure/chamber', 'pressure/manifold',
+                  'pressure/return', 'pressure/accumulator', 'trace')
+QOS = QoSProfile(depth=1000, history=HistoryPolicy.KEEP_LAST,
+                 reliability=ReliabilityPolicy.RELIABLE)
+LATCHED_QOS = QoSProfile(depth=5000, history=HistoryPolicy.KEEP_LAST,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+DISCOVERY_PERIOD_S = 0.5  # how often to look for configured topics not yet subscribed
+
+
+def _default_output():
+    return datetime.datetime.now().strftime('actuator_%Y%m%d_%H%M%S.mcap')
+
+
+def _import_type(type_name):
+    import importlib
+
+    pkg, _, name = type_name.split('/')
+    return getattr(importlib.import_module(f'{pkg}.msg'), name)
+
+
+class RecorderNode(Node):
+    """Record topics to an MCAP file (node name ``actuator_recorder``)."""
+
+    def __init__(self, **kwargs):
+        super().__init__('actuator_recorder', **kwargs)
+        output = declare(self, 'output', '', '.mcap path; empty: actuator_<date>_<time>.mcap '
+                         'in the working directory', read_only=True) or _default_output()
+        topics = declare(self, 'topics', list(ACTUATOR_TOPICS), 'topics to record '
+                         '(relative names resolve in this namespace)', read_only=True)
+        compression = declare(self, 'compression', 'zstd', 'chunk compression',
+                              read_only=True, constraints=' or '.join(COMPRESSIONS))
+        chunk = declare(self, 'chunk_size', 1 << 20, 'chunk size [bytes]', 1024, 1 << 30,
+                        read_only=True)
+        split_size = declare(self, 'split.size', 0, 'start a new file past this many bytes '
+                             '(0: never)', 0, 1 << 40, read_only=True)
+        split_duration = declare(self, 'split.duration', 0.0, 'start a new file after this '
+                                 'many seconds (0: never)', 0.0, 1e7, read_only=True)
+        try:
+            self.writer = McapLogWriter(output, compression, chunk, split_size, split_duration)
+        except ValueError as exc:
+            self.get_logger().error(f'{exc}; using zstd, 1 MiB chunks, no split')
+            self.writer = McapLogWriter(output)
+        self.output = os.path.abspath(output)
+        self._wanted = {self._resolve(t): t for t in topics}
+        self._subs = {}
+        for resolved, name in self._wanted.items():
+            if name in ACTUATOR_TOPICS:
+                self._subscribe(resolved, ACTUATOR_TOPICS[name],
+                                LATCHED_QOS if name in LATCHED_TOPICS else QOS)
+        self.create_timer(DISCOVERY_PERIOD_S, self._on_discovery)
+        self.get_logger().info(f'recording {len(self._wanted)} topics to {self.output}')
+
+    def _resolve(self, topic):
+        if topic.startswith('/'):
+            return topic
+        ns = self.get_namespace().rstrip('/')
+        return f'{ns}/{topic}'
+
+    def _subscribe(self, topic, type_name, qos=QOS):
+        try:
+            definition = message_definition(type_name)
+            msg_type = _import_type(type_name)
+        except (LookupError, ImportError, AttributeError, ValueError) as exc:
+            self.get_logger().error(f'cannot record {topic} ({type_name}): {exc}')
+            self._subs[topic] = None
+            return
+        self.writer.add_topic(topic, type_name, definition)
+        stamped = has_header(type_name)
+        self._subs[topic] = self.create_subscription(
+            msg_type, topic, lambda data: self._on_message(topic, data, stamped), qos,
+            raw=True)
+
+    def _on_discovery(self):
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self._wanted and topic not in self._subs and types:
+                self._subscribe(topic, types[0])
+
+    def _on_message(self, topic, data, stamped):
+        now = time.time_ns()
+        self.writer.write(topic, data, now, header_stamp_ns(data) if stamped else now)
+
+    def close(self):
+        """Finish the file (summary and index); safe to call twice. Return a summary."""
+        self.writer.finish()
+        counts = ', '.join(f'{t} {n}' for t, n in sorted(self.writer.counts.items()))
+        return f'wrote {", ".join(self.writer.paths)}: {counts}'
+
+
+def main(args=None):
+    """Record until SIGINT or SIGTERM, then finish the file."""
+    node = None
+    try:
+        with rclpy.init(args=args):
+            node = RecorderNode()
+            try:
+                rclpy.spin(node)
+            finally:
+                # After SIGINT the context is gone, so the summary goes to stderr.
+                print(node.close(), file=sys.stderr)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    if node is not None:
+        print(f'log written to {", ".join(node.writer.paths)}\n'
+              f'review it with: hybrid-actuator-report {node.writer.paths[0]} --plots plots',
+              file=sys.stderr)
+    return 0
+
+
+if __name__ == '__main__':  # pragma: no cover
+    main()

@@ -1,0 +1,248 @@
+"""recorder_node and the offline report, with the real nodes and real MCAP files."""
+
+import csv
+import io
+import os
+import re
+import signal
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+rclpy = pytest.importorskip('rclpy')
+
+from std_msgs.msg import Float64  # noqa: E402
+
+from hybrid_actuator_sim.cli import report as report_cli  # noqa: E402
+from hybrid_actuator_sim.logs.reader import (is_complete, read_messages,  # noqa: E402
+                                             recover_messages)
+from hybrid_actuator_sim.logs.report import load_log, summarize  # noqa: E402
+from hybrid_actuator_sim.model import load_preset  # noqa: E402
+from hybrid_actuator_sim.simulator import ActuatorSimulator  # noqa: E402
+
+from ros_helpers import BIN, REPO, Probe, running, stop  # noqa: E402
+
+pytestmark = pytest.mark.ros
+NODE = os.path.join(BIN, 'actuator_node')
+RECORDER = os.path.join(BIN, 'recorder_node')
+CONFIG = os.path.join(REPO, 'config', 'pmn_pt.yaml')
+STATE_TOPICS = ('/joint_states', '/valves', '/pressure/chamber', '/pressure/manifold',
+                '/pressure/return', '/pressure/accumulator', '/trace')
+
+
+def _wait_recording(log_path, timeout=20.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if log_path.exists() and 'recording' in log_path.read_text():
+            return
+        time.sleep(0.05)
+    raise AssertionError(f'recorder did not start: {log_path.read_text()}')
+
+
+def _record(tmp, seconds, commands=(), recorder_args=(), kill_recorder=False):
+    """Run recorder + node for ``seconds`` wall, publishing ``commands`` [(delay, topic, v)].
+
+    Returns (node_published_ticks, recorder exit code, node log, recorder log).
+    """
+    out = tmp / 'run.mcap'
+    rec_log, node_log = tmp / 'recorder.log', tmp / 'node.log'
+    probe = Probe('recorder_test_probe')
+    try:
+        with running(RECORDER, '-p', f'output:={out}', *recorder_args,
+                     log_path=rec_log) as rec:
+            _wait_recording(rec_log)
+            time.sleep(1.0)  # discovery: the recorder's subscriptions match first
+            with running(NODE, '--params-file', CONFIG, log_path=node_log) as node:
+                for topic in ('drive/frequency', 'drive/amplitude'):  # recorder and node
+                    probe.wait_for_subscribers(topic, Float64, count=2, timeout=30.0)
+                start = time.monotonic()
+                for delay, topic, value in commands:
+                    probe.spin(max(0.0, start + delay - time.monotonic()))
+                    probe.publish(topic, Float64(data=value))
+                probe.spin(max(0.0, start + seconds - time.monotonic()))
+            assert node.returncode == 0
+            time.sleep(1.0)  # let the last messages reach the recorder
+            if kill_recorder:
+                os.killpg(rec.pid, signal.SIGKILL)
+                rec.wait(10)
+        code = rec.returncode
+    finally:
+        probe.close()
+    text = node_log.read_text()
+    ticks = int(re.search(r'published (\d+) ticks', text).group(1))
+    return ticks, code, text, rec_log.read_text()
+
+
+@pytest.fixture(scope='module')
+def split_run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp('split')
+    # 300 Hz, then 600 Hz, then stop: about 56 mm, inside the 61 mm stroke.
+    commands = [(0.3, 'drive/amplitude', 0.15), (0.4, 'drive/frequency', 300.0),
+                (1.4, 'drive/frequency', 600.0), (1.7, 'drive/frequency', 0.0)]
+    ticks, code, _, rec_log = _record(tmp, 5.0, commands,
+                                      ('-p', 'split.duration:=1.5', '-p', 'chunk_size:=65536'))
+    assert code == 0
+    files = sorted(str(p) for p in tmp.glob('run*.mcap'))
+    return ticks, files, commands
+
+
+def _stamps(path, topic):
+    return [m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
+            for t, _, _, m in read_messages(path, topics=[topic]) if t == topic]
+
+
+def test_split_files_each_read_alone_and_lose_nothing(split_run):
+    ticks, files, commands = split_run
+    assert len(files) >= 3
+    stamps = []
+    for f in files:
+        assert is_complete(f)
+        stamps += _stamps(f, '/joint_states')
+    steps = set(np.diff(stamps))
+    assert steps == {1_000_000}  # ns: every 1 kHz tick, none missing, none twice
+    assert len(stamps) == ticks  # the node's own count of what it published
+    inputs = sum(1 for f in files for t, *_ in read_messages(f) if t.startswith('/drive/'))
+    assert inputs == len(commands)
+
+
+def test_every_reader_sees_identical_values(split_run):
+    from mcap.reader import make_reader
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import Stores, get_typestore
+
+    _, files, _ = split_run
+    path = max(files, key=os.path.getsize)
+    ours = [(t, m.position[0], m.velocity[0], m.effort[0])
+            for t, _, _, m in read_messages(path, topics=['/joint_states'])]
+    with open(path, 'rb') as fh:
+        raw = [(msg.log_time, len(msg.data)) for _, ch, msg in make_reader(fh).iter_messages()
+               if ch.topic == '/joint_states']
+    assert len(raw) == len(ours) > 1000
+    with AnyReader([Path(path)], default_typestore=get_typestore(Stores.ROS2_KILTED)) as r:
+        conns = [c for c in r.connections if c.topic == '/joint_states']
+        theirs = [(c.topic, *(float(getattr(r.deserialize(d, c.msgtype), f)[0])
+                              for f in ('position', 'velocity', 'effort')))
+                  for c, _, d in r.messages(connections=conns)]
+    assert theirs == ours
+    pressures = [m.fluid_pressure for f in files
+                 for _, _, _, m in read_messages(f, ['/pressure/chamber'])]
+    assert max(pressures) > 1e5  # the pump ran
+
+
+def test_report_summary_csv_and_plots(split_run, tmp_path, capsys):
+    _, files, _ = split_run
+    s = summarize(load_log(files))  # the split series reviewed as one run
+    assert s['complete'] and s['counts']['/joint_states'] > 500
+    assert s['peak_pressures_pa']['chamber'] > 1e5
+    seg = [g for g in s['segments'] if g['commands'].get('drive/frequency') == 600.0]
+    # The same command sequence offline: 1 s at 300 Hz, then 0.3 s at 600 Hz.
+    sim = ActuatorSimulator(load_preset('pmn_pt'))
+    sim.set_amplitude(0.15)
+    sim.set_frequency(300.0)
+    for _ in range(1000):
+        sim.tick()
+    sim.set_frequency(600.0)
+    t, x = [], []
+    for _ in range(300):
+        sim.tick()
+        t.append(sim.t)
+        x.append(sim.outputs().shaft_position)
+    expected = float(np.polyfit(t, x, 1)[0])
+    assert seg and seg[0]['mean_velocity_m_s'] == pytest.approx(expected, rel=0.1)
+    assert report_cli.main([*files, '--csv', str(tmp_path / 'csv'), '--topics',
+                            'joint_states,trace', '--plots', str(tmp_path / 'plots')]) == 0
+    out = capsys.readouterr().out
+    assert 'constant-command segments' in out and 'drive/frequency = 600' in out
+    with open(tmp_path / 'csv' / 'joint_states.csv', newline='') as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0][:3] == ['t', 'output_shaft_position', 'output_shaft_velocity']
+    assert len(rows) - 1 == s['counts']['/joint_states']
+    for name in ('shaft.png', 'pressures.png', 'valves.png', 'trace.png'):
+        assert (tmp_path / 'plots' / name).read_bytes()[:4] == b'\x89PNG'
+
+
+def test_report_refuses_bad_input(tmp_path, capsys):
+    bad = tmp_path / 'not.mcap'
+    bad.write_text('hello')
+    for argv, match in (([str(tmp_path / 'missing.mcap')], 'no such file'),
+                        ([str(bad)], 'not a readable MCAP file')):
+        with pytest.raises(SystemExit) as info:
+            report_cli.main(argv)
+        assert info.value.code == 2
+        assert match in capsys.readouterr().err
+
+
+def test_killed_recorder_leaves_every_complete_chunk_recoverable(tmp_path):
+    from mcap.exceptions import EndOfFile
+    from mcap.records import Chunk
+    from mcap.stream_reader import StreamReader
+
+    ticks, code, _, _ = _record(tmp_path, 3.0, [(0.3, 'drive/amplitude', 1.0),
+                                               (0.4, 'drive/frequency', 600.0)],
+                                ('-p', 'chunk_size:=32768'), kill_recorder=True)
+    assert code == -signal.SIGKILL
+    path = str(tmp_path / 'run.mcap')
+    assert not is_complete(path)
+    # Independent count: message records inside the chunks the stream reader completes.
+    in_chunks = 0
+    with open(path, 'rb') as fh:
+        records = StreamReader(fh, emit_chunks=True).records
+        while True:
+            try:
+                record = next(records)
+            except (EndOfFile, StopIteration):
+                break  # the truncated tail
+            if isinstance(record, Chunk):
+                in_chunks += _messages_in(record)
+    recovered = list(recover_messages(path))
+    assert in_chunks > 1000 and len(recovered) == in_chunks
+    stamps = [m.header.stamp.sec * 10 ** 9 + m.header.stamp.nanosec
+              for t, _, _, m in recovered if t == '/joint_states']
+    assert set(np.diff(stamps)) == {1_000_000}  # a gap-free prefix of the run
+    assert len(stamps) > ticks - 200  # at most the last 32 KiB chunk is lost
+    s = summarize(load_log(path))  # the report reads it too
+    assert not s['complete'] and s['counts']['/joint_states'] == len(stamps)
+
+
+def _messages_in(chunk):
+    """Count the Message records in one chunk (its records end without a footer)."""
+    from mcap.exceptions import EndOfFile
+    from mcap.records import Message
+    from mcap.stream_reader import StreamReader
+
+    records = StreamReader(io.BytesIO(_decompress(chunk)), skip_magic=True).records
+    n = 0
+    while True:
+        try:
+            n += isinstance(next(records), Message)
+        except (EndOfFile, StopIteration):
+            return n
+
+
+def _decompress(chunk):
+    if chunk.compression == 'zstd':
+        import zstandard
+        return zstandard.ZstdDecompressor().decompress(chunk.data,
+                                                       max_output_size=chunk.uncompressed_size)
+    if chunk.compression == 'lz4':
+        import lz4.frame
+        return lz4.frame.decompress(chunk.data)
+    return chunk.data
+
+
+@pytest.mark.slow
+def test_sixty_seconds_at_1khz_loses_no_message(tmp_path):
+    ticks, code, _, rec_log = _record(tmp_path, 60.0, [(0.5, 'drive/amplitude', 0.3),
+                                                       (0.6, 'drive/frequency', 200.0)])
+    assert code == 0
+    path = str(tmp_path / 'run.mcap')
+    counts = {}
+    for topic, *_ in read_messages(path):
+        counts[topic] = counts.get(topic, 0) + 1
+    assert ticks > 59_000
+    for topic in STATE_TOPICS:
+        assert counts[topic] == ticks, topic
+    assert set(np.diff(_stamps(path, '/joint_states'))) == {1_000_000}
+    assert counts['/drive/amplitude'] == 1 and counts['/drive/frequency'] == 1
