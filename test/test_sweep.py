@@ -83,7 +83,8 @@ def test_cli_writes_csv_and_plot(tmp_path, capsys):
     (['--set', 'beta=1'],                  r"unknown parameter 'beta'"),
     (['--method', 'euler'],                r"invalid choice: 'euler'"),
     (['--step', '1e-4'],                   r'step_s = 0.0001 s: rk4 is stable up to'),
-    (['--method', 'staggered', '--step', '1e-5'], r'lumps_tube = 8: at a step of 1e-05 s'),
+    (['--method', 'staggered', '--step', '1e-5', '--lumps', 'preset'],
+     r'lumps_tube = 8: at a step of 1e-05 s'),
     (['--step', '1e-5', '--frequencies', '6000'], r'frequency_hz = 6000 Hz: a step of'),
 ])
 def test_cli_refuses_bad_input_with_exit_2(argv, match, capsys):

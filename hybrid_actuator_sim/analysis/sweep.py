@@ -14,6 +14,7 @@ import time
 import numpy as np
 
 from ..integrators import METHODS, make_integrator
+from ..integrators.staggered import realtime_lumps
 from ..model.derived import derive
 from ..model.dynamics import Commands
 from .metrics import SlopeAccumulator
@@ -44,7 +45,8 @@ def sweep_cases(frequencies_hz, loads_kg=(0.0,)):
 
 
 def run_sweep(params, frequencies_hz, loads_kg=(0.0,), amplitude=1.0, cycles=10,
-              method='rk4', step_s=None, mode='batch', jobs=1, progress=None, preset=''):
+              method='rk4', step_s=None, mode='batch', jobs=1, progress=None, preset='',
+              lumps='preset'):
     """Run a sweep and return one dict per case with the keys of ``CSV_COLUMNS``.
 
     Parameters
@@ -66,6 +68,9 @@ def run_sweep(params, frequencies_hz, loads_kg=(0.0,), amplitude=1.0, cycles=10,
         Called now and then with case-steps done and in all.
     preset : str
         Name recorded in the rows.
+    lumps : {'preset', 'realtime'}
+        'realtime' gives the staggered method the lump counts it affords at its step
+        (as the node does); 'preset' keeps the parameter set's own.
     """
     cases = sweep_cases(frequencies_hz, loads_kg)
     if method not in METHODS:
@@ -78,6 +83,10 @@ def run_sweep(params, frequencies_hz, loads_kg=(0.0,), amplitude=1.0, cycles=10,
         raise ValueError(f'jobs = {jobs!r}: must be an integer >= 1')
     step_s = METHODS[method].default_step_s if step_s is None else step_s
     Commands.make(0.0, amplitude)  # validates amplitude before any work starts
+    if lumps not in ('preset', 'realtime'):
+        raise ValueError(f"lumps = {lumps!r}: allowed 'preset' or 'realtime'")
+    if lumps == 'realtime' and method == 'staggered':
+        params = params.with_overrides(**realtime_lumps(params, step_s))
     common = dict(amplitude=amplitude, cycles=cycles, method=method, step_s=step_s,
                   preset=preset)
     if mode == 'serial':

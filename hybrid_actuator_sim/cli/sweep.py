@@ -50,6 +50,10 @@ def build_parser():
                    help='integrator (default: %(default)s)')
     p.add_argument('--step', type=positive_float, default=None, metavar='SECONDS',
                    help='integrator step [s] (default: the method\'s own)')
+    p.add_argument('--lumps', choices=('realtime', 'preset'), default='realtime',
+                   help="with --method staggered: 'realtime' lump counts (what its step "
+                        "affords, as the node uses) or the preset's own (default: "
+                        '%(default)s)')
     p.add_argument('--set', dest='overrides', action='append', default=[],
                    type=_override, metavar='KEY=VALUE',
                    help='override a physical parameter (SI), repeatable')
@@ -148,7 +152,7 @@ def main(argv=None):
         rows = run_sweep(params, args.frequencies, args.loads, amplitude=args.amplitude,
                          cycles=args.cycles, method=args.method, step_s=args.step,
                          mode='serial' if args.serial else 'batch', jobs=args.jobs,
-                         progress=progress, preset=args.preset)
+                         progress=progress, preset=args.preset, lumps=args.lumps)
     except ValueError as exc:
         progress.close()
         parser.error(str(exc))

@@ -86,7 +86,8 @@ def summarize(log):
     log_ns = np.array([ns for ns, _, _ in log.find('joint_states')])
     segments = []
     # Samples parked at the far stop say nothing about the pumping velocity.
-    parked = (x >= x.max() - 1e-9) & (v == 0.0) if len(x) else np.zeros(0, dtype=bool)
+    moved = len(x) and x.max() > x.min() + 1e-6
+    parked = (x >= x.max() - 1e-9) & (v == 0.0) if moved else np.zeros(len(x), dtype=bool)
     for start, end, cmd in _segments(log):
         sel = ~parked
         if start is not None:

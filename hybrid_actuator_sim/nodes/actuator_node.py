@@ -10,7 +10,6 @@ import sys
 import time
 
 import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rcl_interfaces.msg import SetParametersResult
@@ -26,6 +25,7 @@ from ..pacing import WallClockPacer
 from ..simulator import ActuatorSimulator
 from . import _messages as msgs
 from ._declare import declare, declare_physics
+from ._spin import spin_until_shutdown
 
 __all__ = ['ActuatorNode', 'main']
 
@@ -223,8 +223,8 @@ def main(args=None):
     try:
         with rclpy.init(args=args):
             node = ActuatorNode()
-            rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
+            spin_until_shutdown(node)
+    except KeyboardInterrupt:
         pass
     if node is not None:  # the context is gone after SIGINT: plain stderr
         print(f'actuator_node: published {node.published_ticks} ticks per state topic, '

@@ -13,13 +13,13 @@ import sys
 import time
 
 import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from ..logs.schemas import has_header, message_definition
 from ..logs.writer import COMPRESSIONS, McapLogWriter, header_stamp_ns
 from ._declare import declare
+from ._spin import spin_until_shutdown
 
 __all__ = ['ACTUATOR_TOPICS', 'RecorderNode', 'main']
 
@@ -137,11 +137,11 @@ def main(args=None):
         with rclpy.init(args=args):
             node = RecorderNode()
             try:
-                rclpy.spin(node)
+                spin_until_shutdown(node)
             finally:
                 # After SIGINT the context is gone, so the summary goes to stderr.
                 print(node.close(), file=sys.stderr)
-    except (KeyboardInterrupt, ExternalShutdownException):
+    except KeyboardInterrupt:
         pass
     if node is not None:
         print(f'log written to {", ".join(node.writer.paths)}\n'

@@ -1,0 +1,76 @@
+"""``hybrid-actuator-command``: send drive and load commands to a running actuator_node.
+
+For machines without the ``ros2`` CLI (a pip install): publishes each given command once,
+after its subscriber is matched, so the first message is not lost.
+"""
+
+import argparse
+import sys
+import time
+
+import rclpy
+from rclpy.node import Node
+from std_msgs.msg import Float64
+
+from ..cli.common import non_negative_float, unit_float
+
+__all__ = ['build_parser', 'main']
+
+
+def build_parser():
+    """Return the argument parser of ``hybrid-actuator-command``."""
+    p = argparse.ArgumentParser(
+        prog='hybrid-actuator-command', description='Publish drive/amplitude, '
+        'drive/frequency and load/force to actuator_node (in this order).',
+        epilog='example: hybrid-actuator-command --amplitude 1 --frequency 600\n'
+               '         hybrid-actuator-command --frequency 0        # stop pumping',
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument('--frequency', type=non_negative_float, metavar='HZ',
+                   help='pumping frequency [Hz], 0 stops the drive')
+    p.add_argument('--amplitude', type=unit_float, help='drive amplitude, 0..1')
+    p.add_argument('--force', type=float, metavar='N',
+                   help='external force on the shaft [N], positive opposes extension')
+    p.add_argument('--namespace', default='', help='namespace of the actuator node')
+    p.add_argument('--timeout', type=float, default=10.0, metavar='SECONDS',
+                   help='how long to wait for the node (default: %(default)s)')
+    return p
+
+
+def _all_matched(node, pub, topic):
+    subs = node.get_subscriptions_info_by_topic(topic)
+    return (any(s.node_name == 'hybrid_actuator' for s in subs)
+            and pub.get_subscription_count() >= len(subs))
+
+
+def main(argv=None):
+    """Send the commands; return 0, or 1 if the node was not found in time."""
+    args = build_parser().parse_args(argv)
+    commands = [(t, v) for t, v in (('drive/amplitude', args.amplitude),
+                                    ('drive/frequency', args.frequency),
+                                    ('load/force', args.force)) if v is not None]
+    if not commands:
+        build_parser().error('give at least one of --frequency, --amplitude, --force')
+    with rclpy.init():
+        node = Node('actuator_command', namespace=args.namespace or None)
+        for topic, value in commands:
+            pub = node.create_publisher(Float64, topic, 10)
+            end = time.monotonic() + args.timeout
+            name = node.resolve_topic_name(topic)
+            # Publish once actuator_node's subscription, and every other one on the graph
+            # (a recorder), is matched: the first matched alone may not be the node.
+            while not _all_matched(node, pub, name):
+                if time.monotonic() > end:
+                    print(f'no subscriber on {node.resolve_topic_name(topic)} after '
+                          f'{args.timeout:g} s: is actuator_node running (same '
+                          'ROS_DOMAIN_ID)?', file=sys.stderr)
+                    return 1
+                rclpy.spin_once(node, timeout_sec=0.05)
+            pub.publish(Float64(data=float(value)))
+            print(f'{node.resolve_topic_name(topic)} <- {value:g}')
+        time.sleep(0.2)  # let the reliable writer deliver before the process exits
+        node.destroy_node()
+    return 0
+
+
+if __name__ == '__main__':  # pragma: no cover
+    sys.exit(main())
