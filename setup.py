@@ -26,7 +26,7 @@ setup(
     ],
     install_requires=['setuptools', 'numpy', 'scipy', 'PyYAML'],
     extras_require={
-        'test': ['pytest'],
+        'test': ['pytest', 'flake8', 'pydocstyle'],
         'plot': ['matplotlib'],
         'mcap': ['mcap', 'mcap-ros2-support'],
         'ros': ROS_WHEELS,

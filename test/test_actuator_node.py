@@ -18,7 +18,7 @@ from hybrid_actuator_sim.integrators.staggered import realtime_lumps  # noqa: E4
 from hybrid_actuator_sim.model import load_preset  # noqa: E402
 from hybrid_actuator_sim.simulator import TRACE_SIGNALS  # noqa: E402
 
-from ros_helpers import BIN, REPO, Probe, running, slope, stamp_s, stop  # noqa: E402
+from ros_helpers import BIN, REPO, Probe, running, slope, stamp_s  # noqa: E402
 
 pytestmark = pytest.mark.ros
 NODE = os.path.join(BIN, 'actuator_node')
@@ -35,6 +35,7 @@ def probe():
 def _start(probe, tmp_path, *extra):
     """Start the node with the PMN config; wait for its first joint_states."""
     for topic, kind in (('joint_states', JointState), ('pressure/chamber', FluidPressure),
+                        ('commands', JointState),
                         ('valves', JointState), ('trace', Float64MultiArray),
                         ('/diagnostics', DiagnosticArray)):
         probe.record(topic, kind)
@@ -90,6 +91,10 @@ def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
         probe.wait_for(lambda: _shaft(probe)[0][-1] > t_bad + 0.06, 5.0, '60 ms more')
         t, x = _shaft(probe, t_bad + 0.01)
         assert slope(t, x) > 0.5 * v_node  # still pumping (a short window near the stop)
+        applied = probe.received['commands'][-1][1]
+        assert dict(zip(applied.name, applied.position)) == {
+            'drive_frequency': 600.0, 'drive_amplitude': 1.0, 'load_force': 0.0,
+            'load_mass': 0.0}  # the last good commands, still in effect
         probe.spin(1.1)  # past the per-topic log throttle
         probe.publish('drive/frequency', Float64(data=math.nan))
         probe.spin(0.2)

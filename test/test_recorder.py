@@ -22,7 +22,7 @@ from hybrid_actuator_sim.logs.report import load_log, summarize  # noqa: E402
 from hybrid_actuator_sim.model import load_preset  # noqa: E402
 from hybrid_actuator_sim.simulator import ActuatorSimulator  # noqa: E402
 
-from ros_helpers import BIN, REPO, Probe, running, stop  # noqa: E402
+from ros_helpers import BIN, REPO, Probe, running  # noqa: E402
 
 pytestmark = pytest.mark.ros
 NODE = os.path.join(BIN, 'actuator_node')
@@ -136,7 +136,7 @@ def test_report_summary_csv_and_plots(split_run, tmp_path, capsys):
     s = summarize(load_log(files))  # the split series reviewed as one run
     assert s['complete'] and s['counts']['/joint_states'] > 500
     assert s['peak_pressures_pa']['chamber'] > 1e5
-    seg = [g for g in s['segments'] if g['commands'].get('drive/frequency') == 600.0]
+    seg = [g for g in s['segments'] if g['commands'].get('drive_frequency') == 600.0]
     # The same command sequence offline: 1 s at 300 Hz, then 0.3 s at 600 Hz.
     sim = ActuatorSimulator(load_preset('pmn_pt'))
     sim.set_amplitude(0.15)
@@ -154,7 +154,7 @@ def test_report_summary_csv_and_plots(split_run, tmp_path, capsys):
     assert report_cli.main([*files, '--csv', str(tmp_path / 'csv'), '--topics',
                             'joint_states,trace', '--plots', str(tmp_path / 'plots')]) == 0
     out = capsys.readouterr().out
-    assert 'constant-command segments' in out and 'drive/frequency = 600' in out
+    assert 'constant-command segments' in out and 'drive_frequency = 600' in out
     with open(tmp_path / 'csv' / 'joint_states.csv', newline='') as fh:
         rows = list(csv.reader(fh))
     assert rows[0][:3] == ['t', 'output_shaft_position', 'output_shaft_velocity']
@@ -179,9 +179,9 @@ def test_killed_recorder_leaves_every_complete_chunk_recoverable(tmp_path):
     from mcap.records import Chunk
     from mcap.stream_reader import StreamReader
 
-    ticks, code, _, _ = _record(tmp_path, 3.0, [(0.3, 'drive/amplitude', 1.0),
-                                               (0.4, 'drive/frequency', 600.0)],
-                                ('-p', 'chunk_size:=32768'), kill_recorder=True)
+    commands = [(0.3, 'drive/amplitude', 1.0), (0.4, 'drive/frequency', 600.0)]
+    ticks, code, _, _ = _record(tmp_path, 3.0, commands, ('-p', 'chunk_size:=32768'),
+                                kill_recorder=True)
     assert code == -signal.SIGKILL
     path = str(tmp_path / 'run.mcap')
     assert not is_complete(path)

@@ -1,6 +1,7 @@
 """Sweeps and the sweep CLI: batch against case-by-case, files, bad input."""
 
 import csv
+import re
 
 import numpy as np
 import pytest
@@ -93,5 +94,4 @@ def test_cli_refuses_bad_input_with_exit_2(argv, match, capsys):
     assert info.value.code == 2
     err = capsys.readouterr().err
     assert 'Traceback' not in err
-    import re
     assert re.search(match, err), err

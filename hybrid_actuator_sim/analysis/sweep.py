@@ -135,8 +135,9 @@ def _run_batch(params, cases, amplitude, cycles, method, step_s, preset, progres
     Single-case methods (``batched = False``) run the cases one after another.
     """
     if not METHODS[method].batched and len(cases) > 1:
-        return [r for c in cases for r in _run_batch(params, [c], amplitude, cycles, method,
-                                                      step_s, preset, progress)]
+        return [row for case in cases
+                for row in _run_batch(params, [case], amplitude, cycles, method, step_s,
+                                      preset, progress)]
     d = derive(params)
     lay = d.layout
     f = np.array([c[0] for c in cases])

@@ -8,7 +8,6 @@ import argparse
 import csv
 import sys
 
-import numpy as np
 
 from ..analysis.metrics import load_line, max_power
 from ..analysis.sweep import CSV_COLUMNS, run_sweep

@@ -27,8 +27,11 @@ def rk4_step(f, y, h):
 
 
 class RK4(FixedStepIntegrator):
-    """Classic fourth-order Runge-Kutta; the stick/slip and shut-reed branches are taken
-    on each stage's own state, only u and r_c are held (MODEL.md §3.6, §5)."""
+    """Classic fourth-order Runge-Kutta, the reference method.
+
+    The stick/slip and shut-reed branches are taken on each stage's own state; only u and
+    r_c are held through the step (MODEL.md §3.6, §5).
+    """
 
     name = 'rk4'
     order = 4

@@ -66,24 +66,34 @@ def _shaft(log):
 
 
 def _segments(log):
-    """Return [(start_log_ns, end_log_ns, {input: value})] of constant commands."""
-    events = sorted((ns, name, m.data) for name in _INPUTS for ns, _, m in log.find(name))
-    state = {}
-    bounds = [(None, dict(state))]
-    for ns, name, value in events:
-        state[name] = value
-        bounds.append((ns, dict(state)))
-    out = []
-    for (start, cmd), (end, _) in zip(bounds, bounds[1:] + [(None, None)]):
-        out.append((start, end, cmd))
-    return out
+    """Return [(start, end, {command: value})] of constant commands, in simulation time [s].
+
+    From the node's ``commands`` topic (stamped with the tick that applied them). A log
+    without it falls back to the input topics' reception times mapped onto the shaft
+    samples received then, which is right only for messages received live.
+    """
+    applied = log.find('commands')
+    if applied:
+        events = [(_stamp(m), dict(zip(m.name, m.position))) for _, _, m in applied]
+    else:
+        shaft = log.find('joint_states')
+        log_ns = np.array([ns for ns, _, _ in shaft])
+        stamps = [_stamp(m) for _, _, m in shaft]
+        events, state = [], {}
+        for ns, name, value in sorted((ns, name, m.data) for name in _INPUTS
+                                      for ns, _, m in log.find(name)):
+            state[name] = value
+            i = min(int(np.searchsorted(log_ns, ns)), len(stamps) - 1) if stamps else 0
+            events.append((stamps[i] if stamps else 0.0, dict(state)))
+    bounds = [(None, {})] + events
+    return [(start, end, cmd) for (start, cmd), (end, _) in
+            zip(bounds, bounds[1:] + [(None, None)])]
 
 
 def summarize(log):
     """Return a dict: duration [s], counts, segments with mean velocity, peak pressures."""
     counts = {t: len(m) for t, m in sorted(log.topics.items())}
     t, x, v, F = _shaft(log)
-    log_ns = np.array([ns for ns, _, _ in log.find('joint_states')])
     segments = []
     # Samples parked at the far stop say nothing about the pumping velocity.
     moved = len(x) and x.max() > x.min() + 1e-6
@@ -91,9 +101,9 @@ def summarize(log):
     for start, end, cmd in _segments(log):
         sel = ~parked
         if start is not None:
-            sel &= log_ns >= start
+            sel &= t >= start
         if end is not None:
-            sel &= log_ns < end
+            sel &= t < end
         if sel.sum() >= 2 and np.ptp(t[sel]) > 0:
             velocity = float(np.polyfit(t[sel], x[sel], 1)[0])
             segments.append(dict(t_start=float(t[sel][0]), t_end=float(t[sel][-1]),

@@ -55,7 +55,7 @@ def pump_piston(V, x_p, v_p, P_ch, d):
 
 
 def chamber(P_ch, x_p, v_p, m_out, m_in, d):
-    """Return dP_ch/dt of the compressible pumping chamber (MODEL.md §3.3)."""
+    """Return dP_ch/dt of the compressible pumping chamber [Pa/s] (MODEL.md §3.3)."""
     rho_ch = density(P_ch, d)
     return d.beta * (rho_ch * d.A_ch * v_p - m_out + m_in) / (rho_ch * d.A_ch * (d.L_ch - x_p))
 
@@ -144,4 +144,3 @@ def line_lumps(P, Q, Q_in, P_end, L_return, d):
 def accumulator(Q_l, m_in, d):
     """Return dP_acc/dt = K_acc (Q_l - m_in/rho0) / A_acc^2 (MODEL.md §3.9)."""
     return d.K_acc * (Q_l - m_in / d.rho0) / (d.A_acc * d.A_acc)
-

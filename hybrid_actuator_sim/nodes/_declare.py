@@ -64,4 +64,3 @@ def declare_physics(node, params):
         if got != value:
             overrides[name] = got
     return overrides
-

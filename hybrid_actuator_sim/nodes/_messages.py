@@ -7,7 +7,11 @@ from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 
 from ..simulator import TRACE_SIGNALS
 
-__all__ = ['stamp', 'joint_states', 'valves', 'pressure', 'trace', 'diagnostics']
+__all__ = ['COMMAND_NAMES', 'stamp', 'joint_states', 'valves', 'commands', 'pressure',
+           'trace', 'diagnostics']
+
+#: Names of the ``commands`` JointState entries (position = value, SI units).
+COMMAND_NAMES = ['drive_frequency', 'drive_amplitude', 'load_force', 'load_mass']
 
 
 def stamp(t_s):
@@ -29,6 +33,14 @@ def valves(out, time_msg):
     return JointState(header=_header(time_msg), name=['discharge_reed', 'intake_reed'],
                       position=[out.r_out, out.r_in], velocity=[out.rdot_out, out.rdot_in],
                       effort=[])
+
+
+def commands(c, time_msg):
+    """Return the commands in effect as a JointState: f [Hz], a [1], F_ext [N], m_L [kg]."""
+    return JointState(header=_header(time_msg), name=COMMAND_NAMES,
+                      position=[float(c.frequency_hz[0]), float(c.amplitude[0]),
+                                float(c.external_force_n[0]), float(c.load_mass_kg[0])],
+                      velocity=[], effort=[])
 
 
 def pressure(value_pa, time_msg, frame_id):

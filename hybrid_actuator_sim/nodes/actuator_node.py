@@ -64,6 +64,9 @@ class ActuatorNode(Node):
 
         self._pub_joints = self.create_publisher(JointState, 'joint_states', STATE_QOS)
         self._pub_valves = self.create_publisher(JointState, 'valves', STATE_QOS)
+        # The commands in effect, stamped with the tick that applied them (on change).
+        self._pub_commands = self.create_publisher(JointState, 'commands', STATE_QOS)
+        self._applied = None
         self._pub_p = {name: self.create_publisher(FluidPressure, f'pressure/{name}', STATE_QOS)
                        for name in ('chamber', 'manifold', 'return', 'accumulator')}
         self._pub_trace = self.create_publisher(Float64MultiArray, 'trace', STATE_QOS) \
@@ -189,6 +192,9 @@ class ActuatorNode(Node):
         if self._pub_clock is not None:
             self._pub_clock.publish(Clock(clock=t))
         self._pub_joints.publish(msgs.joint_states(out, t))
+        if self.simulator.commands is not self._applied:
+            self._applied = self.simulator.commands
+            self._pub_commands.publish(msgs.commands(self._applied, t))
         self._pub_valves.publish(msgs.valves(out, t))
         for name, value in (('chamber', out.P_ch), ('manifold', out.P_h),
                             ('return', out.P_l), ('accumulator', out.P_acc)):

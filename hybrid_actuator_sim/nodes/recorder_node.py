@@ -27,6 +27,7 @@ __all__ = ['ACTUATOR_TOPICS', 'RecorderNode', 'main']
 ACTUATOR_TOPICS = {
     'joint_states': 'sensor_msgs/msg/JointState',
     'valves': 'sensor_msgs/msg/JointState',
+    'commands': 'sensor_msgs/msg/JointState',
     'pressure/chamber': 'sensor_msgs/msg/FluidPressure',
     'pressure/manifold': 'sensor_msgs/msg/FluidPressure',
     'pressure/return': 'sensor_msgs/msg/FluidPressure',
@@ -41,7 +42,7 @@ ACTUATOR_TOPICS = {
 #: State topics of actuator_node are transient-local: asking the same gets their history
 #: from before discovery completed. Every other topic (inputs from anyone's volatile
 #: publishers) is recorded volatile, which matches any publisher.
-LATCHED_TOPICS = ('joint_states', 'valves', 'pressure/chamber', 'pressure/manifold',
+LATCHED_TOPICS = ('joint_states', 'valves', 'commands', 'pressure/chamber', 'pressure/manifold',
                   'pressure/return', 'pressure/accumulator', 'trace')
 QOS = QoSProfile(depth=1000, history=HistoryPolicy.KEEP_LAST,
                  reliability=ReliabilityPolicy.RELIABLE)
