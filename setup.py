@@ -2,6 +2,7 @@
 
 from glob import glob
 import os
+import sys
 
 from setuptools import find_packages, setup
 
@@ -12,21 +13,30 @@ package_name = 'hybrid_actuator_sim'
 ROS_WHEELS = [
     'ros-rclpy', 'ros-std-msgs', 'ros-sensor-msgs', 'ros-diagnostic-msgs',
     'ros-rosgraph-msgs', 'ros-std-srvs', 'ros-rmw-fastrtps-cpp',
+    'ros-ament-flake8', 'ros-ament-pep257',  # the ament_python linter tests
 ]
+
+DATA_FILES = [
+    ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+    ('share/' + package_name, ['package.xml']),
+    ('share/' + package_name + '/config', glob('config/*.yaml')),
+    ('share/' + package_name + '/config/presets', glob('config/presets/*.yaml')),
+    ('share/' + package_name + '/launch', glob('launch/*.launch.py')),
+]
+# A wheel (pip) puts console scripts in bin/, but 'ros2 run' looks in lib/<package>/: ship
+# small wrappers there. colcon builds with setup.cfg's install_scripts into lib/<package>/
+# already, so they are left out of its (non-wheel) builds.
+if any(cmd in sys.argv for cmd in ('bdist_wheel', 'editable_wheel')):
+    DATA_FILES.append(('lib/' + package_name, glob('scripts/lib/*')))
 
 setup(
     name=package_name,
     version='0.1.0',
     packages=find_packages(exclude=['test', 'test.*']),
-    data_files=[
-        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
-        ('share/' + package_name, ['package.xml']),
-        ('share/' + package_name + '/config', glob('config/*.yaml')),
-        ('share/' + package_name + '/config/presets', glob('config/presets/*.yaml')),
-    ],
+    data_files=DATA_FILES,
     install_requires=['setuptools', 'numpy', 'scipy', 'PyYAML'],
     extras_require={
-        'test': ['pytest', 'flake8', 'pydocstyle'],
+        'test': ['pytest', 'colcon-common-extensions'],
         'plot': ['matplotlib'],
         'mcap': ['mcap', 'mcap-ros2-support'],
         'ros': ROS_WHEELS,

@@ -1,4 +1,5 @@
-"""actuator_node in real time: achieved real-time factor, message rates, overruns.
+"""
+actuator_node in real time: achieved real-time factor, message rates, overruns.
 
 Starts the installed actuator_node (pmn_pt, publish_rate 1000 Hz, trace on at 20 kHz,
 wall clock), drives it at 600 Hz for DURATION seconds of wall time from an rclpy

@@ -1,4 +1,5 @@
-"""Real-time factor and accuracy of the real-time method against RK4 at 1 us.
+"""
+Real-time factor and accuracy of the real-time method against RK4 at 1 us.
 
 For every preset at 100, 200, ... 1000 Hz (no load, full amplitude, 20 cycles from rest):
 the real-time factor (simulated seconds per wall second, one core) of the ``staggered``

@@ -1,4 +1,5 @@
-"""Sweep wall time: one vectorised RK4 batch against the same cases one by one.
+"""
+Sweep wall time: one vectorised RK4 batch against the same cases one by one.
 
 PMN reference set, RK4 at 1 us, 500-1000 Hz in 100 Hz steps, 5 cycles each: as one numpy
 batch (state array cases x states), case by case, and as a batch split over 2 processes;

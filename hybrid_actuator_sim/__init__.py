@@ -1,4 +1,5 @@
-"""Real-time simulator of a hybrid electro-hydraulic actuator (smart-material pump + reeds).
+"""
+Real-time simulator of a hybrid electro-hydraulic actuator (smart-material pump + reeds).
 
 ``hybrid_actuator_sim.model`` is the physics (MODEL.md), ``integrators`` the time steppers,
 ``analysis`` the sweep and load-line tools, ``cli`` the command-line entry points and

@@ -1,4 +1,5 @@
-"""Pacing a tick loop to the wall clock, without drift, and saying when it cannot keep up.
+"""
+Pacing a tick loop to the wall clock, without drift, and saying when it cannot keep up.
 
 The pacer counts ticks against a fixed start time, so a late tick is caught up by running
 the owed ticks back to back (an overrun) and the simulation does not drift behind the

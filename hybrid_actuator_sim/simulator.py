@@ -1,4 +1,5 @@
-"""The actuator as a virtual device: commands in, ticks of integration, named outputs.
+"""
+The actuator as a virtual device: commands in, ticks of integration, named outputs.
 
 This is what the ROS node drives, with no ROS in it: it validates commands (a bad one
 raises ``ValueError`` naming the input and its range, and the last good command stays),
@@ -47,7 +48,8 @@ class Outputs:
 
 
 class ActuatorSimulator:
-    """One actuator stepped in ticks.
+    """
+    One actuator stepped in ticks.
 
     Parameters
     ----------
@@ -63,6 +65,7 @@ class ActuatorSimulator:
         Duration of one tick [s] (1/publish_rate); a whole number of steps.
     trace_every : int
         Record every n-th step into the tick's trace (0: no trace).
+
     """
 
     def __init__(self, params, method='staggered', step_s=None, lumps='realtime',
@@ -152,7 +155,8 @@ class ActuatorSimulator:
         return self.integrator.status == 'running'
 
     def tick(self):
-        """Integrate one tick; return ``trace`` rows (n, len(TRACE_SIGNALS)) or None.
+        """
+        Integrate one tick; return ``trace`` rows (n, len(TRACE_SIGNALS)) or None.
 
         If the integration diverges the drive is stopped and the state is kept as it was
         at the start of the tick; ``healthy`` turns false until :meth:`reset`.

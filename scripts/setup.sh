@@ -6,4 +6,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv
 fi
-.venv/bin/python -m pip install --quiet --disable-pip-version-check -e '.[test,plot,mcap,ros]'
+# A regular install (not -e): setuptools' editable installs skip data_files, and the
+# share/ configs and lib/hybrid_actuator_sim/ wrappers must land in the prefix. pip
+# rebuilds a local directory every time, so the installed copy is always current.
+.venv/bin/python -m pip install --quiet --disable-pip-version-check '.[test,plot,mcap,ros]'

@@ -1,4 +1,5 @@
-"""Real ROS 2 test helpers: start nodes as subprocesses, talk to them with an rclpy probe.
+"""
+Real ROS 2 test helpers: start nodes as subprocesses, talk to them with an rclpy probe.
 
 Every wait is bounded; nodes are stopped (SIGINT, then SIGKILL) even when a test fails.
 """
@@ -98,7 +99,8 @@ class Probe:
         self._pubs[topic].publish(msg)
 
     def wait_for_subscribers(self, topic, msg_type, count=1, timeout=10.0):
-        """Wait until our publisher on ``topic`` is matched by ``count`` subscriptions.
+        """
+        Wait until our publisher on ``topic`` is matched by ``count`` subscriptions.
 
         Matching (not just graph presence) is what makes the first message arrive.
         """

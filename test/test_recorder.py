@@ -42,7 +42,8 @@ def _wait_recording(log_path, timeout=20.0):
 
 
 def _record(tmp, seconds, commands=(), recorder_args=(), kill_recorder=False):
-    """Run recorder + node for ``seconds`` wall, publishing ``commands`` [(delay, topic, v)].
+    """
+    Run recorder + node for ``seconds`` wall, publishing ``commands`` [(delay, topic, v)].
 
     Returns (node_published_ticks, recorder exit code, node log, recorder log).
     """

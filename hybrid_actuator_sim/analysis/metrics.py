@@ -1,4 +1,5 @@
-"""Performance figures of a run: mean velocity, flow, blocked force, maximum power.
+"""
+Performance figures of a run: mean velocity, flow, blocked force, maximum power.
 
 MODEL.md §3.10 and §6: the mean output velocity is the slope of the least-squares line
 through x_L(t); blocked force extrapolates the force-velocity load line to zero velocity;
@@ -36,7 +37,8 @@ def flow_rate(velocity_m_s, derived):
 
 
 def load_line(load_kg, velocity_m_s):
-    """Fit the force-velocity line v = v0 + k F through hung loads F = m g.
+    """
+    Fit the force-velocity line v = v0 + k F through hung loads F = m g.
 
     Returns
     -------
@@ -47,6 +49,7 @@ def load_line(load_kg, velocity_m_s):
     ------
     ValueError
         With fewer than two distinct loads, or a line that does not fall with load.
+
     """
     F = G * np.asarray(load_kg, dtype=float)
     v = np.asarray(velocity_m_s, dtype=float)
@@ -70,7 +73,8 @@ def max_power(F_block, v_no_load):
 
 
 class SlopeAccumulator:
-    """Running least-squares slope of x(t) for a batch, without storing the samples.
+    """
+    Running least-squares slope of x(t) for a batch, without storing the samples.
 
     Sums are taken about a reference point (t0, x0) to keep the cancellation small.
     ``add(t, x, mask)`` adds a block of samples, per case where ``mask`` is true.

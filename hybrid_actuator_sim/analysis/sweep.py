@@ -1,4 +1,5 @@
-"""Frequency and load sweeps: many independent runs from rest, as one vectorised batch.
+"""
+Frequency and load sweeps: many independent runs from rest, as one vectorised batch.
 
 Each case (frequency f, hung load m_L) runs ``cycles`` pumping cycles from the rest state;
 its figures are the mean velocity (slope over the whole run), the steady velocity (slope
@@ -47,11 +48,13 @@ def sweep_cases(frequencies_hz, loads_kg=(0.0,)):
 def run_sweep(params, frequencies_hz, loads_kg=(0.0,), amplitude=1.0, cycles=10,
               method='rk4', step_s=None, mode='batch', jobs=1, progress=None, preset='',
               lumps='preset'):
-    """Run a sweep and return one dict per case with the keys of ``CSV_COLUMNS``.
+    """
+    Run a sweep and return one dict per case with the keys of ``CSV_COLUMNS``.
 
     Parameters
     ----------
     params : ActuatorParameters
+        The parameter set.
     frequencies_hz, loads_kg : sequences of float
         Pumping frequencies f [Hz] (> 0) and hung loads m_L [kg] (>= 0); every pair runs.
     amplitude : float
@@ -71,6 +74,7 @@ def run_sweep(params, frequencies_hz, loads_kg=(0.0,), amplitude=1.0, cycles=10,
     lumps : {'preset', 'realtime'}
         'realtime' gives the staggered method the lump counts it affords at its step
         (as the node does); 'preset' keeps the parameter set's own.
+
     """
     cases = sweep_cases(frequencies_hz, loads_kg)
     if method not in METHODS:
@@ -130,7 +134,8 @@ def _balanced_groups(cases, cycles, jobs):
 
 
 def _run_batch(params, cases, amplitude, cycles, method, step_s, preset, progress=None):
-    """Run ``cases`` as one batch; return their rows (order of completion).
+    """
+    Run ``cases`` as one batch; return their rows (order of completion).
 
     Single-case methods (``batched = False``) run the cases one after another.
     """

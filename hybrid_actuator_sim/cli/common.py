@@ -1,4 +1,5 @@
-"""Argument types and the progress bar shared by the command-line tools.
+"""
+Argument types and the progress bar shared by the command-line tools.
 
 The ``type=`` functions validate while parsing, so bad input fails before any simulation
 starts, with a message naming the value and the allowed range.

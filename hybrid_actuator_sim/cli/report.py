@@ -1,4 +1,5 @@
-"""``hybrid-actuator-report``: summary, CSV and plots of a recorded MCAP log.
+"""
+``hybrid-actuator-report``: summary, CSV and plots of a recorded MCAP log.
 
 The work is in :mod:`hybrid_actuator_sim.logs.report`; this parses the arguments.
 """

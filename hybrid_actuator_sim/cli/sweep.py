@@ -1,4 +1,5 @@
-"""``hybrid-actuator-sweep``: velocity against frequency (and load) from the model.
+"""
+``hybrid-actuator-sweep``: velocity against frequency (and load) from the model.
 
 The work is :func:`hybrid_actuator_sim.analysis.sweep.run_sweep`; this module parses and
 validates the arguments, shows a progress bar on stderr and writes the table, CSV and PNG.

@@ -1,4 +1,5 @@
-"""Fixed-step integrators of the actuator model, selectable by name.
+"""
+Fixed-step integrators of the actuator model, selectable by name.
 
 ``make_integrator('rk4', derived, commands, step_s)`` builds one; ``METHODS`` lists them.
 """

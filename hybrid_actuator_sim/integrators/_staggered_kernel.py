@@ -1,4 +1,5 @@
-"""Source generator of the staggered method's hot loop, specialised to one parameter set.
+"""
+Source generator of the staggered method's hot loop, specialised to one parameter set.
 
 CPython spends most of a small-float loop on name lookups, list indexing and loop
 bookkeeping, not on arithmetic. So the loop is written out for the actual lump layout: every
@@ -155,7 +156,8 @@ def _lit(value):
 
 
 def generate_kernel(d, h, reed_transition):
-    """Return ``(source, namespace)`` of the hot loop for derived quantities ``d``, step h.
+    """
+    Return ``(source, namespace)`` of the hot loop for derived quantities ``d``, step h.
 
     ``reed_transition`` is the 2x2 transition (R00, R01, R10, R11) of the reed oscillator.
     """

@@ -1,4 +1,5 @@
-"""Base class of the fixed-step integrators: the per-step hooks of MODEL.md §5.
+"""
+Base class of the fixed-step integrators: the per-step hooks of MODEL.md §5.
 
 A method fills one hook, ``_step_impl``; the base's :meth:`FixedStepIntegrator.step` does
 the bookkeeping around it, in the reference order: hold the reed commands (from the state
@@ -22,7 +23,8 @@ MIN_STEPS_PER_CYCLE = 20
 
 
 class FixedStepIntegrator:
-    """Integrate a batch of independent cases of the actuator model at a fixed step.
+    """
+    Integrate a batch of independent cases of the actuator model at a fixed step.
 
     Parameters
     ----------
@@ -46,6 +48,7 @@ class FixedStepIntegrator:
         'running' or 'failed'; ``message`` says why a case failed, ``failed`` which.
     nstep, nfev : int
         Steps taken and right-hand-side evaluations (per batch), for benchmarks.
+
     """
 
     name = None
@@ -139,7 +142,8 @@ class FixedStepIntegrator:
         return int(round(duration_s / self.h))
 
     def advance(self, duration_s, record_every=0):
-        """Integrate ``duration_s`` seconds (rounded to whole steps); return the samples.
+        """
+        Integrate ``duration_s`` seconds (rounded to whole steps); return the samples.
 
         Every ``record_every``-th state is recorded (0: none). Stops early when the
         integration fails (see ``status``).
@@ -149,6 +153,7 @@ class FixedStepIntegrator:
         t : ndarray, shape (n_samples,)
             Sample times [s].
         y : ndarray, shape (n_samples, n_cases, n_states)
+
         """
         ts, ys = [], []
         for k in range(1, self.steps_for(duration_s) + 1):

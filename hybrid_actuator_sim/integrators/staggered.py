@@ -1,4 +1,5 @@
-"""The real-time method: a staggered semi-implicit step in straight-line scalar Python.
+"""
+The real-time method: a staggered semi-implicit step in straight-line scalar Python.
 
 One case at a time, every state a Python float local, one pass per step (no stages):
 
@@ -40,7 +41,8 @@ _H_OMEGA = 1.6
 
 
 def realtime_lumps(params, step_s):
-    """Return the lump counts the staggered method can afford at ``step_s`` (a dict).
+    """
+    Return the lump counts the staggered method can afford at ``step_s`` (a dict).
 
     The symplectic drift/kick of a lump ladder is stable while h omega < 2, and the
     highest mode of a lump of length L/N is omega ~ 2 c N / L (c = sqrt(beta/rho0)), so each
@@ -60,7 +62,8 @@ def realtime_lumps(params, step_s):
 
 
 def check_lump_stability(params, step_s):
-    """Raise ``ValueError`` if a segment's lumps are too short for the step to be stable.
+    """
+    Raise ``ValueError`` if a segment's lumps are too short for the step to be stable.
 
     Estimated highest mode: omega = 2 c N / L for N > 1 lumps, c / L for a single lump;
     the drift/kick pair needs h omega < 2. The driven side is sub-cycled near the far stop
@@ -87,7 +90,8 @@ def _reed_transition(omega_r, zeta_r, h):
 
 
 class Staggered:
-    """Staggered semi-implicit fixed-step integrator of one case (see module docstring).
+    """
+    Staggered semi-implicit fixed-step integrator of one case (see module docstring).
 
     Same interface as :class:`~hybrid_actuator_sim.integrators.base.FixedStepIntegrator`
     for one case: ``t``, ``y`` (shape (1, n_states)), ``phase``, ``status``, ``message``,
@@ -173,7 +177,8 @@ class Staggered:
         self.advance(self.h)
 
     def advance(self, duration_s, record_every=0):
-        """Integrate ``duration_s`` seconds (whole steps); return recorded samples.
+        """
+        Integrate ``duration_s`` seconds (whole steps); return recorded samples.
 
         Returns ``(t, y)`` with shapes (n_samples,) and (n_samples, 1, n_states), every
         ``record_every``-th step (0: none), as the batch integrators do.

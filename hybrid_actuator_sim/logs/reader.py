@@ -1,4 +1,5 @@
-"""Reading recorded logs back: decoded messages, and recovery of a truncated file.
+"""
+Reading recorded logs back: decoded messages, and recovery of a truncated file.
 
 A file whose writer was killed has no summary or index. The seeking reader refuses it,
 but every complete chunk is still there: :func:`recover_messages` streams the records
@@ -29,7 +30,8 @@ def is_complete(path):
 
 
 def recover_messages(path, topics=None):
-    """Yield ``(topic, log_time_ns, publish_time_ns, ros_msg)`` from every complete chunk.
+    """
+    Yield ``(topic, log_time_ns, publish_time_ns, ros_msg)`` from every complete chunk.
 
     Works on complete files too (in file order). Decoding uses the schemas stored in the
     file, so no ROS install is needed.

@@ -1,4 +1,5 @@
-"""Offline review of a recorded run: summary, CSV export and plots.
+"""
+Offline review of a recorded run: summary, CSV export and plots.
 
 :func:`load_log` reads an MCAP log (complete, or truncated by a killed recorder: then every
 complete chunk) into per-topic arrays; :func:`summarize` gives the duration, message
@@ -43,7 +44,8 @@ class Log:
 
 
 def load_log(paths):
-    """Read one file or a split series into a :class:`Log`, merged in log-time order.
+    """
+    Read one file or a split series into a :class:`Log`, merged in log-time order.
 
     A truncated file yields its complete chunks (and the log is marked incomplete).
     """
@@ -66,7 +68,8 @@ def _shaft(log):
 
 
 def _segments(log):
-    """Return [(start, end, {command: value})] of constant commands, in simulation time [s].
+    """
+    Return [(start, end, {command: value})] of constant commands, in simulation time [s].
 
     From the node's ``commands`` topic (stamped with the tick that applied them). A log
     without it falls back to the input topics' reception times mapped onto the shaft

@@ -1,4 +1,5 @@
-"""ros2msg schema text for MCAP: a message definition with all its dependencies.
+"""
+ros2msg schema text for MCAP: a message definition with all its dependencies.
 
 The ``.msg`` files are read from ``<prefix>/share/<pkg>/msg/`` for every prefix on
 ``AMENT_PREFIX_PATH`` and the running interpreter's prefix (the PyPI ROS wheels install

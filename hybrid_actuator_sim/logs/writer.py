@@ -1,4 +1,5 @@
-"""MCAP writer for serialized ROS 2 messages: ros2 profile, ros2msg schemas, splitting.
+"""
+MCAP writer for serialized ROS 2 messages: ros2 profile, ros2msg schemas, splitting.
 
 Messages arrive as CDR bytes and are written as they are. Files are chunked and
 compressed (zstd by default); with ``split_size_bytes`` or ``split_duration_s`` the log
@@ -22,7 +23,8 @@ def header_stamp_ns(cdr):
 
 
 class McapLogWriter:
-    """Write serialized messages of several topics into one MCAP log (or a split series).
+    """
+    Write serialized messages of several topics into one MCAP log (or a split series).
 
     Parameters
     ----------
@@ -33,6 +35,7 @@ class McapLogWriter:
         Target chunk size [bytes]; a recorder killed mid-write loses at most one chunk.
     split_size_bytes, split_duration_s : float
         Start a new file past this size or log-time span; 0 disables.
+
     """
 
     def __init__(self, path, compression='zstd', chunk_size=1 << 20, split_size_bytes=0,

@@ -1,4 +1,5 @@
-"""The actuator model of MODEL.md: parameters, derived quantities, state layout, dynamics.
+"""
+The actuator model of MODEL.md: parameters, derived quantities, state layout, dynamics.
 
 Plain numpy, no ROS. See :func:`derive` for the quantities computed once per parameter
 set and :func:`rhs` for the right-hand side.

@@ -1,4 +1,5 @@
-"""Derived quantities of a parameter set, computed once (areas, stiffnesses, omega_r, lines).
+"""
+Derived quantities of a parameter set, computed once (areas, stiffnesses, omega_r, lines).
 
 The right-hand side only reads these; nothing here is recomputed per step, as Hopsan
 computes its characteristic impedances in ``initialize()``.
@@ -85,7 +86,8 @@ class Derived:
 
 
 def input_gains(params, frequency_hz):
-    """Return ``(G_ac, G_dc)`` of the amplifier and coil or stack at f (MODEL.md §3.1).
+    """
+    Return ``(G_ac, G_dc)`` of the amplifier and coil or stack at f (MODEL.md §3.1).
 
     ``frequency_hz`` may be a float or an array.
     """

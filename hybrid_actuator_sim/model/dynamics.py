@@ -1,4 +1,5 @@
-"""The full right-hand side of MODEL.md §3, wired from the subsystem functions.
+"""
+The full right-hand side of MODEL.md §3, wired from the subsystem functions.
 
 ``dynamics`` is the public, validating entry; ``rhs`` trusts its inputs and is what the
 integrators call. The per-step hooks of MODEL.md §5 live here too: the held commands (drive
@@ -40,7 +41,8 @@ def check_commands(frequency_hz, amplitude, load_mass_kg=0.0, external_force_n=0
 
 @dataclass
 class Commands:
-    """Operating point of each case: arrays of shape (n_cases,) or floats.
+    """
+    Operating point of each case: arrays of shape (n_cases,) or floats.
 
     Attributes
     ----------
@@ -48,6 +50,7 @@ class Commands:
     amplitude : commanded drive a as a fraction of the rated drive [0, 1].
     load_mass_kg : hung mass m_L carried by the shaft [kg]; adds m_L g to F_ext.
     external_force_n : further external force on the shaft [N], positive opposes extension.
+
     """
 
     frequency_hz: np.ndarray
@@ -79,7 +82,8 @@ class HeldCommands:
 
 
 def held_commands(y, phase_end, amplitude, G_ac, G_dc, d):
-    """Return the :class:`HeldCommands` for the step starting at state ``y``.
+    """
+    Return the :class:`HeldCommands` for the step starting at state ``y``.
 
     The reed commands come from the state at the step's start; the drive u from the drive
     phase at the step's end (MODEL.md §5).
@@ -94,16 +98,20 @@ def held_commands(y, phase_end, amplitude, G_ac, G_dc, d):
 
 
 def rhs(y, held, F_ext, m_L, d):
-    """Return dy/dt of MODEL.md §3 for state(s) ``y`` (no checks; integrators call this).
+    """
+    Return dy/dt of MODEL.md §3 for state(s) ``y`` (no checks; integrators call this).
 
     Parameters
     ----------
     y : ndarray, shape (n_states,) or (n_cases, n_states)
+        State(s), laid out as ``d.layout``.
     held : HeldCommands
         Drive u and reed commands r_c, held through the step.
     F_ext, m_L : float or ndarray, shape (n_cases,)
         External force [N] and carried load mass [kg].
     d : Derived
+        Derived quantities of the parameter set.
+
     """
     lay = d.layout
     (V, x_p, v_p, x_L, v_L, P_acc, P_ch, P_h, m_out, m_in,
@@ -136,7 +144,8 @@ def rhs(y, held, F_ext, m_L, d):
 
 
 def apply_constraints(y, d):
-    """Apply MODEL.md §5's post-step clamps to ``y`` in place, in the reference order.
+    """
+    Apply MODEL.md §5's post-step clamps to ``y`` in place, in the reference order.
 
     1. End stops: x_L clipped to [x_L0, L_o - x_L0] (the 5 mm dead volume at each end keeps
        the driving-side and driven-side volumes finite), v_L zeroed there.
@@ -163,7 +172,8 @@ def apply_constraints(y, d):
 
 
 def dynamics(t, y, commands, d):
-    """Return dy/dt at time t [s] for state(s) y under ``commands``, with checks.
+    """
+    Return dy/dt at time t [s] for state(s) y under ``commands``, with checks.
 
     The drive phase is 2 pi f t (constant frequency from t = 0) and the reed commands come
     from ``y`` itself, i.e. the derivative at the start of a reference step.
@@ -171,14 +181,19 @@ def dynamics(t, y, commands, d):
     Parameters
     ----------
     t : float
+        Time [s]; sets the drive phase 2 pi f t.
     y : array_like, shape (n_states,) or (n_cases, n_states)
+        State(s), laid out as ``d.layout``.
     commands : Commands
+        Operating point of each case.
     d : Derived
+        Derived quantities of the parameter set.
 
     Raises
     ------
     ValueError
         If ``y`` has the wrong length for the lump counts or is not finite.
+
     """
     y = np.asarray(y, dtype=float)
     n = layout_for(d.params).n_states

@@ -1,4 +1,5 @@
-"""Physical parameters of the actuator (MODEL.md §4), validated on construction.
+"""
+Physical parameters of the actuator (MODEL.md §4), validated on construction.
 
 One frozen dataclass holds every physical constant of a parameter set, in SI units. Each
 field carries its MODEL.md symbol, unit, description and allowed range as metadata, so the
@@ -38,7 +39,8 @@ def _p(default, unit, symbol, description, low=0.0, high=_INF, low_open=True, ki
 
 @dataclass(frozen=True)
 class ActuatorParameters:
-    """All physical constants of one actuator, SI units (MODEL.md §4).
+    """
+    All physical constants of one actuator, SI units (MODEL.md §4).
 
     Defaults are the validated PMN-32%PT reference set (``pmn_pt``, 400 V input). Every
     field is checked on construction; a value outside its range raises ``ValueError``
@@ -219,7 +221,8 @@ def _coerce(name, value):
 
 
 def parse_override(text):
-    """Parse ``key=value`` into ``(key, value)``, with the value typed as the field is.
+    """
+    Parse ``key=value`` into ``(key, value)``, with the value typed as the field is.
 
     Raises ``ValueError`` naming the key when it is unknown or the value does not parse.
     """
@@ -247,16 +250,21 @@ def parse_override(text):
 
 
 def _presets_dir():
-    """Return the folder holding the preset YAML (source tree or installed share)."""
+    """Return the folder holding the preset YAML: the source tree or an installed share.
+
+    Installed copies are looked up under the prefix this module lives in
+    (``<prefix>/lib/pythonX.Y/site-packages/...``: pip and colcon alike), every
+    ``AMENT_PREFIX_PATH`` entry and the interpreter's prefix.
+    """
+    import sys
+
     here = os.path.dirname(os.path.abspath(__file__))
-    candidates = [os.path.join(here, '..', '..', 'config', 'presets'),
-                  os.path.join(here, '..', 'config', 'presets')]
-    try:  # installed with colcon or pip data_files
-        import sys
-        candidates.append(os.path.join(sys.prefix, 'share', 'hybrid_actuator_sim', 'config',
-                                       'presets'))
-    except Exception:  # pragma: no cover - sys is always there
-        pass
+    share = os.path.join('share', 'hybrid_actuator_sim', 'config', 'presets')
+    prefixes = [os.path.join(here, *[os.pardir] * 5)]
+    prefixes += [p for p in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep) if p]
+    prefixes.append(sys.prefix)
+    candidates = [os.path.join(here, os.pardir, os.pardir, 'config', 'presets')]
+    candidates += [os.path.join(p, share) for p in prefixes]
     for c in candidates:
         if os.path.isdir(c):
             return os.path.normpath(c)
@@ -283,7 +291,8 @@ def preset_path(name_or_path):
 
 
 def load_preset(name_or_path, **overrides):
-    """Load a preset YAML by name (``config/presets/NAME.yaml``) or path.
+    """
+    Load a preset YAML by name (``config/presets/NAME.yaml``) or path.
 
     The file holds ``parameters:`` (a mapping of field names to SI values) and free-text
     ``description`` and ``source``; an unknown key is an error. ``overrides`` replace
@@ -292,6 +301,7 @@ def load_preset(name_or_path, **overrides):
     Returns
     -------
     ActuatorParameters
+
     """
     import yaml
 

@@ -1,4 +1,5 @@
-"""State layout of the actuator model, defined once (MODEL.md §2), and the initial state.
+"""
+State layout of the actuator model, defined once (MODEL.md §2), and the initial state.
 
 A state vector holds 14 scalar states followed by the line-lump pressures and then the
 line-lump volume flows, segment after segment (discharge port, manifold tube, tube exit,
@@ -79,7 +80,8 @@ def layout_for(params):
 
 
 def initial_state(derived, n_cases=None):
-    """Return the rest state at the bias pressure (MODEL.md §3.10).
+    """
+    Return the rest state at the bias pressure (MODEL.md §3.10).
 
     Everything at rest at P_b, x_L = x_L0, V = 0 and x_p at the static balance of the bias
     pressure on the piston: ``0 = -K_a x_p - P_b A_ch - K_s x_p``.
@@ -87,6 +89,7 @@ def initial_state(derived, n_cases=None):
     Returns
     -------
     y0 : ndarray, shape (n_states,) or (n_cases, n_states)
+
     """
     layout = layout_for(derived.params)
     y = np.zeros(layout.n_states)

@@ -1,4 +1,5 @@
-"""One function per subsystem of MODEL.md §3: each returns the derivatives of its states.
+"""
+One function per subsystem of MODEL.md §3: each returns the derivatives of its states.
 
 Every function takes plain floats or numpy arrays (a batch of cases broadcasts) and the
 :class:`~hybrid_actuator_sim.model.derived.Derived` quantities ``d``. Locals are spelled as
@@ -31,7 +32,8 @@ def density(P, d):
 
 
 def drive_signal(phase, amplitude, G_ac, G_dc, d):
-    """Return u = |V_rated a (G_dc - G_ac cos(phase)) / 2|, V (MODEL.md §3.1).
+    """
+    Return u = |V_rated a (G_dc - G_ac cos(phase)) / 2|, V (MODEL.md §3.1).
 
     ``phase`` = 2 pi f t for a constant frequency; the integrators carry it as an
     accumulated phase so a frequency change does not jump the signal.
@@ -45,7 +47,8 @@ def input_lag(V, u, d):
 
 
 def pump_piston(V, x_p, v_p, P_ch, d):
-    """Return dv_p/dt of the active material and pumping piston (MODEL.md §3.2).
+    """
+    Return dv_p/dt of the active material and pumping piston (MODEL.md §3.2).
 
     ``(m_p + m_a/3) dv_p/dt = K_a (x_free - x_p) - P_ch A_ch - K_s x_p - c_p v_p`` with
     ``x_free = d_A V L_a``.
@@ -66,7 +69,8 @@ def driving_side(P_h, x_L, v_L, Q_h, d):
 
 
 def shaft(v_L, P_h, P_l1, F_ext, m_L, d):
-    """Return dv_L/dt of the output shaft with Karnopp stiction (MODEL.md §3.5).
+    """
+    Return dv_L/dt of the output shaft with Karnopp stiction (MODEL.md §3.5).
 
     ``F = (P_h - P_l1) A_o - F_ext``; while |v_L| < v_min the friction cancels F up to
     +-F_s (zero acceleration, velocity kept as in the original), else it is F_d sign(v_L).
@@ -88,7 +92,8 @@ def reed(r, rdot, r_c, d):
 
 
 def discharge_flow(m_out, r_out, P_ch, P_port1, d):
-    """Return dm_out/dt through the discharge reed port (MODEL.md §3.7).
+    """
+    Return dm_out/dt through the discharge reed port (MODEL.md §3.7).
 
     Zero while the reed is shut (r_out <= r_min): the K_v/r loss would be unbounded.
     """
@@ -110,7 +115,8 @@ def intake_flow(m_in, r_in, P_acc, P_ch, d):
 
 
 def line_lumps(P, Q, Q_in, P_end, L_return, d):
-    """Return (dP/dt, dQ/dt) of all line lumps (MODEL.md §3.8).
+    """
+    Return (dP/dt, dQ/dt) of all line lumps (MODEL.md §3.8).
 
     Parameters
     ----------
@@ -122,6 +128,9 @@ def line_lumps(P, Q, Q_in, P_end, L_return, d):
         Pressure beyond each segment's last lump [Pa].
     L_return : ndarray, shape (...)
         Current driven-side length L_o - x_L [m].
+    d : Derived
+        Derived quantities (lump areas, lengths, losses).
+
     """
     first, last = d.segment_first, d.segment_last
     Q_up = np.empty_like(Q)

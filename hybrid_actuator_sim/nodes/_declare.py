@@ -1,4 +1,5 @@
-"""Declaring ROS parameters with descriptors, and refusing bad values with a clear log line.
+"""
+Declaring ROS parameters with descriptors, and refusing bad values with a clear log line.
 
 A value from the YAML or the command line that is out of range or of the wrong type is
 refused with one ERROR line naming the parameter, the value and the allowed range; the
@@ -43,7 +44,8 @@ def declare(node, name, default, description, low=None, high=None, read_only=Fal
 
 
 def declare_physics(node, params):
-    """Declare ``physics.<field>`` for every physical parameter; return the overrides.
+    """
+    Declare ``physics.<field>`` for every physical parameter; return the overrides.
 
     Defaults are the preset's values, so ``ros2 param describe`` shows the set in use.
     Returns the values that differ from the preset.

@@ -52,7 +52,8 @@ def pressure(value_pa, time_msg, frame_id):
 
 
 def trace(rows):
-    """Return a tick's sub-samples as Float64MultiArray, shape (samples, signals).
+    """
+    Return a tick's sub-samples as Float64MultiArray, shape (samples, signals).
 
     ``layout.dim[1].label`` lists the signal names in column order (SI units):
     ``t,x_L,v_L,P_ch,P_h,P_l,P_acc,r_out,r_in,V``.

@@ -1,4 +1,5 @@
-"""Run a node until Ctrl-C or SIGTERM, treating the shutdown race as a normal exit.
+"""
+Run a node until Ctrl-C or SIGTERM, treating the shutdown race as a normal exit.
 
 rclpy shuts the context down from its signal handler; a timer callback that is publishing
 at that moment then fails with an RCLError ("context is invalid"). That is the end of the

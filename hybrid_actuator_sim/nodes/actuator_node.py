@@ -1,4 +1,5 @@
-"""actuator_node: the simulated actuator as a ROS 2 node (see INTERFACE.md).
+"""
+actuator_node: the simulated actuator as a ROS 2 node (see INTERFACE.md).
 
 The node maps messages and parameters to :class:`~hybrid_actuator_sim.simulator.
 ActuatorSimulator` and its outputs back to messages; pacing is

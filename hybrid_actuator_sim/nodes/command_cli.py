@@ -1,4 +1,5 @@
-"""``hybrid-actuator-command``: send drive and load commands to a running actuator_node.
+"""
+``hybrid-actuator-command``: send drive and load commands to a running actuator_node.
 
 For machines without the ``ros2`` CLI (a pip install): publishes each given command once,
 after its subscriber is matched, so the first message is not lost.

@@ -1,4 +1,5 @@
-"""recorder_node: record actuator topics to MCAP as serialized CDR (see INTERFACE.md).
+"""
+recorder_node: record actuator topics to MCAP as serialized CDR (see INTERFACE.md).
 
 Subscriptions take the messages as bytes (``raw=True``) and hand them to
 :class:`~hybrid_actuator_sim.logs.writer.McapLogWriter` unchanged: log time is the
