@@ -250,7 +250,8 @@ def parse_override(text):
 
 
 def _presets_dir():
-    """Return the folder holding the preset YAML: the source tree or an installed share.
+    """
+    Return the folder holding the preset YAML: the source tree or an installed share.
 
     Installed copies are looked up under the prefix this module lives in
     (``<prefix>/lib/pythonX.Y/site-packages/...``: pip and colcon alike), every
