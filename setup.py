@@ -53,6 +53,7 @@ setup(
             'actuator_node = hybrid_actuator_sim.nodes.actuator_node:main',
             'recorder_node = hybrid_actuator_sim.nodes.recorder_node:main',
             'hybrid-actuator-report = hybrid_actuator_sim.cli.report:main',
+            'hybrid-actuator-calibrate = hybrid_actuator_sim.cli.calibrate:main',
             'hybrid-actuator-command = hybrid_actuator_sim.nodes.command_cli:main',
         ],
     },

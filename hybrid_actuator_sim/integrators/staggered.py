@@ -32,7 +32,7 @@ from ..model.state import SCALAR_STATES, initial_state
 from ._staggered_kernel import generate_kernel
 from .base import MIN_STEPS_PER_CYCLE, _as_samples
 
-__all__ = ['Staggered', 'check_lump_stability', 'realtime_lumps']
+__all__ = ['Staggered', 'check_lump_stability', 'realtime_lumps', 'stable_step_s']
 
 _TWO_PI = 2.0 * math.pi
 _N_SCALAR = len(SCALAR_STATES)
@@ -72,6 +72,12 @@ def check_lump_stability(params, step_s):
     c = math.sqrt(params.bulk_modulus / params.oil_density)
     segments = (('lumps_port', params.port_length), ('lumps_tube', params.tube_length),
                 ('lumps_exit', params.exit_length))
+    omega = _chamber_port_omega(params)
+    if omega * step_s >= 2.0:
+        raise ValueError(f'bulk_modulus = {params.bulk_modulus:g} Pa: the chamber-port mode '
+                         f'({omega:.3g} rad/s) is unstable at a step of {step_s:g} s '
+                         f'(h omega = {omega * step_s:.2f} >= 2); use a step below '
+                         f'{2.0 / omega:.2g} s (stable_step_s())')
     for name, length in segments:
         n = getattr(params, name)
         omega = c / length if n == 1 else 2.0 * c * n / length
@@ -81,6 +87,35 @@ def check_lump_stability(params, step_s):
                              f'is stable with at most {allowed} lump(s) here (h omega = '
                              f'{omega * step_s:.2f} >= 2); use realtime_lumps() or a smaller '
                              'step')
+
+
+def _chamber_port_omega(params):
+    """
+    Return the chamber-port mode [rad/s]: the chamber and first port lump through L_port,out.
+
+    omega^2 = (beta/rho0) (A_port/L_port,out) (1/V_ch + 1/V_port1), the stiffest coupling
+    of MODEL.md §5 (about 1.6e5 rad/s on the PMN set); it grows with sqrt(beta).
+    """
+    a_port = math.pi * params.port_diameter ** 2 / 4.0
+    v_ch = math.pi * params.chamber_diameter ** 2 / 4.0 * params.chamber_length
+    v_port1 = a_port * params.port_length / params.lumps_port
+    return math.sqrt(params.bulk_modulus / params.oil_density * a_port
+                     / params.discharge_inertance_length * (1.0 / v_ch + 1.0 / v_port1))
+
+
+def stable_step_s(params, candidates=(10e-6, 8e-6, 5e-6, 4e-6, 2.5e-6, 2e-6, 1e-6)):
+    """
+    Return the largest candidate step [s] the staggered method is stable at for ``params``.
+
+    With the lump counts of :func:`realtime_lumps` at that step; the chamber-port mode must
+    keep h omega below ``_H_OMEGA`` too. A very stiff fluid (a calibration trying a high
+    bulk modulus) so gets a smaller step instead of a diverging run.
+    """
+    for h in candidates:
+        trial = params.with_overrides(**realtime_lumps(params, h))
+        if _chamber_port_omega(trial) * h < _H_OMEGA:
+            return h
+    return candidates[-1]
 
 
 def _reed_transition(omega_r, zeta_r, h):

@@ -1,0 +1,285 @@
+"""
+Calibration: fit physical parameters so the model matches measured actuator data.
+
+Measured points (frequency, hung load or force, amplitude, mean velocity, optionally the
+peak manifold pressure) are simulated with the real-time method from rest to a steady
+velocity; :func:`calibrate` adjusts the chosen parameters within bounds with
+``scipy.optimize.least_squares`` (in log coordinates, so parameters of any magnitude are
+scaled alike). A point marked ``is_peak`` is the measured maximum over frequency (MODEL.md
+§6 reports peaks): the model is also run at f - 8, 6, 4, 2, 1 and f + 1, 2 times
+``peak_delta_hz`` and penalised wherever it is faster there (a curve can be locally flat at
+f yet peak far below it).
+"""
+
+import csv
+from dataclasses import dataclass, field
+import math
+
+import numpy as np
+
+from ..integrators import make_integrator
+from ..integrators.staggered import realtime_lumps, stable_step_s
+from ..model.derived import derive
+from ..model.dynamics import Commands
+from ..model.parameters import parameter_info
+
+__all__ = ['MeasuredPoint', 'FitParameter', 'CalibrationResult', 'read_measurements',
+           'parse_fit', 'simulate_point', 'calibrate']
+
+_REQUIRED = ('frequency_hz', 'amplitude', 'mean_velocity_m_s')
+_OPTIONAL = ('load_kg', 'force_n', 'peak_manifold_pressure_pa', 'is_peak')
+_PEAK_OFFSETS = (-8, -6, -4, -2, -1, 1, 2)  # multiples of peak_delta_hz checked around a peak
+_PEAK_WEIGHT = 3.0  # a peak in the wrong place misleads more than a few % of magnitude
+
+
+@dataclass(frozen=True)
+class MeasuredPoint:
+    """One measurement: operating point and measured figures (SI units)."""
+
+    frequency_hz: float
+    amplitude: float
+    mean_velocity_m_s: float
+    load_kg: float = 0.0
+    force_n: float = 0.0
+    peak_manifold_pressure_pa: float = math.nan
+    is_peak: bool = False
+
+
+@dataclass(frozen=True)
+class FitParameter:
+    """A parameter to fit, with its bounds (SI units, both inclusive)."""
+
+    name: str
+    low: float
+    high: float
+
+
+@dataclass
+class CalibrationResult:
+    """Outcome of :func:`calibrate`."""
+
+    params: object  # the fitted ActuatorParameters
+    fitted: dict  # name -> fitted value
+    start: dict  # name -> start value
+    residuals_start: np.ndarray
+    residuals_final: np.ndarray
+    simulated: list  # per point: (steady velocity, peak manifold pressure) at the fit
+    evaluations: int
+    warnings: list = field(default_factory=list)
+
+    @property
+    def rms_start(self):
+        """Return the root-mean-square residual before fitting."""
+        return float(np.sqrt(np.mean(self.residuals_start ** 2)))
+
+    @property
+    def rms_final(self):
+        """Return the root-mean-square residual after fitting."""
+        return float(np.sqrt(np.mean(self.residuals_final ** 2)))
+
+
+def _number(row, key, line, path):
+    try:
+        value = float(row[key])
+    except (TypeError, ValueError):
+        raise ValueError(f'{path} line {line}: {key} = {row[key]!r} is not a number') from None
+    if not math.isfinite(value) and key != 'peak_manifold_pressure_pa':
+        raise ValueError(f'{path} line {line}: {key} = {row[key]!r} must be finite')
+    return value
+
+
+def read_measurements(path):
+    """
+    Read measured points from CSV; raise ``ValueError`` naming the file, line and column.
+
+    Columns: ``frequency_hz`` (> 0), ``amplitude`` ([0, 1]), ``mean_velocity_m_s`` and at
+    least one of ``load_kg`` (hung mass) and ``force_n`` (external force); optional
+    ``peak_manifold_pressure_pa`` (empty: not measured) and ``is_peak`` (0/1).
+    """
+    with open(path, newline='', encoding='utf-8') as fh:
+        reader = csv.DictReader(fh)
+        columns = reader.fieldnames or []
+        missing = [c for c in _REQUIRED if c not in columns]
+        if missing or not ({'load_kg', 'force_n'} & set(columns)):
+            need = missing + ([] if {'load_kg', 'force_n'} & set(columns)
+                              else ['load_kg or force_n'])
+            raise ValueError(f'{path}: missing column(s) {", ".join(need)}; required '
+                             f'{", ".join(_REQUIRED)} and load_kg or force_n')
+        unknown = [c for c in columns if c not in _REQUIRED + _OPTIONAL]
+        if unknown:
+            raise ValueError(f'{path}: unknown column(s) {", ".join(unknown)}; allowed '
+                             f'{", ".join(_REQUIRED + _OPTIONAL)}')
+        points = []
+        for line, row in enumerate(reader, start=2):
+            f = _number(row, 'frequency_hz', line, path)
+            a = _number(row, 'amplitude', line, path)
+            if not f > 0:
+                raise ValueError(f'{path} line {line}: frequency_hz = {f:g}: must be > 0')
+            if not 0.0 <= a <= 1.0:
+                raise ValueError(f'{path} line {line}: amplitude = {a:g}: allowed [0, 1]')
+            load = _number(row, 'load_kg', line, path) if row.get('load_kg') else 0.0
+            if load < 0:
+                raise ValueError(f'{path} line {line}: load_kg = {load:g}: must be >= 0')
+            p = row.get('peak_manifold_pressure_pa') or ''
+            points.append(MeasuredPoint(
+                frequency_hz=f, amplitude=a,
+                mean_velocity_m_s=_number(row, 'mean_velocity_m_s', line, path),
+                load_kg=load,
+                force_n=_number(row, 'force_n', line, path) if row.get('force_n') else 0.0,
+                peak_manifold_pressure_pa=float(p) if p.strip() else math.nan,
+                is_peak=(row.get('is_peak') or '0').strip() in ('1', 'true', 'True')))
+    if not points:
+        raise ValueError(f'{path}: no measured points')
+    return points
+
+
+def parse_fit(text, params):
+    """
+    Parse ``name=low:high`` into a :class:`FitParameter`, checked against ``params``.
+
+    The name must be a numeric physical parameter, ``low < high`` within its allowed
+    range, and the start value (the preset's) inside the bounds.
+    """
+    name, sep, bounds = text.partition('=')
+    name = name.strip()
+    info = parameter_info()
+    if not sep or ':' not in bounds:
+        raise ValueError(f'--fit {text!r}: expected name=low:high')
+    if name not in info or info[name]['kind'] is not float:
+        floats = sorted(n for n, m in info.items() if m['kind'] is float)
+        raise ValueError(f'--fit {name!r}: not a numeric physical parameter; allowed: '
+                         f'{", ".join(floats)}')
+    try:
+        low, high = (float(v) for v in bounds.split(':'))
+    except ValueError:
+        raise ValueError(f'--fit {text!r}: bounds must be numbers low:high') from None
+    meta = info[name]
+    if not (math.isfinite(low) and math.isfinite(high) and low < high and low > 0):
+        raise ValueError(f'--fit {name}: bounds {low:g}:{high:g} must be finite with '
+                         '0 < low < high (fits run in log coordinates)')
+    if low < meta['low'] or high > meta['high']:
+        raise ValueError(f'--fit {name}: bounds {low:g}:{high:g} leave its allowed range '
+                         f"[{meta['low']:g}, {meta['high']:g}]")
+    start = getattr(params, name)
+    if not low <= start <= high:
+        raise ValueError(f'--fit {name}: bounds {low:g}:{high:g} exclude the start value '
+                         f'{start:g} {meta["unit"]}')
+    return FitParameter(name, low, high)
+
+
+def _run(params, f, a, m, F, cycles):
+    """Return (steady velocity [m/s], peak manifold pressure [Pa]) of one run from rest."""
+    step = stable_step_s(params)
+    d = derive(params.with_overrides(**realtime_lumps(params, step)))
+    integ = make_integrator('staggered', d, Commands.make(f, a, m, F), step)
+    t, y = integ.advance(cycles / f, record_every=1)
+    if integ.status != 'running':
+        return math.nan, math.nan
+    half = t >= 0.5 * t[-1]
+    x = y[half, 0, d.layout.x_L]
+    v = float(np.polyfit(t[half], x, 1)[0])
+    return v, float(y[:, 0, d.layout.P_h].max())
+
+
+def simulate_point(params, point, cycles=30):
+    """Return (steady velocity [m/s], peak manifold pressure [Pa]) at a measured point."""
+    return _run(params, point.frequency_hz, point.amplitude, point.load_kg, point.force_n,
+                cycles)
+
+
+def _residuals(params, points, cycles, peak_delta_hz, v_scale):
+    res, sims = [], []
+    for p in points:
+        v, p_h = simulate_point(params, p, cycles)
+        sims.append((v, p_h))
+        res.append((v - p.mean_velocity_m_s) / v_scale)
+        if math.isfinite(p.peak_manifold_pressure_pa):
+            res.append((p_h - p.peak_manifold_pressure_pa) / p.peak_manifold_pressure_pa)
+        if p.is_peak:
+            for df in (k * peak_delta_hz for k in _PEAK_OFFSETS):
+                if p.frequency_hz + df <= 0:
+                    continue
+                v_side, _ = _run(params, p.frequency_hz + df, p.amplitude, p.load_kg,
+                                 p.force_n, cycles)
+                res.append(_PEAK_WEIGHT * max(0.0, v_side - v) / v_scale)
+    r = np.array(res)
+    return np.where(np.isfinite(r), r, 10.0), sims  # a diverged run counts as far off
+
+
+def calibrate(params, points, fit, cycles=30, peak_delta_hz=50.0, max_evaluations=60,
+              global_samples=0, seed=0, progress=None):
+    """
+    Fit ``fit`` (FitParameters) so the model matches ``points``; return the result.
+
+    Parameters
+    ----------
+    params : ActuatorParameters
+        The start (a preset, possibly with overrides).
+    points : list of MeasuredPoint
+        The measurements.
+    fit : list of FitParameter
+        Parameters to adjust, with bounds.
+    cycles : float
+        Pumping cycles per simulated point (steady velocity over the last half).
+    peak_delta_hz : float
+        Unit offset [Hz] of the peak condition for points marked ``is_peak``.
+    max_evaluations : int
+        Budget of residual evaluations for ``least_squares``.
+    global_samples : int
+        Random starts (uniform in log coordinates, reproducible with ``seed``) evaluated
+        before the local fit, which then starts from the best of them and the preset: the
+        measured peaks can lie in a basin far from the reference set.
+    seed : int
+        Seed of the random starts.
+    progress : callable(evaluations, rms), optional
+        Called after each evaluation.
+    """
+    from scipy.optimize import least_squares
+
+    if not fit:
+        raise ValueError('nothing to fit: give at least one parameter with bounds')
+    v_scale = max(abs(p.mean_velocity_m_s) for p in points) or 1.0
+    lo = np.log([f.low for f in fit])
+    hi = np.log([f.high for f in fit])
+    start = {f.name: getattr(params, f.name) for f in fit}
+    x0 = np.log([start[f.name] for f in fit])
+    # Keep the start strictly inside the bounds (least_squares needs an interior point).
+    x0 = np.clip(x0, lo + 1e-9 * (hi - lo), hi - 1e-9 * (hi - lo))
+    count = [0]
+
+    def trial(x):
+        return params.with_overrides(**{f.name: float(np.exp(v)) for f, v in zip(fit, x)})
+
+    def fun(x):
+        r, _ = _residuals(trial(x), points, cycles, peak_delta_hz, v_scale)
+        count[0] += 1
+        if progress is not None:
+            progress(count[0], float(np.sqrt(np.mean(r ** 2))))
+        return r
+
+    r0, _ = _residuals(params, points, cycles, peak_delta_hz, v_scale)
+    rng = np.random.default_rng(seed)
+    best, best_cost = x0, float(np.sum(r0 ** 2))
+    for _ in range(global_samples):
+        x = lo + rng.random(len(fit)) * (hi - lo)
+        cost = float(np.sum(fun(x) ** 2))
+        if cost < best_cost:
+            best, best_cost = x, cost
+    sol = least_squares(fun, best, bounds=(lo, hi), diff_step=0.05, max_nfev=max_evaluations,
+                        x_scale=np.maximum(hi - lo, 1e-3))
+    fitted_params = trial(sol.x)
+    r1, sims = _residuals(fitted_params, points, cycles, peak_delta_hz, v_scale)
+    fitted = {f.name: float(np.exp(v)) for f, v in zip(fit, sol.x)}
+    warnings = []
+    for f, v in zip(fit, sol.x):
+        span = np.log(f.high) - np.log(f.low)
+        if min(v - np.log(f.low), np.log(f.high) - v) < 0.01 * span:
+            warnings.append(f'{f.name} = {fitted[f.name]:g} is pinned at its bound '
+                            f'[{f.low:g}, {f.high:g}]: the data want it beyond; widen the '
+                            'bounds or fit another parameter')
+    if np.sqrt(np.mean(r1 ** 2)) >= 0.99 * np.sqrt(np.mean(r0 ** 2)):
+        warnings.append('the residual did not improve: the chosen parameters do not move '
+                        'the model towards the data')
+    return CalibrationResult(params=fitted_params, fitted=fitted, start=start,
+                             residuals_start=r0, residuals_final=r1, simulated=sims,
+                             evaluations=count[0], warnings=warnings)

@@ -1,0 +1,160 @@
+"""
+``hybrid-actuator-calibrate``: fit a preset to measured data; write the fitted preset.
+
+The work is :func:`hybrid_actuator_sim.analysis.calibration.calibrate`; this parses and
+validates the arguments, writes the preset YAML with its provenance, prints the fit quality
+and saves a PNG of measured against simulated.
+"""
+
+import argparse
+import datetime
+import math
+import os
+import sys
+
+import numpy as np
+
+from .. import __version__
+from ..analysis.calibration import calibrate, parse_fit, read_measurements
+from ..model.parameters import load_preset, parse_override, preset_path
+from .common import Progress, positive_float
+
+__all__ = ['build_parser', 'main', 'write_preset']
+
+_EXAMPLES = """examples:
+  hybrid-actuator-calibrate --preset pmn_pt --data config/calibration/pmn_pt.csv \\
+      --fit reed_damping=0.3:4 --fit bulk_modulus=2e8:3e9 --out my_pmn.yaml --plot fit.png
+
+CSV columns: frequency_hz, amplitude, mean_velocity_m_s and load_kg and/or force_n;
+optional peak_manifold_pressure_pa and is_peak (1: this point is the maximum over f).
+"""
+
+
+def build_parser():
+    """Return the argument parser of ``hybrid-actuator-calibrate``."""
+    p = argparse.ArgumentParser(prog='hybrid-actuator-calibrate', description='Fit physical '
+                                'parameters of a preset to measured points.',
+                                formatter_class=argparse.RawDescriptionHelpFormatter,
+                                epilog=_EXAMPLES)
+    p.add_argument('--preset', required=True, metavar='NAME|PATH', help='start parameter set')
+    p.add_argument('--data', required=True, metavar='CSV', help='measured points')
+    p.add_argument('--fit', action='append', default=[], metavar='NAME=LOW:HIGH',
+                   help='a parameter to fit and its bounds (SI), repeatable')
+    p.add_argument('--set', dest='overrides', action='append', default=[],
+                   metavar='KEY=VALUE', help='override a parameter before fitting')
+    p.add_argument('--out', required=True, metavar='YAML', help='the fitted preset to write')
+    p.add_argument('--name', help='preset name recorded in the file (default: from --out)')
+    p.add_argument('--plot', metavar='PNG', help='measured against simulated')
+    p.add_argument('--cycles', type=positive_float, default=30.0,
+                   help='pumping cycles per simulated point (default: %(default)s)')
+    p.add_argument('--peak-delta', type=positive_float, default=50.0, metavar='HZ',
+                   help='flank offset of the peak condition (default: %(default)s)')
+    p.add_argument('--max-evaluations', type=int, default=60,
+                   help='budget of model evaluations of the local fit (default: %(default)s)')
+    p.add_argument('--global-samples', type=int, default=0, metavar='N',
+                   help='random starts tried before the local fit (default: %(default)s)')
+    p.add_argument('--seed', type=int, default=0, help='seed of the random starts')
+    return p
+
+
+def write_preset(result, base_path, out, name, data_path, points):
+    """Write the fitted preset: the base file's parameters, the fit, and its provenance."""
+    import yaml
+
+    with open(base_path, encoding='utf-8') as fh:
+        base = yaml.safe_load(fh)
+    values = dict(base['parameters'])
+    values.update({k: float(v) for k, v in result.fitted.items()})
+    doc = {
+        'name': name,
+        'description': f'{base.get("name", "")} calibrated to {os.path.basename(data_path)} '
+                       f'by hybrid-actuator-calibrate {__version__}',
+        'source': f'fitted from {base.get("name", base_path)} ({base.get("source", "")})',
+        'provenance': {
+            'data': data_path, 'date': datetime.date.today().isoformat(),
+            'fitted': {k: {'start': float(result.start[k]), 'value': float(v),
+                           'bounds': [float(b) for b in result.bounds[k]]}
+                       for k, v in result.fitted.items()},
+            'rms_residual_start': result.rms_start, 'rms_residual_final': result.rms_final,
+            'points': [{'frequency_hz': p.frequency_hz, 'load_kg': p.load_kg,
+                        'force_n': p.force_n, 'measured_m_s': p.mean_velocity_m_s,
+                        'simulated_m_s': float(s[0])}
+                       for p, s in zip(points, result.simulated)],
+            'warnings': list(result.warnings),
+        },
+        'parameters': values,
+    }
+    with open(out, 'w', encoding='utf-8') as fh:
+        fh.write('# Written by hybrid-actuator-calibrate; SI units. See provenance.\n')
+        yaml.safe_dump(doc, fh, sort_keys=False, width=95)
+
+
+def _plot(points, result, path):
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    f = [p.frequency_hz for p in points]
+    ax.plot(f, [1e3 * p.mean_velocity_m_s for p in points], 'ko', label='measured')
+    ax.plot(f, [1e3 * s[0] for s in result.simulated], 'rx', ms=9, label='calibrated model')
+    for p, s in zip(points, result.simulated):
+        if p.force_n or p.load_kg:
+            ax.annotate(f'{p.force_n + 9.81 * p.load_kg:.0f} N', (p.frequency_hz, 1e3 * s[0]))
+    ax.set_xlabel('pumping frequency [Hz]')
+    ax.set_ylabel('mean velocity [mm/s]')
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def main(argv=None):
+    """Run the calibration CLI; return 0, 1 if the fit is doubtful, 2 on bad input."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.max_evaluations < 1:
+        parser.error(f'--max-evaluations {args.max_evaluations}: must be >= 1')
+    if args.global_samples < 0:
+        parser.error(f'--global-samples {args.global_samples}: must be >= 0')
+    try:
+        base_path = preset_path(args.preset)
+        params = load_preset(args.preset, **dict(parse_override(o) for o in args.overrides))
+        points = read_measurements(args.data)
+        fit = [parse_fit(text, params) for text in args.fit]
+        if not fit:
+            raise ValueError('--fit: give at least one NAME=LOW:HIGH')
+    except (ValueError, FileNotFoundError, OSError) as exc:
+        parser.error(str(exc))
+    progress = Progress('calibrate')
+    result = calibrate(params, points, fit, cycles=args.cycles, peak_delta_hz=args.peak_delta,
+                       max_evaluations=args.max_evaluations,
+                       global_samples=args.global_samples, seed=args.seed,
+                       progress=lambda n, rms: progress(
+                           n, args.max_evaluations + args.global_samples))
+    progress.close()
+    result.bounds = {f.name: (f.low, f.high) for f in fit}
+    name = args.name or os.path.splitext(os.path.basename(args.out))[0]
+    write_preset(result, base_path, args.out, name, args.data, points)
+    print(f'{"parameter":28} {"start":>12} {"fitted":>12}   bounds')
+    for f in fit:
+        print(f'{f.name:28} {result.start[f.name]:12.5g} {result.fitted[f.name]:12.5g}   '
+              f'[{f.low:g}, {f.high:g}]')
+    print(f'rms residual {result.rms_start:.4f} -> {result.rms_final:.4f} '
+          f'({result.evaluations} model evaluations)')
+    print(f'{"f [Hz]":>7} {"load":>8} {"measured [mm/s]":>16} {"model [mm/s]":>13}')
+    for p, s in zip(points, result.simulated):
+        load = f'{p.force_n + 9.81 * p.load_kg:.1f} N'
+        v = 1e3 * s[0] if math.isfinite(s[0]) else float('nan')
+        print(f'{p.frequency_hz:7g} {load:>8} {1e3 * p.mean_velocity_m_s:16.2f} {v:13.2f}')
+    for w in result.warnings:
+        print(f'warning: {w}', file=sys.stderr)
+    print(f'wrote {args.out}', file=sys.stderr)
+    if args.plot:
+        _plot(points, result, args.plot)
+    return 1 if result.warnings or not np.isfinite(result.rms_final) else 0
+
+
+if __name__ == '__main__':  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,108 @@
+"""Calibration: recovering known parameters from the model's own data, and bad input."""
+
+import pytest
+
+from hybrid_actuator_sim.analysis.calibration import (FitParameter, MeasuredPoint, calibrate,
+                                                      parse_fit, read_measurements,
+                                                      simulate_point)
+from hybrid_actuator_sim.cli import calibrate as calibrate_cli
+from hybrid_actuator_sim.model import load_preset
+
+
+def _synthetic(true_params, operating_points):
+    """Return 'measurements' made by the model itself at known parameters."""
+    points = []
+    for f, load in operating_points:
+        p = MeasuredPoint(frequency_hz=f, amplitude=1.0, mean_velocity_m_s=0.0, load_kg=load)
+        v, _ = simulate_point(true_params, p, cycles=20)
+        points.append(MeasuredPoint(frequency_hz=f, amplitude=1.0, mean_velocity_m_s=v,
+                                    load_kg=load))
+    return points
+
+
+@pytest.mark.parametrize('name, value, low, high', [
+    ('reed_damping',   1.5,   0.5, 6.0),
+    ('free_strain',    9e-4,  3e-4, 2e-3),
+])
+def test_recovers_a_known_parameter_from_synthetic_data(name, value, low, high):
+    start = load_preset('pmn_pt')
+    true = start.with_overrides(**{name: value})
+    points = _synthetic(true, [(400.0, 0.0), (800.0, 0.0), (600.0, 2.0)])
+    result = calibrate(start, points, [FitParameter(name, low, high)], cycles=20,
+                       max_evaluations=30)
+    assert result.fitted[name] == pytest.approx(value, rel=0.05)
+    assert result.rms_final < 0.1 * result.rms_start
+    assert not result.warnings
+
+
+def test_reports_a_fit_pinned_at_its_bound():
+    start = load_preset('pmn_pt')
+    points = _synthetic(start.with_overrides(reed_damping=1.0), [(500.0, 0.0), (800.0, 0.0)])
+    # The truth (1.0) lies below the allowed range: the fit ends on the bound, and says so.
+    result = calibrate(start, points, [FitParameter('reed_damping', 2.0, 6.0)], cycles=20,
+                       max_evaluations=20)
+    assert result.fitted['reed_damping'] == pytest.approx(2.0, rel=0.02)
+    assert any('pinned at its bound' in w for w in result.warnings)
+
+
+def test_cli_writes_a_preset_with_provenance_that_loads(tmp_path, capsys):
+    data = tmp_path / 'm.csv'
+    start = load_preset('pmn_pt')
+    points = _synthetic(start.with_overrides(reed_damping=1.5), [(400.0, 0.0), (800.0, 0.0)])
+    data.write_text('frequency_hz,amplitude,load_kg,mean_velocity_m_s\n' + ''.join(
+        f'{p.frequency_hz},1.0,0,{p.mean_velocity_m_s}\n' for p in points))
+    out = tmp_path / 'fitted.yaml'
+    code = calibrate_cli.main(['--preset', 'pmn_pt', '--data', str(data), '--fit',
+                               'reed_damping=0.5:6', '--out', str(out), '--cycles', '20',
+                               '--plot', str(tmp_path / 'fit.png')])
+    assert code == 0
+    fitted = load_preset(str(out))
+    assert fitted.reed_damping == pytest.approx(1.5, rel=0.05)
+    assert fitted.bulk_modulus == start.bulk_modulus  # everything else from the preset
+    import yaml
+    doc = yaml.safe_load(out.read_text())
+    assert doc['provenance']['data'] == str(data)
+    assert doc['provenance']['fitted']['reed_damping']['bounds'] == [0.5, 6.0]
+    assert (tmp_path / 'fit.png').read_bytes()[:4] == b'\x89PNG'
+    assert 'rms residual' in capsys.readouterr().out
+
+
+@pytest.mark.parametrize('csv_text, match', [
+    ('frequency_hz,amplitude\n600,1\n',
+     'missing column.*mean_velocity_m_s, load_kg or force_n'),
+    ('frequency_hz,amplitude,load_kg,mean_velocity_m_s\n0,1,0,0.1\n',
+     r'line 2: frequency_hz = 0: must be > 0'),
+    ('frequency_hz,amplitude,load_kg,mean_velocity_m_s\n-50,1,0,0.1\n',
+     r'line 2: frequency_hz = -50: must be > 0'),
+    ('frequency_hz,amplitude,load_kg,mean_velocity_m_s\n600,1.5,0,0.1\n',
+     r'line 2: amplitude = 1.5: allowed \[0, 1\]'),
+    ('frequency_hz,amplitude,load_kg,mean_velocity_m_s\n600,1,0,fast\n',
+     r"line 2: mean_velocity_m_s = 'fast' is not a number"),
+    ('frequency_hz,amplitude,load_kg,mean_velocity_m_s,colour\n600,1,0,0.1,red\n',
+     'unknown column.*colour'),
+])
+def test_bad_measurements_are_refused(tmp_path, csv_text, match):
+    path = tmp_path / 'bad.csv'
+    path.write_text(csv_text)
+    with pytest.raises(ValueError, match=match):
+        read_measurements(str(path))
+
+
+@pytest.mark.parametrize('text, match', [
+    ('reed_damping=5:6',     r'bounds 5:6 exclude the start value 4'),
+    ('reed_damping',         r'expected name=low:high'),
+    ('lumps_tube=1:8',       r'not a numeric physical parameter'),
+    ('reed_damping=3:2',     r'must be finite with 0 < low < high'),
+    ('reed_min_opening=1e-5:2', r'leave its allowed range'),
+])
+def test_bad_fit_specifications_are_refused(text, match):
+    with pytest.raises(ValueError, match=match):
+        parse_fit(text, load_preset('pmn_pt'))
+
+
+def test_cli_bad_input_exits_2(tmp_path, capsys):
+    with pytest.raises(SystemExit) as info:
+        calibrate_cli.main(['--preset', 'pmn_pt', '--data', str(tmp_path / 'none.csv'),
+                            '--fit', 'reed_damping=1:5', '--out', str(tmp_path / 'o.yaml')])
+    assert info.value.code == 2
+    assert 'none.csv' in capsys.readouterr().err
