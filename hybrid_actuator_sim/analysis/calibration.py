@@ -233,6 +233,7 @@ def calibrate(params, points, fit, cycles=30, peak_delta_hz=50.0, max_evaluation
         Seed of the random starts.
     progress : callable(evaluations, rms), optional
         Called after each evaluation.
+
     """
     from scipy.optimize import least_squares
 
