@@ -30,6 +30,7 @@ _REQUIRED = ('frequency_hz', 'amplitude', 'mean_velocity_m_s')
 _OPTIONAL = ('load_kg', 'force_n', 'peak_manifold_pressure_pa', 'is_peak')
 _PEAK_OFFSETS = (-8, -6, -4, -2, -1, 1, 2)  # multiples of peak_delta_hz checked around a peak
 _PEAK_WEIGHT = 3.0  # a peak in the wrong place misleads more than a few % of magnitude
+_PEAK_RANGE_HZ = (100.0, 1000.0)  # flanks are checked within the pumping range only
 
 
 @dataclass(frozen=True)
@@ -197,7 +198,7 @@ def _residuals(params, points, cycles, peak_delta_hz, v_scale):
             res.append((p_h - p.peak_manifold_pressure_pa) / p.peak_manifold_pressure_pa)
         if p.is_peak:
             for df in (k * peak_delta_hz for k in _PEAK_OFFSETS):
-                if p.frequency_hz + df <= 0:
+                if not _PEAK_RANGE_HZ[0] <= p.frequency_hz + df <= _PEAK_RANGE_HZ[1]:
                     continue
                 v_side, _ = _run(params, p.frequency_hz + df, p.amplitude, p.load_kg,
                                  p.force_n, cycles)

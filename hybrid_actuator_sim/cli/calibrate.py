@@ -86,7 +86,7 @@ def write_preset(result, base_path, out, name, data_path, points):
     }
     with open(out, 'w', encoding='utf-8') as fh:
         fh.write('# Written by hybrid-actuator-calibrate; SI units. See provenance.\n')
-        yaml.safe_dump(doc, fh, sort_keys=False, width=95)
+        yaml.safe_dump(doc, fh, sort_keys=False, width=95, allow_unicode=True)
 
 
 def _plot(points, result, path):
