@@ -12,6 +12,11 @@ from hybrid_actuator_sim.model import Commands, derive, load_preset
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ.setdefault('ROS_DOMAIN_ID', str(100 + os.getpid() % 100))
 
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+#: What the ament linters check (explicit, so they never walk into .venv).
+LINT_PATHS = [os.path.join(REPO, p) for p in ('hybrid_actuator_sim', 'test', 'benchmarks',
+                                              'launch', 'setup.py')]
+
 ONE_LUMP = dict(lumps_port=1, lumps_tube=1, lumps_exit=1, lumps_return=1)
 
 

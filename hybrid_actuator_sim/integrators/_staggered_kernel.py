@@ -41,28 +41,7 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
             # §3.1 input lag, exact for constant u.
             V = u + (V - u) * {e_lag}
             # §3.6 reeds: exact transition for constant r_c, then the §5 clamps.
-            r_out_old = r_out
-            e = r_out - rc_out
-            r_out, rdot_out = rc_out + {R00} * e + {R01} * rdot_out, {R10} * e + {R11} * rdot_out
-            if r_out <= 0.0:
-                r_out = 0.0
-                if rdot_out < 0.0:
-                    rdot_out = 0.0
-            elif r_out >= 1.0:
-                r_out = 1.0
-                if rdot_out > 0.0:
-                    rdot_out = 0.0
-            r_in_old = r_in
-            e = r_in - rc_in
-            r_in, rdot_in = rc_in + {R00} * e + {R01} * rdot_in, {R10} * e + {R11} * rdot_in
-            if r_in <= 0.0:
-                r_in = 0.0
-                if rdot_in < 0.0:
-                    rdot_in = 0.0
-            elif r_in >= 1.0:
-                r_in = 1.0
-                if rdot_in > 0.0:
-                    rdot_in = 0.0
+{reeds}
             # --- kick: flows and velocities from the current pressures ---
             # §3.2 pump piston, damping implicit.
             v_p = (v_p + {pump_kick} * ({K_a} * ({dAL} * V - x_p) - P_ch * {A_ch}
@@ -150,6 +129,22 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
 '''
 
 
+# One reed (§3.6): exact transition for the held r_c, then the §5 clamps; written out
+# once per reed by generate_kernel (format with r, rdot, rc and the transition literals).
+_REED = '''\
+            {r}_old = {r}
+            e = {r} - {rc}
+            {r}, {rdot} = {rc} + {R00} * e + {R01} * {rdot}, {R10} * e + {R11} * {rdot}
+            if {r} <= 0.0:
+                {r} = 0.0
+                if {rdot} < 0.0:
+                    {rdot} = 0.0
+            elif {r} >= 1.0:
+                {r} = 1.0
+                if {rdot} > 0.0:
+                    {rdot} = 0.0'''
+
+
 def _lit(value):
     """Return a float literal that round-trips exactly."""
     return repr(float(value))
@@ -212,13 +207,16 @@ def generate_kernel(d, h, reed_transition):
     # Highest driven-side mode: about 2c/L per lump for a ladder, c/L for a single lump.
     L_crit = (c if n_ret == 1 else 2.0 * c) * h / _RETURN_H_OMEGA
     R00, R01, R10, R11 = reed_transition
+    transition = dict(R00=_lit(R00), R01=_lit(R01), R10=_lit(R10), R11=_lit(R11))
+    reeds = '\n'.join(
+        _REED.format(r=r, rdot='rdot_' + r[2:], rc='rc_' + r[2:], **transition)
+        for r in ('r_out', 'r_in'))
     lump_names = ', '.join([f'P{j}' for j in range(n)] + [f'Q{j}' for j in range(n)])
     in_alpha = 1.0 + h * d.intake_laminar / d.intake_inertance
     values = dict(
         lump_names=lump_names, p0=p0, p3=p3, l2=l2, l3=l3,
-        fixed_kick=fixed_kick, fixed_drift=fixed_drift, return_sub=return_sub,
+        fixed_kick=fixed_kick, fixed_drift=fixed_drift, return_sub=return_sub, reeds=reeds,
         inv_P_open=1.0 / d.P_open, e_lag=math.exp(-h / d.tau),
-        R00=R00, R01=R01, R10=R10, R11=R11,
         pump_kick=h / d.m_eff, K_a=d.K_a, dAL=d.d_A * d.L_a, A_ch=d.A_ch, K_s=d.K_s,
         pump_damp=1.0 / (1.0 + h * d.c_p / d.m_eff), r_min=d.r_min, P_b=P_b,
         inv_beta=inv_beta, out_kick=h * d.A_port / d.L_port_out,
@@ -233,8 +231,8 @@ def generate_kernel(d, h, reed_transition):
         x_lo=d.x_L0, x_hi=d.L_o - d.x_L0, h_beta=h * beta, L_ch=d.L_ch,
         acc_gain=h * d.K_acc / (d.A_acc * d.A_acc),
     )
-    text_keys = ('lump_names', 'fixed_kick', 'fixed_drift', 'return_sub', 'p0', 'p3', 'l2',
-                 'l3')
+    text_keys = ('lump_names', 'fixed_kick', 'fixed_drift', 'return_sub', 'reeds', 'p0', 'p3',
+                 'l2', 'l3')
     source = _HEAD.format(**{k: (v if k in text_keys else _lit(v)) for k, v in values.items()})
     namespace = {'_exp': math.exp, '_sqrt': math.sqrt, '_cos': math.cos}
     return source, namespace
