@@ -6,7 +6,7 @@ peak manifold pressure) are simulated with the real-time method from rest to a s
 velocity; :func:`calibrate` adjusts the chosen parameters within bounds with
 ``scipy.optimize.least_squares`` (in log coordinates, so parameters of any magnitude are
 scaled alike). A point marked ``is_peak`` is the measured maximum over frequency (MODEL.md
-§6 reports peaks): the model is also run at f - 8, 6, 4, 2, 1 and f + 1, 2 times
+§6 reports peaks): the model is also run at f - 8, 7, ..., 1 and f + 1, 2 times
 ``peak_delta_hz`` and penalised wherever it is faster there (a curve can be locally flat at
 f yet peak far below it).
 """
@@ -28,7 +28,7 @@ __all__ = ['MeasuredPoint', 'FitParameter', 'CalibrationResult', 'read_measureme
 
 _REQUIRED = ('frequency_hz', 'amplitude', 'mean_velocity_m_s')
 _OPTIONAL = ('load_kg', 'force_n', 'peak_manifold_pressure_pa', 'is_peak')
-_PEAK_OFFSETS = (-8, -6, -4, -2, -1, 1, 2)  # multiples of peak_delta_hz checked around a peak
+_PEAK_OFFSETS = (-8, -7, -6, -5, -4, -3, -2, -1, 1, 2)  # multiples of peak_delta_hz
 _PEAK_WEIGHT = 3.0  # a peak in the wrong place misleads more than a few % of magnitude
 _PEAK_RANGE_HZ = (100.0, 1000.0)  # flanks are checked within the pumping range only
 
