@@ -36,7 +36,8 @@ setup(
     data_files=DATA_FILES,
     install_requires=['setuptools', 'numpy', 'scipy', 'PyYAML'],
     extras_require={
-        'test': ['pytest', 'colcon-common-extensions'],
+        # flake8/pydocstyle: what the ament_flake8/ament_pep257 wheels run but do not pull in.
+        'test': ['pytest', 'colcon-common-extensions', 'rosbags', 'flake8', 'pydocstyle'],
         'plot': ['matplotlib'],
         'mcap': ['mcap', 'mcap-ros2-support'],
         'ros': ROS_WHEELS,

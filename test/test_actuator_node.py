@@ -133,6 +133,11 @@ def test_force_above_blocked_force_stalls_the_shaft(probe, tmp_path):
     ctx, proc = _start(probe, tmp_path)
     try:
         probe.publish('load/force', Float64(data=1000.0))  # N; the stack blocks near 300 N
+        # Topics carry no order between them: start the drive once the node applied the load.
+        probe.wait_for(lambda: probe.received['commands'] and dict(zip(
+            probe.received['commands'][-1][1].name,
+            probe.received['commands'][-1][1].position))['load_force'] == 1000.0, 10.0,
+            'the load in effect')
         probe.publish('drive/amplitude', Float64(data=1.0))
         probe.publish('drive/frequency', Float64(data=600.0))
         probe.spin(1.5)

@@ -45,7 +45,8 @@ def _record(tmp, seconds, commands=(), recorder_args=(), kill_recorder=False):
     """
     Run recorder + node for ``seconds`` wall, publishing ``commands`` [(delay, topic, v)].
 
-    Returns (node_published_ticks, recorder exit code, node log, recorder log).
+    Returns ({topic: messages the node published}, recorder exit code, node log, recorder
+    log).
     """
     out = tmp / 'run.mcap'
     rec_log, node_log = tmp / 'recorder.log', tmp / 'node.log'
@@ -72,8 +73,9 @@ def _record(tmp, seconds, commands=(), recorder_args=(), kill_recorder=False):
     finally:
         probe.close()
     text = node_log.read_text()
-    ticks = int(re.search(r'published (\d+) ticks', text).group(1))
-    return ticks, code, text, rec_log.read_text()
+    counts = re.search(r'published (.*); last tick', text).group(1)
+    published = {t: int(n) for t, n in (item.rsplit(' ', 1) for item in counts.split(', '))}
+    return published, code, text, rec_log.read_text()
 
 
 @pytest.fixture(scope='module')
@@ -82,11 +84,11 @@ def split_run(tmp_path_factory):
     # 300 Hz, then 600 Hz, then stop: about 56 mm, inside the 61 mm stroke.
     commands = [(0.3, 'drive/amplitude', 0.15), (0.4, 'drive/frequency', 300.0),
                 (1.4, 'drive/frequency', 600.0), (1.7, 'drive/frequency', 0.0)]
-    ticks, code, _, rec_log = _record(tmp, 5.0, commands,
-                                      ('-p', 'split.duration:=1.5', '-p', 'chunk_size:=65536'))
+    split = ('-p', 'split.duration:=1.5', '-p', 'chunk_size:=65536')
+    published, code, _, rec_log = _record(tmp, 5.0, commands, split)
     assert code == 0
     files = sorted(str(p) for p in tmp.glob('run*.mcap'))
-    return ticks, files, commands
+    return published, files, commands
 
 
 def _stamps(path, topic):
@@ -95,7 +97,7 @@ def _stamps(path, topic):
 
 
 def test_split_files_each_read_alone_and_lose_nothing(split_run):
-    ticks, files, commands = split_run
+    published, files, commands = split_run
     assert len(files) >= 3
     stamps = []
     for f in files:
@@ -103,7 +105,7 @@ def test_split_files_each_read_alone_and_lose_nothing(split_run):
         stamps += _stamps(f, '/joint_states')
     steps = set(np.diff(stamps))
     assert steps == {1_000_000}  # ns: every 1 kHz tick, none missing, none twice
-    assert len(stamps) == ticks  # the node's own count of what it published
+    assert len(stamps) == published['/joint_states']  # the node's own count
     inputs = sum(1 for f in files for t, *_ in read_messages(f) if t.startswith('/drive/'))
     assert inputs == len(commands)
 
@@ -181,8 +183,8 @@ def test_killed_recorder_leaves_every_complete_chunk_recoverable(tmp_path):
     from mcap.stream_reader import StreamReader
 
     commands = [(0.3, 'drive/amplitude', 1.0), (0.4, 'drive/frequency', 600.0)]
-    ticks, code, _, _ = _record(tmp_path, 3.0, commands, ('-p', 'chunk_size:=32768'),
-                                kill_recorder=True)
+    published, code, _, _ = _record(tmp_path, 3.0, commands, ('-p', 'chunk_size:=32768'),
+                                    kill_recorder=True)
     assert code == -signal.SIGKILL
     path = str(tmp_path / 'run.mcap')
     assert not is_complete(path)
@@ -202,7 +204,7 @@ def test_killed_recorder_leaves_every_complete_chunk_recoverable(tmp_path):
     stamps = [m.header.stamp.sec * 10 ** 9 + m.header.stamp.nanosec
               for t, _, _, m in recovered if t == '/joint_states']
     assert set(np.diff(stamps)) == {1_000_000}  # a gap-free prefix of the run
-    assert len(stamps) > ticks - 200  # at most the last 32 KiB chunk is lost
+    assert len(stamps) > published['/joint_states'] - 200  # at most the last 32 KiB chunk
     s = summarize(load_log(path))  # the report reads it too
     assert not s['complete'] and s['counts']['/joint_states'] == len(stamps)
 
@@ -235,15 +237,15 @@ def _decompress(chunk):
 
 @pytest.mark.slow
 def test_sixty_seconds_at_1khz_loses_no_message(tmp_path):
-    ticks, code, _, rec_log = _record(tmp_path, 60.0, [(0.5, 'drive/amplitude', 0.3),
-                                                       (0.6, 'drive/frequency', 200.0)])
+    published, code, _, rec_log = _record(tmp_path, 60.0, [(0.5, 'drive/amplitude', 0.3),
+                                                           (0.6, 'drive/frequency', 200.0)])
     assert code == 0
     path = str(tmp_path / 'run.mcap')
     counts = {}
     for topic, *_ in read_messages(path):
         counts[topic] = counts.get(topic, 0) + 1
-    assert ticks > 54_000  # about a minute at 1 kHz (the node paces to the wall clock)
+    assert published['/joint_states'] > 54_000  # about a minute at 1 kHz (wall-clock paced)
     for topic in STATE_TOPICS:
-        assert counts[topic] == ticks, topic
+        assert counts[topic] == published[topic], topic
     assert set(np.diff(_stamps(path, '/joint_states'))) == {1_000_000}
     assert counts['/drive/amplitude'] == 1 and counts['/drive/frequency'] == 1

@@ -6,6 +6,7 @@ ActuatorSimulator` and its outputs back to messages; pacing is
 :class:`~hybrid_actuator_sim.pacing.WallClockPacer`. Nothing else happens here.
 """
 
+import collections
 import math
 import sys
 import time
@@ -61,7 +62,7 @@ class ActuatorNode(Node):
         self._pacer = WallClockPacer(self._rate, max_catchup)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self._last_refusal = {}
-        self.published_ticks = 0  # state messages per topic so far
+        self.published = collections.Counter()  # messages sent, by resolved topic name
 
         self._pub_joints = self.create_publisher(JointState, 'joint_states', STATE_QOS)
         self._pub_valves = self.create_publisher(JointState, 'valves', STATE_QOS)
@@ -186,22 +187,25 @@ class ActuatorNode(Node):
                                         ' drive stopped, call ~/reset')
             self._publish(rows)
 
+    def _send(self, publisher, msg):
+        publisher.publish(msg)
+        self.published[publisher.topic_name] += 1  # only what really went out
+
     def _publish(self, rows):
-        self.published_ticks += 1
         out = self.simulator.outputs()
         t = msgs.stamp(out.t)
         if self._pub_clock is not None:
-            self._pub_clock.publish(Clock(clock=t))
-        self._pub_joints.publish(msgs.joint_states(out, t))
+            self._send(self._pub_clock, Clock(clock=t))
+        self._send(self._pub_joints, msgs.joint_states(out, t))
         if self.simulator.commands is not self._applied:
             self._applied = self.simulator.commands
-            self._pub_commands.publish(msgs.commands(self._applied, t))
-        self._pub_valves.publish(msgs.valves(out, t))
+            self._send(self._pub_commands, msgs.commands(self._applied, t))
+        self._send(self._pub_valves, msgs.valves(out, t))
         for name, value in (('chamber', out.P_ch), ('manifold', out.P_h),
                             ('return', out.P_l), ('accumulator', out.P_acc)):
-            self._pub_p[name].publish(msgs.pressure(value, t, name))
+            self._send(self._pub_p[name], msgs.pressure(value, t, name))
         if self._pub_trace is not None and rows is not None:
-            self._pub_trace.publish(msgs.trace(rows))
+            self._send(self._pub_trace, msgs.trace(rows))
 
     def _on_diagnostics(self):
         wall, sim_t = time.monotonic(), self.simulator.t
@@ -234,8 +238,9 @@ def main(args=None):
     except KeyboardInterrupt:
         pass
     if node is not None:  # the context is gone after SIGINT: plain stderr
-        print(f'actuator_node: published {node.published_ticks} ticks per state topic, '
-              f'last at t = {node.simulator.t:.6f} s', file=sys.stderr)
+        counts = ', '.join(f'{t} {n}' for t, n in sorted(node.published.items()))
+        print(f'actuator_node: published {counts}; last tick at t = {node.simulator.t:.6f} s',
+              file=sys.stderr)
     return 0
 
 
