@@ -24,9 +24,13 @@ import numpy as np
 from hybrid_actuator_sim.analysis.sweep import run_sweep
 from hybrid_actuator_sim.integrators import make_integrator
 from hybrid_actuator_sim.integrators.staggered import realtime_lumps
-from hybrid_actuator_sim.model import Commands, derive, load_preset, preset_names
+from hybrid_actuator_sim.model import Commands, derive, load_preset
 
 FREQUENCIES = [100.0 * k for k in range(1, 11)]
+# The six reference sets of MODEL.md §4 (the calibrated presets run at their own stable
+# step; see README).
+REFERENCE_PRESETS = ['pmn_pt', 'pmn_pt_300v', 'terfenol_51mm_lvc623', 'terfenol_51mm_lvc5050',
+                     'terfenol_102mm_lvc623', 'terfenol_102mm_lvc5050']
 CYCLES = 20
 CACHE = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'rk4_reference.json')
 
@@ -81,7 +85,7 @@ def pure_speed(params, f, step_s, duration=0.2):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
-    ap.add_argument('--presets', default=','.join(preset_names()))
+    ap.add_argument('--presets', default=','.join(REFERENCE_PRESETS))
     ap.add_argument('--step', type=float, default=None,
                     help='staggered step [s] (default: the method default)')
     ap.add_argument('--refresh', action='store_true', help='recompute the RK4 reference')

@@ -16,7 +16,7 @@ import numpy as np
 
 from .integrators import METHODS, make_integrator
 from .integrators.base import MIN_STEPS_PER_CYCLE
-from .integrators.staggered import realtime_lumps
+from .integrators.staggered import realtime_lumps, stable_step_s
 from .model.derived import derive
 from .model.dynamics import Commands
 
@@ -57,24 +57,29 @@ class ActuatorSimulator:
     method : str
         Integrator name (``staggered`` for real time, ``rk4`` for the reference).
     step_s : float, optional
-        Integrator step [s]; default the method's own.
+        Integrator step [s]; default (None or 0): for ``staggered`` the largest stable step
+        for these parameters (``stable_step_s``), else the method's own.
     lumps : {'realtime', 'preset'}
         'realtime' replaces the lump counts by what the staggered method affords at its
         step (``realtime_lumps``); 'preset' keeps the parameter set's own.
     tick_s : float
         Duration of one tick [s] (1/publish_rate); a whole number of steps.
-    trace_every : int
-        Record every n-th step into the tick's trace (0: no trace).
+    trace_rate_hz : float
+        Sample rate of the tick's high-rate trace [Hz] (0: no trace); rounded to a whole
+        number of steps per sample.
 
     """
 
     def __init__(self, params, method='staggered', step_s=None, lumps='realtime',
-                 tick_s=1e-3, trace_every=0):
+                 tick_s=1e-3, trace_rate_hz=0.0):
         if method not in METHODS:
             raise ValueError(f'method = {method!r}: allowed {", ".join(sorted(METHODS))}')
         if lumps not in ('realtime', 'preset'):
             raise ValueError(f"lumps = {lumps!r}: allowed 'realtime' or 'preset'")
-        step_s = METHODS[method].default_step_s if step_s is None else float(step_s)
+        if not step_s:
+            step_s = stable_step_s(params) if method == 'staggered' else \
+                METHODS[method].default_step_s
+        step_s = float(step_s)
         if method == 'staggered' and lumps == 'realtime':
             params = params.with_overrides(**realtime_lumps(params, step_s))
         n = tick_s / step_s
@@ -87,7 +92,10 @@ class ActuatorSimulator:
         self.step_s = step_s
         self.tick_s = float(tick_s)
         self.steps_per_tick = int(round(n))
-        self.trace_every = int(trace_every)
+        if trace_rate_hz < 0:
+            raise ValueError(f'trace rate = {trace_rate_hz!r} Hz: must be >= 0')
+        self.trace_every = max(1, int(round(1.0 / (trace_rate_hz * step_s)))) \
+            if trace_rate_hz else 0
         self._commands = Commands.make(0.0, 0.0, n_cases=1)
         self.last_error = ''
         self.ticks = 0

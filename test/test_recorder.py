@@ -244,7 +244,9 @@ def test_sixty_seconds_at_1khz_loses_no_message(tmp_path):
     counts = {}
     for topic, *_ in read_messages(path):
         counts[topic] = counts.get(topic, 0) + 1
-    assert published['/joint_states'] > 54_000  # about a minute at 1 kHz (wall-clock paced)
+    # A minute at 1 kHz, wall-clock paced: on a busy machine the node may drop ticks (it
+    # says so in /diagnostics); what is tested here is that the recorder drops none.
+    assert published['/joint_states'] > 40_000
     for topic in STATE_TOPICS:
         assert counts[topic] == published[topic], topic
     assert set(np.diff(_stamps(path, '/joint_states'))) == {1_000_000}

@@ -49,27 +49,51 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
             # §3.7 discharge port: K_v/r loss implicit in closed form; shut reed, no flow.
             # The flow lives at the half step, so its loss sees the half-step opening.
             P_port1 = P{p0}
-            if r_out > {r_min}:
+            if r_out > {r_min} or r_out_old > {r_min}:
+                # Open for the fraction th of the step: opened (th from the start) or
+                # closed (th up to the closing) inside it; the loss sees the mid opening.
+                if r_out_old <= {r_min}:
+                    th = (r_out - {r_min}) / (r_out - r_out_old)
+                    r_mid = 0.5 * (r_out + {r_min})
+                elif r_out <= {r_min}:
+                    th = (r_out_old - {r_min}) / (r_out_old - r_out)
+                    r_mid = 0.5 * (r_out_old + {r_min})
+                else:
+                    th = 1.0
+                    r_mid = 0.5 * (r_out + r_out_old)
                 x = (0.5 * (P_ch + P_port1) - {P_b}) * {inv_beta}
-                # Opened during the step: the flow runs for the open fraction only.
-                th = 1.0 if r_out_old > {r_min} else (r_out - {r_min}) / (r_out - r_out_old)
                 b = m_out + th * {out_kick} * (P_ch - P_port1)
-                r_mid = 0.5 * (r_out + (r_out_old if r_out_old > {r_min} else {r_min}))
                 q = th * {out_loss} / ({rho0} * exp(x) * r_mid) * (b if b > 0.0 else -b)
                 m_out = 2.0 * b / (1.0 + sqrt(1.0 + 4.0 * q))
+                # What the drift moves: the flow over its open time only; shut: no flow.
+                m_out_d = th * m_out if r_out <= {r_min} else m_out
+                if r_out <= {r_min}:
+                    m_out = 0.0
             else:
                 m_out = 0.0
+                m_out_d = 0.0
             # §3.7 intake path: laminar and quadratic losses implicit.
-            if r_in > {r_min}:
-                th = 1.0 if r_in_old > {r_min} else (r_in - {r_min}) / (r_in - r_in_old)
+            if r_in > {r_min} or r_in_old > {r_min}:
+                if r_in_old <= {r_min}:
+                    th = (r_in - {r_min}) / (r_in - r_in_old)
+                    r_mid = 0.5 * (r_in + {r_min})
+                elif r_in <= {r_min}:
+                    th = (r_in_old - {r_min}) / (r_in_old - r_in)
+                    r_mid = 0.5 * (r_in_old + {r_min})
+                else:
+                    th = 1.0
+                    r_mid = 0.5 * (r_in + r_in_old)
                 b = m_in + th * {in_kick} * (P_acc - P_ch)
-                r_mid = 0.5 * (r_in + (r_in_old if r_in_old > {r_min} else {r_min}))
-                q = th * {in_loss_scale} * ({in_loss_fixed} + {K_v_in} / r_mid) \
+                q = th * {in_loss_scale} * ({in_loss_fixed} + {K_v_in} / r_mid) \\
                     * (b if b > 0.0 else -b)
                 al = 1.0 + th * {in_alpha_m1}
                 m_in = 2.0 * b / (al + sqrt(al * al + 4.0 * q))
+                m_in_d = th * m_in if r_in <= {r_min} else m_in
+                if r_in <= {r_min}:
+                    m_in = 0.0
             else:
                 m_in = 0.0
+                m_in_d = 0.0
             # §3.8 lump flows of the fixed segments; rho(P) to second order.
 {fixed_kick}
             # §3.5 shaft with Karnopp stiction, on the step's state.
@@ -111,13 +135,13 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
                 x_L = {x_hi}
                 v_L = 0.0
             rho_ch = {rho0} * exp((P_ch - {P_b}) * {inv_beta})
-            P_ch += {h_beta} * (rho_ch * {A_ch} * v_p - m_out + m_in) \\
+            P_ch += {h_beta} * (rho_ch * {A_ch} * v_p - m_out_d + m_in_d) \\
                 / (rho_ch * {A_ch} * ({L_ch} - x_p))
             P_h += {h_beta} * (Q{l2} - {A_o} * v_L) / ({A_o} * x_L)
             x = (P_port1 - {P_b}) * {inv_beta}
-            q_up = m_out * (1.0 - x + 0.5 * x * x) * {inv_rho0}
+            q_up = m_out_d * (1.0 - x + 0.5 * x * x) * {inv_rho0}
 {fixed_drift}
-            P_acc += {acc_gain} * (Q_l - m_in * {inv_rho0})
+            P_acc += {acc_gain} * (Q_l - m_in_d * {inv_rho0})
             if record_every and k % record_every == 0:
                 ts.append((k0 + k) * {h})
                 ys.append([V, x_p, v_p, x_L, v_L, P_acc, P_ch, P_h, m_out, m_in,

@@ -112,8 +112,9 @@ class ActuatorNode(Node):
             self.get_logger().error(f'integrator.method = {method!r}: allowed '
                                     f'{", ".join(sorted(METHODS))}; using staggered')
             method = 'staggered'
-        step = declare(self, 'integrator.step', METHODS[method].default_step_s,
-                       'integrator step [s]', 1e-7, 2e-5, read_only=True)
+        step = declare(self, 'integrator.step', 0.0, 'integrator step [s]; 0: the largest '
+                       'stable step for the preset (10 us for the reference sets)', 0.0, 2e-5,
+                       read_only=True)
         lumps = declare(self, 'integrator.lumps', 'realtime', "line lumps: 'realtime' (what "
                         "the step affords) or 'preset'", read_only=True,
                         constraints="'realtime' or 'preset'")
@@ -121,14 +122,14 @@ class ActuatorNode(Node):
                              'second of simulation time [Hz]', 1.0, 10000.0, read_only=True)
         trace_rate = declare(self, 'trace.rate', 20000.0, 'sample rate of the high-rate '
                              'trace topic [Hz]; 0 turns it off', 0.0, 1e6, read_only=True)
-        kwargs = dict(method=method, step_s=step, tick_s=1.0 / self._rate,
-                      trace_every=int(round(1.0 / (trace_rate * step))) if trace_rate else 0)
+        kwargs = dict(method=method, step_s=step or None, tick_s=1.0 / self._rate,
+                      trace_rate_hz=trace_rate)
         try:
             sim = ActuatorSimulator(params, lumps=lumps, **kwargs)
         except ValueError as exc:
-            self.get_logger().error(f'integrator: {exc}; using the defaults')
-            sim = ActuatorSimulator(params, tick_s=1.0 / self._rate,
-                                    trace_every=kwargs['trace_every'])
+            self.get_logger().error(f'integrator: {exc}; using staggered at its stable step')
+            kwargs.update(method='staggered', step_s=None)
+            sim = ActuatorSimulator(params, **kwargs)
         sim.set_load_mass(declare(self, 'load.mass', 0.0, 'hung load mass m_L [kg]: adds to '
                                   'the moving mass and m_L g to the force', 0.0, 1000.0))
         self._initial = (declare(self, 'drive.frequency', 0.0, 'pumping frequency [Hz], 0 '
