@@ -11,6 +11,7 @@ overruns, dropped ticks) and the received rate per topic. Usage::
 
 import os
 import sys
+import tempfile
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'test'))
@@ -32,7 +33,7 @@ TOPICS = {'joint_states': JointState, 'valves': JointState, 'pressure/chamber': 
 def main():
     duration = float(sys.argv[1]) if len(sys.argv) > 1 else 60.0
     probe = Probe('node_benchmark')
-    log = os.path.join('/tmp' if os.path.isdir('/tmp') else '.', 'node_realtime.log')
+    log = os.path.join(tempfile.gettempdir(), 'node_realtime.log')
     try:
         for topic, kind in TOPICS.items():
             probe.record(topic, kind)

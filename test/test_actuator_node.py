@@ -174,9 +174,12 @@ def test_in_process_sim_clock_publishes_clock_every_tick():
     probe = Probe('sim_probe')
     node = None
     try:
+        # A calibrated preset with a stiff oil: the default step 0 picks its stable 5 us.
         node = ActuatorNode(context=probe.context, parameter_overrides=[
+            Parameter('preset', value='pmn_pt_300v_calibrated'),
             Parameter('clock_mode', value='sim'), Parameter('drive.frequency', value=500.0),
             Parameter('drive.amplitude', value=1.0)])
+        assert node.simulator.step_s == 5e-6 and node.simulator.steps_per_tick == 200
         probe.executor.add_node(node)
         probe.record('/clock', Clock)
         probe.record('joint_states', JointState)
