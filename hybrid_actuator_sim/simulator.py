@@ -45,6 +45,8 @@ class Outputs:
     rdot_out: float  # [1/s]
     r_in: float  # intake reed opening [1]
     rdot_in: float  # [1/s]
+    return_valve: float  # opening c_v of the return valve [1]
+    return_valve_rate: float  # its rate [1/s]
 
 
 class ActuatorSimulator:
@@ -142,11 +144,22 @@ class ActuatorSimulator:
             raise ValueError(f'load mass = {mass_kg!r} kg: allowed range [0, inf)')
         self._update(load_mass_kg=m)
 
+    def set_return_valve(self, opening):
+        """Command the return valve (MODEL.md §7.1) opening c in [0, 1]; 0 closes it."""
+        c = float(opening)
+        if not (math.isfinite(c) and 0.0 <= c <= 1.0):
+            raise ValueError(f'valve/return = {opening!r}: allowed range [0, 1]')
+        if c > 0.0 and self.params.return_valve_diameter == 0.0:
+            raise ValueError(f'valve/return = {c:g}: the preset has no return valve '
+                             '(physics.return_valve_diameter = 0)')
+        self._update(return_valve=c)
+
     def _update(self, **changes):
         c = self._commands
         values = dict(frequency_hz=float(c.frequency_hz[0]), amplitude=float(c.amplitude[0]),
                       load_mass_kg=float(c.load_mass_kg[0]),
-                      external_force_n=float(c.external_force_n[0]))
+                      external_force_n=float(c.external_force_n[0]),
+                      return_valve=float(c.return_valve[0]))
         values.update(changes)
         self._commands = Commands.make(**values, n_cases=1)
         self.integrator.set_commands(self._commands)
@@ -208,6 +221,7 @@ class ActuatorSimulator:
         y = self.integrator.y[0] if self._halted_state is None else self._halted_state
         P_ret = y[lay.P['return']]
         x_free = d.d_A * y[lay.V] * d.L_a
+        c_v = float(self.integrator.valve_opening[0])
         return Outputs(
             t=self.t,
             shaft_position=float(y[lay.x_L] - d.x_L0), shaft_velocity=float(y[lay.v_L]),
@@ -217,7 +231,8 @@ class ActuatorSimulator:
             P_ch=float(y[lay.P_ch]), P_h=float(y[lay.P_h]), P_l=float(P_ret.mean()),
             P_acc=float(y[lay.P_acc]), r_out=float(y[lay.r_out]),
             rdot_out=float(y[lay.rdot_out]), r_in=float(y[lay.r_in]),
-            rdot_in=float(y[lay.rdot_in]))
+            rdot_in=float(y[lay.rdot_in]), return_valve=c_v,
+            return_valve_rate=(float(self._commands.return_valve[0]) - c_v) / d.rv_tau)
 
     @property
     def stroke_m(self):

@@ -65,6 +65,12 @@ parameters:
   intake_loss: 10.0
   bend_loss: 0.75
   entry_loss: 0.75
+  # MODEL.md §7.1 return (bypass) valve, driving side -> accumulator; closed unless
+  # commanded on valve/return, so the reference values hold. Needle valve, assumed size.
+  return_valve_diameter: 1.0e-3   # m, full-open orifice (0: no valve)
+  return_valve_cd: 0.64           # discharge coefficient
+  return_valve_lag: 5.0e-3        # s, solenoid needle valve
+  return_valve_transition_pressure: 5.0e+3  # Pa, laminar-turbulent transition p_cr
   lumps_port: 2
   lumps_tube: 8
   lumps_exit: 2

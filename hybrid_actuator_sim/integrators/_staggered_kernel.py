@@ -17,7 +17,8 @@ __all__ = ['generate_kernel']
 _RETURN_H_OMEGA = 1.5
 
 _HEAD = '''\
-def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_mass):
+def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_mass, c_v,
+           c_cmd):
     exp = _exp
     sqrt = _sqrt
     cos = _cos
@@ -137,11 +138,26 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
             rho_ch = {rho0} * exp((P_ch - {P_b}) * {inv_beta})
             P_ch += {h_beta} * (rho_ch * {A_ch} * v_p - m_out_d + m_in_d) \\
                 / (rho_ch * {A_ch} * ({L_ch} - x_p))
-            P_h += {h_beta} * (Q{l2} - {A_o} * v_L) / ({A_o} * x_L)
+            if c_v > 0.0:
+                # §7.1 return valve: the orifice law linearised about P_h, implicit in the
+                # small driving-side volume (explicit it is marginal at 10 us).
+                dP = P_h - P_acc
+                den = dP * dP + {p_cr_sq}
+                root = sqrt(sqrt(den))
+                Q_rv = {rv_gain} * c_v * dP / root
+                dQ = {rv_gain} * c_v * (den - 0.5 * dP * dP) / (den * root)
+                g = {h_beta} / ({A_o} * x_L)
+                dP_h = g * (Q{l2} - {A_o} * v_L - Q_rv) / (1.0 + g * dQ)
+                Q_rv += dQ * dP_h
+                P_h += dP_h
+            else:
+                Q_rv = 0.0
+                P_h += {h_beta} * (Q{l2} - {A_o} * v_L) / ({A_o} * x_L)
+            c_v = c_cmd + (c_v - c_cmd) * {valve_decay}
             x = (P_port1 - {P_b}) * {inv_beta}
             q_up = m_out_d * (1.0 - x + 0.5 * x * x) * {inv_rho0}
 {fixed_drift}
-            P_acc += {acc_gain} * (Q_l - m_in_d * {inv_rho0})
+            P_acc += {acc_gain} * (Q_l + Q_rv - m_in_d * {inv_rho0})
             if record_every and k % record_every == 0:
                 ts.append((k0 + k) * {h})
                 ys.append([V, x_p, v_p, x_L, v_L, P_acc, P_ch, P_h, m_out, m_in,
@@ -149,7 +165,7 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
     except (OverflowError, ZeroDivisionError):
         overflow = True  # a diverging state; the caller reports it as non-finite
     return ([V, x_p, v_p, x_L, v_L, P_acc, P_ch, P_h, m_out, m_in,
-             r_out, rdot_out, r_in, rdot_in, {lump_names}], phase, k, ts, ys, overflow)
+             r_out, rdot_out, r_in, rdot_in, {lump_names}], phase, c_v, k, ts, ys, overflow)
 '''
 
 
@@ -254,6 +270,7 @@ def generate_kernel(d, h, reed_transition):
         RA_ret=float(d.lump_laminar[p3]), half_K_ret=0.5 * float(d.lump_end_loss[l3]),
         x_lo=d.x_L0, x_hi=d.L_o - d.x_L0, h_beta=h * beta, L_ch=d.L_ch,
         acc_gain=h * d.K_acc / (d.A_acc * d.A_acc),
+        rv_gain=d.rv_gain, p_cr_sq=d.rv_p_cr ** 2, valve_decay=math.exp(-h / d.rv_tau),
     )
     text_keys = ('lump_names', 'fixed_kick', 'fixed_drift', 'return_sub', 'reeds', 'p0', 'p3',
                  'l2', 'l3')

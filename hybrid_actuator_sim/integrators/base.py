@@ -81,6 +81,7 @@ class FixedStepIntegrator:
             raise ValueError('y0 contains non-finite values')
         self.y = y0
         self.phase = np.zeros(n_cases)
+        self.valve_opening = np.zeros(n_cases)  # return valve c_v [1], MODEL.md §7.1
         self.status = 'running'
         self.message = ''
         self.failed = np.zeros(n_cases, dtype=bool)
@@ -97,7 +98,8 @@ class FixedStepIntegrator:
         """Take new commands from the next step on; the drive phase stays continuous."""
         n = self.n_cases
         c = Commands.make(commands.frequency_hz, commands.amplitude, commands.load_mass_kg,
-                          commands.external_force_n, n_cases=n)
+                          commands.external_force_n, n_cases=n,
+                          return_valve=commands.return_valve)
         f_max = 1.0 / (MIN_STEPS_PER_CYCLE * self.h)
         if np.any(c.frequency_hz > f_max):
             raise ValueError(f'frequency_hz = {np.max(c.frequency_hz):g} Hz: a step of '
@@ -108,6 +110,7 @@ class FixedStepIntegrator:
         self._omega = _TWO_PI * c.frequency_hz
         self._F_ext = c.force()
         self._m_L = c.load_mass_kg
+        self._valve_decay = math.exp(-self.h / self.d.rv_tau)
         self._on_commands()
 
     def _on_commands(self):
@@ -117,10 +120,13 @@ class FixedStepIntegrator:
         """Take one step of size h; on a non-finite state set status 'failed'."""
         phase_end = self.phase + self._omega * self.h
         held = held_commands(self.y, phase_end, self.commands.amplitude, self._G_ac,
-                             self._G_dc, self.d)
+                             self._G_dc, self.d, c_v=self.valve_opening)
         y = self._step_impl(self.y, self.h, held)
         apply_constraints(y, self.d)
         self.y = y
+        # The return valve follows its command with the first-order lag tau_v (exact).
+        c = self.commands.return_valve
+        self.valve_opening = c + (self.valve_opening - c) * self._valve_decay
         self.t += self.h
         self.phase = np.mod(phase_end, _TWO_PI)
         self.nstep += 1
@@ -169,10 +175,12 @@ class FixedStepIntegrator:
         """Keep only the cases ``keep`` (index array or mask) in the batch."""
         self.y = self.y[keep]
         self.phase = self.phase[keep]
+        self.valve_opening = self.valve_opening[keep]
         self.failed = self.failed[keep]
         c = self.commands
         self.set_commands(Commands(c.frequency_hz[keep], c.amplitude[keep],
-                                   c.load_mass_kg[keep], c.external_force_n[keep]))
+                                   c.load_mass_kg[keep], c.external_force_n[keep],
+                                   c.return_valve[keep]))
         if not np.any(self.failed):
             self.status, self.message = 'running', ''
 

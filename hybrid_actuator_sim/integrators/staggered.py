@@ -159,6 +159,7 @@ class Staggered:
             raise ValueError(f'y0 must be finite with {n} states')
         self._s = [float(v) for v in y]
         self.phase = np.zeros(1)
+        self.valve_opening = np.zeros(1)  # return valve c_v [1], MODEL.md §7.1
         self.status = 'running'
         self.message = ''
         self.failed = np.zeros(1, dtype=bool)
@@ -181,7 +182,8 @@ class Staggered:
     def set_commands(self, commands):
         """Take new commands from the next step on; the drive phase stays continuous."""
         c = Commands.make(commands.frequency_hz, commands.amplitude, commands.load_mass_kg,
-                          commands.external_force_n, n_cases=1)
+                          commands.external_force_n, n_cases=1,
+                          return_valve=commands.return_valve)
         f_max = 1.0 / (MIN_STEPS_PER_CYCLE * self.h)
         if c.frequency_hz[0] > f_max:
             raise ValueError(f'frequency_hz = {c.frequency_hz[0]:g} Hz: a step of {self.h:g} s '
@@ -193,6 +195,7 @@ class Staggered:
         self._drive = (half_V * float(G_dc[0]), half_V * float(G_ac[0]),
                        _TWO_PI * float(c.frequency_hz[0]) * self.h)
         self._load = (float(c.force()[0]), self.d.m_L0 + float(c.load_mass_kg[0]))
+        self._valve_command = float(c.return_valve[0])
 
     def select(self, keep):
         """Keep the single case (``keep`` must select it)."""
@@ -225,9 +228,10 @@ class Staggered:
     def _run(self, n_steps, record_every):
         u_dc, u_ac, dphase = self._drive
         F_ext, mass = self._load
-        state, phase, k, ts, ys, overflow = self._kernel(
+        state, phase, c_v, k, ts, ys, overflow = self._kernel(
             self._s, n_steps, record_every, self.nstep, float(self.phase[0]), u_dc, u_ac,
-            dphase, F_ext, self.h / mass)
+            dphase, F_ext, self.h / mass, float(self.valve_opening[0]), self._valve_command)
+        self.valve_opening = np.array([c_v])
         self._s = state
         self.nstep += k
         self.nfev += k

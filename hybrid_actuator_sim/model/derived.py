@@ -83,6 +83,10 @@ class Derived:
     segment_first: tuple  # index of the first lump of port, tube, exit, return
     segment_last: tuple  # index of the last lump of each segment
     n_return: int
+    # §7.1 return valve
+    rv_gain: float  # C_d A_rv,max sqrt(2/rho0), m^3/(s Pa^0.5)
+    rv_p_cr: float  # Pa
+    rv_tau: float  # s
 
 
 def input_gains(params, frequency_hz):
@@ -174,4 +178,7 @@ def derive(p):
         lump_laminar=8.0 * math.pi * p.viscosity / lump_area,
         lump_end_loss=np.array(lump_end_loss),
         segment_first=tuple(first), segment_last=tuple(last), n_return=p.lumps_return,
+        rv_gain=p.return_valve_cd * _area(p.return_valve_diameter) * math.sqrt(
+            2.0 / p.oil_density),
+        rv_p_cr=p.return_valve_transition_pressure, rv_tau=p.return_valve_lag,
     )

@@ -50,6 +50,7 @@ class Commands:
     amplitude : commanded drive a as a fraction of the rated drive [0, 1].
     load_mass_kg : hung mass m_L carried by the shaft [kg]; adds m_L g to F_ext.
     external_force_n : further external force on the shaft [N], positive opposes extension.
+    return_valve : commanded return-valve opening c in [0, 1] (MODEL.md §7.1); 0 = closed.
 
     """
 
@@ -57,15 +58,17 @@ class Commands:
     amplitude: np.ndarray
     load_mass_kg: np.ndarray
     external_force_n: np.ndarray
+    return_valve: np.ndarray = 0.0
 
     @classmethod
     def make(cls, frequency_hz, amplitude=1.0, load_mass_kg=0.0, external_force_n=0.0,
-             n_cases=None):
+             n_cases=None, return_valve=0.0):
         """Validate and broadcast the commands to ``n_cases`` (or to their common shape)."""
         f, a, m, F = check_commands(frequency_hz, amplitude, load_mass_kg, external_force_n)
-        shape = np.broadcast_shapes(f.shape, a.shape, m.shape, F.shape,
+        c = _positive_or_zero_finite('return_valve', return_valve, high=1.0)
+        shape = np.broadcast_shapes(f.shape, a.shape, m.shape, F.shape, c.shape,
                                     () if n_cases is None else (n_cases,))
-        return cls(*(np.broadcast_to(x, shape).astype(float) for x in (f, a, m, F)))
+        return cls(*(np.broadcast_to(x, shape).astype(float) for x in (f, a, m, F, c)))
 
     def force(self):
         """Return the total external force F_ext = m_L g + external_force_n [N]."""
@@ -74,14 +77,20 @@ class Commands:
 
 @dataclass
 class HeldCommands:
-    """What MODEL.md §5 holds through a step: drive u [V] and reed commands r_c [1]."""
+    """
+    What is held through a step.
+
+    The drive u [V] and reed commands r_c [1] (MODEL.md §5), and the return-valve opening
+    c_v [1] (§7.1: an actuator position, updated between steps like the drive phase).
+    """
 
     u: np.ndarray
     r_c_out: np.ndarray
     r_c_in: np.ndarray
+    c_v: np.ndarray = 0.0  # return-valve opening [1] (MODEL.md §7.1), held like u
 
 
-def held_commands(y, phase_end, amplitude, G_ac, G_dc, d):
+def held_commands(y, phase_end, amplitude, G_ac, G_dc, d, c_v=0.0):
     """
     Return the :class:`HeldCommands` for the step starting at state ``y``.
 
@@ -94,6 +103,7 @@ def held_commands(y, phase_end, amplitude, G_ac, G_dc, d):
         u=sub.drive_signal(phase_end, amplitude, G_ac, G_dc, d),
         r_c_out=sub.reed_command(P_ch - y[..., lay.P['port'].start], d),
         r_c_in=sub.reed_command(y[..., lay.P_acc] - P_ch, d),
+        c_v=c_v,
     )
 
 
@@ -126,7 +136,8 @@ def rhs(y, held, F_ext, m_L, d):
     dy[..., lay.x_p] = v_p
     dy[..., lay.v_p] = sub.pump_piston(V, x_p, v_p, P_ch, d)  # §3.2
     dy[..., lay.P_ch] = sub.chamber(P_ch, x_p, v_p, m_out, m_in, d)  # §3.3
-    dy[..., lay.P_h] = sub.driving_side(P_h, x_L, v_L, Q[..., last[2]], d)  # §3.4
+    Q_rv = sub.return_valve_flow(P_h, P_acc, held.c_v, d)  # §7.1 (0 while closed)
+    dy[..., lay.P_h] = sub.driving_side(P_h, x_L, v_L, Q[..., last[2]] - Q_rv, d)  # §3.4
     dy[..., lay.x_L] = v_L
     dy[..., lay.v_L] = sub.shaft(v_L, P_h, P[..., first[3]], F_ext, m_L, d)  # §3.5
     dy[..., lay.r_out] = rdot_out
@@ -139,7 +150,7 @@ def rhs(y, held, F_ext, m_L, d):
     P_end = (P[..., first[1]], P[..., first[2]], P_h, P_acc)
     dy[..., lay.P_lines], dy[..., lay.Q_lines] = sub.line_lumps(
         P, Q, Q_in, P_end, d.L_o - x_L, d)  # §3.8
-    dy[..., lay.P_acc] = sub.accumulator(Q[..., last[3]], m_in, d)  # §3.9
+    dy[..., lay.P_acc] = sub.accumulator(Q[..., last[3]] + Q_rv, m_in, d)  # §3.9
     return dy
 
 

@@ -130,6 +130,14 @@ class ActuatorParameters:
     bend_loss: float = _p(0.75, '1', 'K_bend', 'bend loss coefficient', low_open=False)
     entry_loss: float = _p(0.75, '1', 'K_entry', 'cylinder entry loss coefficient',
                            low_open=False)
+    # §7.1 return (bypass) valve, driving side -> accumulator; closed unless commanded
+    return_valve_diameter: float = _p(1.0e-3, 'm', 'D_rv', 'return valve full-open orifice '
+                                      'diameter (0: no valve)', low_open=False, high=0.05)
+    return_valve_cd: float = _p(0.64, '1', 'C_d', 'return valve discharge coefficient',
+                                high=1.0)
+    return_valve_lag: float = _p(5e-3, 's', 'tau_v', 'return valve opening time constant')
+    return_valve_transition_pressure: float = _p(5e3, 'Pa', 'p_cr', 'laminar-turbulent '
+                                                 'transition pressure of the orifice law')
     # §3.8 lump counts
     lumps_port: int = _p(2, '1', 'N_port', 'lumps of the discharge port', low=1,
                          low_open=False, high=64, kind=int)

@@ -23,6 +23,7 @@ __all__ = [
     'intake_flow',
     'line_lumps',
     'accumulator',
+    'return_valve_flow',
 ]
 
 
@@ -153,3 +154,14 @@ def line_lumps(P, Q, Q_in, P_end, L_return, d):
 def accumulator(Q_l, m_in, d):
     """Return dP_acc/dt = K_acc (Q_l - m_in/rho0) / A_acc^2 (MODEL.md §3.9)."""
     return d.K_acc * (Q_l - m_in / d.rho0) / (d.A_acc * d.A_acc)
+
+
+def return_valve_flow(P_h, P_acc, c_v, d):
+    """
+    Return the return-valve flow Q_rv [m^3/s] from the driving side to the accumulator.
+
+    MODEL.md §7.1: ``Q_rv = C_d A_rv,max c_v sqrt(2/rho0) dP / (dP^2 + p_cr^2)^(1/4)``,
+    dP = P_h - P_acc: turbulent (sqrt law) above p_cr, laminar (linear) below, smooth.
+    """
+    dP = P_h - P_acc
+    return d.rv_gain * c_v * dP / (dP * dP + d.rv_p_cr * d.rv_p_cr) ** 0.25

@@ -11,7 +11,8 @@ __all__ = ['COMMAND_NAMES', 'stamp', 'joint_states', 'valves', 'commands', 'pres
            'trace', 'diagnostics']
 
 #: Names of the ``commands`` JointState entries (position = value, SI units).
-COMMAND_NAMES = ['drive_frequency', 'drive_amplitude', 'load_force', 'load_mass']
+COMMAND_NAMES = ['drive_frequency', 'drive_amplitude', 'load_force', 'load_mass',
+                 'return_valve']
 
 
 def stamp(t_s):
@@ -29,17 +30,19 @@ def joint_states(out, time_msg):
 
 
 def valves(out, time_msg):
-    """Return the reed openings (0..1) and their rates as a JointState."""
-    return JointState(header=_header(time_msg), name=['discharge_reed', 'intake_reed'],
-                      position=[out.r_out, out.r_in], velocity=[out.rdot_out, out.rdot_in],
-                      effort=[])
+    """Return the reed and return-valve openings (0..1) and their rates as a JointState."""
+    return JointState(header=_header(time_msg),
+                      name=['discharge_reed', 'intake_reed', 'return_valve'],
+                      position=[out.r_out, out.r_in, out.return_valve],
+                      velocity=[out.rdot_out, out.rdot_in, out.return_valve_rate], effort=[])
 
 
 def commands(c, time_msg):
     """Return the commands in effect as a JointState: f [Hz], a [1], F_ext [N], m_L [kg]."""
     return JointState(header=_header(time_msg), name=COMMAND_NAMES,
                       position=[float(c.frequency_hz[0]), float(c.amplitude[0]),
-                                float(c.external_force_n[0]), float(c.load_mass_kg[0])],
+                                float(c.external_force_n[0]), float(c.load_mass_kg[0]),
+                                float(c.return_valve[0])],
                       velocity=[], effort=[])
 
 

@@ -80,6 +80,7 @@ class ActuatorNode(Node):
         self.create_subscription(Float64, 'drive/frequency', self._on_frequency, 10)
         self.create_subscription(Float64, 'drive/amplitude', self._on_amplitude, 10)
         self.create_subscription(Float64, 'load/force', self._on_force, 10)
+        self.create_subscription(Float64, 'valve/return', self._on_return_valve, 10)
         self.create_service(Trigger, '~/reset', self._on_reset)
 
         period = 1.0 / self._rate if self._clock_mode == 'wall' else 0.0
@@ -171,6 +172,9 @@ class ActuatorNode(Node):
 
     def _on_force(self, msg):
         self._command('load/force', self.simulator.set_force, msg)
+
+    def _on_return_valve(self, msg):
+        self._command('valve/return', self.simulator.set_return_valve, msg)
 
     def _on_reset(self, request, response):
         self.simulator.reset()

@@ -31,6 +31,8 @@ def build_parser():
     p.add_argument('--amplitude', type=unit_float, help='drive amplitude, 0..1')
     p.add_argument('--force', type=float, metavar='N',
                    help='external force on the shaft [N], positive opposes extension')
+    p.add_argument('--return-valve', type=unit_float, metavar='OPENING',
+                   help='return valve opening 0..1 (retracts the shaft under a load)')
     p.add_argument('--namespace', default='', help='namespace of the actuator node')
     p.add_argument('--timeout', type=float, default=10.0, metavar='SECONDS',
                    help='how long to wait for the node (default: %(default)s)')
@@ -48,9 +50,11 @@ def main(argv=None):
     args = build_parser().parse_args(argv)
     commands = [(t, v) for t, v in (('drive/amplitude', args.amplitude),
                                     ('drive/frequency', args.frequency),
-                                    ('load/force', args.force)) if v is not None]
+                                    ('load/force', args.force),
+                                    ('valve/return', args.return_valve)) if v is not None]
     if not commands:
-        build_parser().error('give at least one of --frequency, --amplitude, --force')
+        build_parser().error('give at least one of --frequency, --amplitude, --force, '
+                             '--return-valve')
     with rclpy.init():
         node = Node('actuator_command', namespace=args.namespace or None)
         for topic, value in commands:
