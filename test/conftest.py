@@ -15,7 +15,7 @@ os.environ.setdefault('ROS_DOMAIN_ID', str(100 + os.getpid() % 100))
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 #: What the ament linters check (explicit, so they never walk into .venv).
 LINT_PATHS = [os.path.join(REPO, p) for p in ('hybrid_actuator_sim', 'test', 'benchmarks',
-                                              'launch', 'setup.py')]
+                                              'examples', 'launch', 'setup.py')]
 
 ONE_LUMP = dict(lumps_port=1, lumps_tube=1, lumps_exit=1, lumps_return=1)
 

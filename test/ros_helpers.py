@@ -31,8 +31,13 @@ def ros_env():
 
 @contextlib.contextmanager
 def running(executable, *ros_args, log_path, cwd=REPO):
-    """Run ``executable --ros-args ...`` for the block; yield the Popen; stop it after."""
-    cmd = [executable, '--ros-args', *ros_args]
+    """
+    Run ``executable --ros-args ...`` for the block; yield the Popen; stop it after.
+
+    ``executable`` is a path, or a list (e.g. ``[sys.executable, script]``).
+    """
+    prefix = list(executable) if isinstance(executable, (list, tuple)) else [executable]
+    cmd = [*prefix, '--ros-args', *ros_args]
     with open(log_path, 'wb') as log:
         proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=ros_env(),
                                 cwd=cwd, start_new_session=True)

@@ -79,18 +79,24 @@ def _segments(log):
     if applied:
         events = [(_stamp(m), dict(zip(m.name, m.position))) for _, _, m in applied]
     else:
-        shaft = log.find('joint_states')
-        log_ns = np.array([ns for ns, _, _ in shaft])
-        stamps = [_stamp(m) for _, _, m in shaft]
         events, state = [], {}
         for ns, name, value in sorted((ns, name, m.data) for name in _INPUTS
                                       for ns, _, m in log.find(name)):
             state[name] = value
-            i = min(int(np.searchsorted(log_ns, ns)), len(stamps) - 1) if stamps else 0
-            events.append((stamps[i] if stamps else 0.0, dict(state)))
+            events.append((_sim_time(log, ns), dict(state)))
     bounds = [(None, {})] + events
     return [(start, end, cmd) for (start, cmd), (end, _) in
             zip(bounds, bounds[1:] + [(None, None)])]
+
+
+def _sim_time(log, log_ns):
+    """Return the simulation time [s] of the shaft sample received at or after ``log_ns``."""
+    shaft = log.find('joint_states')
+    if not shaft:
+        return 0.0
+    received = np.array([ns for ns, _, _ in shaft])
+    i = min(int(np.searchsorted(received, log_ns)), len(shaft) - 1)
+    return _stamp(shaft[i][2])
 
 
 def summarize(log):
@@ -212,7 +218,14 @@ def plot_log(log, directory):
     t, x, v, _ = _shaft(log)
     if len(t):
         fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
-        a1.plot(t, 1e3 * x)
+        a1.plot(t, 1e3 * x, label='shaft position')
+        setpoints = log.find('setpoint')  # a controller's, if one was recorded
+        if setpoints:
+            ts = [_sim_time(log, ns) for ns, _, _ in setpoints] + [t[-1]]
+            vs = [m.data for _, _, m in setpoints]
+            a1.step(ts, 1e3 * np.array(vs + vs[-1:]), where='post', ls='--',
+                    label='setpoint')
+            a1.legend()
         a1.set_ylabel('shaft position [mm]')
         a2.plot(t, 1e3 * v, lw=0.5)
         a2.set_ylabel('shaft velocity [mm/s]')
@@ -220,16 +233,18 @@ def plot_log(log, directory):
         for a in (a1, a2):
             a.grid(True, alpha=0.3)
         save(fig, 'shaft.png')
-    fig, ax = plt.subplots(figsize=(8, 4))
-    for name in _PRESSURES:
-        tp, p = log.series(f'pressure/{name}', lambda m: m.fluid_pressure)
-        if len(tp):
-            ax.plot(tp, 1e-6 * p, lw=0.6, label=name)
-    ax.set_xlabel('simulation time [s]')
-    ax.set_ylabel('pressure [MPa]')
-    ax.grid(True, alpha=0.3)
-    ax.legend()
-    save(fig, 'pressures.png')
+    series = [(name, *log.series(f'pressure/{name}', lambda m: m.fluid_pressure))
+              for name in _PRESSURES]
+    if any(len(tp) for _, tp, _ in series):
+        fig, ax = plt.subplots(figsize=(8, 4))
+        for name, tp, p in series:
+            if len(tp):
+                ax.plot(tp, 1e-6 * p, lw=0.6, label=name)
+        ax.set_xlabel('simulation time [s]')
+        ax.set_ylabel('pressure [MPa]')
+        ax.grid(True, alpha=0.3)
+        ax.legend()
+        save(fig, 'pressures.png')
     tv, r_out, r_in = log.series('valves', lambda m: m.position[0], lambda m: m.position[1])
     if len(tv):
         fig, ax = plt.subplots(figsize=(8, 3.5))
