@@ -53,48 +53,21 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
             if r_out > {r_min} or r_out_old > {r_min}:
                 # Open for the fraction th of the step: opened (th from the start) or
                 # closed (th up to the closing) inside it; the loss sees the mid opening.
-                if r_out_old <= {r_min}:
-                    th = (r_out - {r_min}) / (r_out - r_out_old)
-                    r_mid = 0.5 * (r_out + {r_min})
-                elif r_out <= {r_min}:
-                    th = (r_out_old - {r_min}) / (r_out_old - r_out)
-                    r_mid = 0.5 * (r_out_old + {r_min})
-                else:
-                    th = 1.0
-                    r_mid = 0.5 * (r_out + r_out_old)
+{open_out}
                 x = (0.5 * (P_ch + P_port1) - {P_b}) * {inv_beta}
                 b = m_out + th * {out_kick} * (P_ch - P_port1)
                 q = th * {out_loss} / ({rho0} * exp(x) * r_mid) * (b if b > 0.0 else -b)
                 m_out = 2.0 * b / (1.0 + sqrt(1.0 + 4.0 * q))
-                # What the drift moves: the flow over its open time only; shut: no flow.
-                m_out_d = th * m_out if r_out <= {r_min} else m_out
-                if r_out <= {r_min}:
-                    m_out = 0.0
-            else:
-                m_out = 0.0
-                m_out_d = 0.0
+{shut_out}
             # §3.7 intake path: laminar and quadratic losses implicit.
             if r_in > {r_min} or r_in_old > {r_min}:
-                if r_in_old <= {r_min}:
-                    th = (r_in - {r_min}) / (r_in - r_in_old)
-                    r_mid = 0.5 * (r_in + {r_min})
-                elif r_in <= {r_min}:
-                    th = (r_in_old - {r_min}) / (r_in_old - r_in)
-                    r_mid = 0.5 * (r_in_old + {r_min})
-                else:
-                    th = 1.0
-                    r_mid = 0.5 * (r_in + r_in_old)
+{open_in}
                 b = m_in + th * {in_kick} * (P_acc - P_ch)
                 q = th * {in_loss_scale} * ({in_loss_fixed} + {K_v_in} / r_mid) \\
                     * (b if b > 0.0 else -b)
                 al = 1.0 + th * {in_alpha_m1}
                 m_in = 2.0 * b / (al + sqrt(al * al + 4.0 * q))
-                m_in_d = th * m_in if r_in <= {r_min} else m_in
-                if r_in <= {r_min}:
-                    m_in = 0.0
-            else:
-                m_in = 0.0
-                m_in_d = 0.0
+{shut_in}
             # §3.8 lump flows of the fixed segments; rho(P) to second order.
 {fixed_kick}
             # §3.5 shaft with Karnopp stiction, on the step's state.
@@ -185,6 +158,31 @@ _REED = '''\
                     {rdot} = 0.0'''
 
 
+# The fraction th of the step a reed is open (MODEL.md §3.6 shut test resolved inside the
+# step, linear in r) and the opening its loss sees; formatted once per reed.
+_OPEN_FRACTION = '''\
+                if {r}_old <= {r_min}:
+                    th = ({r} - {r_min}) / ({r} - {r}_old)
+                    r_mid = 0.5 * ({r} + {r_min})
+                elif {r} <= {r_min}:
+                    th = ({r}_old - {r_min}) / ({r}_old - {r})
+                    r_mid = 0.5 * ({r}_old + {r_min})
+                else:
+                    th = 1.0
+                    r_mid = 0.5 * ({r} + {r}_old)'''
+
+
+# After the flow update: what the drift moves (the flow over its open time only) and, if
+# the reed shut inside the step, no flow after it; formatted once per port flow.
+_SHUT = '''\
+                {m}_d = th * {m} if {r} <= {r_min} else {m}
+                if {r} <= {r_min}:
+                    {m} = 0.0
+            else:
+                {m} = 0.0
+                {m}_d = 0.0'''
+
+
 def _lit(value):
     """Return a float literal that round-trips exactly."""
     return repr(float(value))
@@ -248,6 +246,10 @@ def generate_kernel(d, h, reed_transition):
     L_crit = (c if n_ret == 1 else 2.0 * c) * h / _RETURN_H_OMEGA
     R00, R01, R10, R11 = reed_transition
     transition = dict(R00=_lit(R00), R01=_lit(R01), R10=_lit(R10), R11=_lit(R11))
+    open_out, open_in = (_OPEN_FRACTION.format(r=r, r_min=_lit(d.r_min))
+                         for r in ('r_out', 'r_in'))
+    shut_out, shut_in = (_SHUT.format(m=m, r=r, r_min=_lit(d.r_min))
+                         for m, r in (('m_out', 'r_out'), ('m_in', 'r_in')))
     reeds = '\n'.join(
         _REED.format(r=r, rdot='rdot_' + r[2:], rc='rc_' + r[2:], **transition)
         for r in ('r_out', 'r_in'))
@@ -256,6 +258,7 @@ def generate_kernel(d, h, reed_transition):
     values = dict(
         lump_names=lump_names, p0=p0, p3=p3, l2=l2, l3=l3,
         fixed_kick=fixed_kick, fixed_drift=fixed_drift, return_sub=return_sub, reeds=reeds,
+        open_out=open_out, open_in=open_in, shut_out=shut_out, shut_in=shut_in,
         inv_P_open=1.0 / d.P_open, e_lag=math.exp(-h / d.tau),
         pump_kick=h / d.m_eff, K_a=d.K_a, dAL=d.d_A * d.L_a, A_ch=d.A_ch, K_s=d.K_s,
         pump_damp=1.0 / (1.0 + h * d.c_p / d.m_eff), r_min=d.r_min, P_b=P_b,
@@ -272,8 +275,8 @@ def generate_kernel(d, h, reed_transition):
         acc_gain=h * d.K_acc / (d.A_acc * d.A_acc),
         rv_gain=d.rv_gain, p_cr_sq=d.rv_p_cr ** 2, valve_decay=math.exp(-h / d.rv_tau),
     )
-    text_keys = ('lump_names', 'fixed_kick', 'fixed_drift', 'return_sub', 'reeds', 'p0', 'p3',
-                 'l2', 'l3')
+    text_keys = ('lump_names', 'fixed_kick', 'fixed_drift', 'return_sub', 'reeds', 'open_out',
+                 'open_in', 'shut_out', 'shut_in', 'p0', 'p3', 'l2', 'l3')
     source = _HEAD.format(**{k: (v if k in text_keys else _lit(v)) for k, v in values.items()})
     namespace = {'_exp': math.exp, '_sqrt': math.sqrt, '_cos': math.cos}
     return source, namespace
