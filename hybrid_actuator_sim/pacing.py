@@ -11,13 +11,19 @@ __all__ = ['WallClockPacer']
 
 
 class WallClockPacer:
-    """Count the ticks due at wall time ``now`` [s] for a tick rate [Hz]."""
+    """
+    Count the ticks due at wall time ``now`` [s] for a tick rate [Hz].
 
-    def __init__(self, rate_hz, max_catchup=50):
+    ``ticks_per_call`` is how many ticks one on-time call runs (the caller's timer may fire
+    less often than the tick rate); more than that owed is an overrun.
+    """
+
+    def __init__(self, rate_hz, max_catchup=50, ticks_per_call=1):
         if not rate_hz > 0:
             raise ValueError(f'rate_hz = {rate_hz!r}: must be > 0')
         self.period = 1.0 / rate_hz
         self.max_catchup = int(max_catchup)
+        self.ticks_per_call = int(ticks_per_call)  # what one on-time call normally runs
         self.start = None
         self.done = 0  # ticks run since start
         self.overruns = 0  # calls that found more than one tick due
@@ -29,12 +35,14 @@ class WallClockPacer:
             self.start = now
             self.done = 0
             return 1 if self._mark(1) else 0
-        owed = int((now - self.start) / self.period) + 1 - self.done
+        # The 1e-9 keeps a call exactly on a tick boundary from flooring to the tick before
+        # (2 ms / 1 ms = 1.9999999...), which would count a false overrun next call.
+        owed = int((now - self.start) / self.period + 1e-9) + 1 - self.done
         if owed > self.max_catchup:
             self.slipped += owed - self.max_catchup
             self.start += (owed - self.max_catchup) * self.period
             owed = self.max_catchup
-        if owed > 1:
+        if owed > self.ticks_per_call:
             self.overruns += 1
         return self._mark(max(owed, 0))
 

@@ -40,6 +40,7 @@ STATE_QOS = QoSProfile(depth=STATE_HISTORY, history=HistoryPolicy.KEEP_LAST,
                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
 DIAGNOSTICS_PERIOD_S = 1.0  # wall seconds between /diagnostics messages
 REFUSAL_LOG_PERIOD_S = 1.0  # wall seconds between log lines for one refused input
+MAX_CALLBACK_HZ = 500.0  # wall-clock timer callbacks per second, at most
 
 
 class ActuatorNode(Node):
@@ -59,7 +60,11 @@ class ActuatorNode(Node):
         max_catchup = declare(self, 'max_catchup_ticks', 50, 'ticks run back to back to '
                               'catch up before the backlog is dropped', 1, 10000,
                               read_only=True)
-        self._pacer = WallClockPacer(self._rate, max_catchup)
+        # rclpy's cost per timer callback is a large share of a 1 ms tick, so the timer fires
+        # at most MAX_CALLBACK_HZ and each call runs the ticks that are due (stamps exact).
+        callback_hz = min(self._rate, MAX_CALLBACK_HZ)
+        self._pacer = WallClockPacer(self._rate, max_catchup,
+                                     ticks_per_call=int(round(self._rate / callback_hz)))
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self._last_refusal = {}
         self.published = collections.Counter()  # messages sent, by resolved topic name
@@ -83,7 +88,7 @@ class ActuatorNode(Node):
         self.create_subscription(Float64, 'valve/return', self._on_return_valve, 10)
         self.create_service(Trigger, '~/reset', self._on_reset)
 
-        period = 1.0 / self._rate if self._clock_mode == 'wall' else 0.0
+        period = 1.0 / callback_hz if self._clock_mode == 'wall' else 0.0
         self._tick_timer = self.create_timer(period, self._on_tick)
         self._window = (time.monotonic(), self.simulator.t)
         self._diag_timer = self.create_timer(DIAGNOSTICS_PERIOD_S, self._on_diagnostics)
