@@ -1,12 +1,12 @@
 """
 actuator_node in real time: achieved real-time factor, message rates, overruns.
 
-Starts the installed actuator_node (pmn_pt, publish_rate 1000 Hz, trace on at 20 kHz,
-wall clock), drives it at 600 Hz for DURATION seconds of wall time from an rclpy
-subscriber in this process, then prints the node's own /diagnostics (real-time factor,
-overruns, dropped ticks) and the received rate per topic. Usage::
+Starts the installed actuator_node (default config/pmn_pt.yaml: publish_rate 1000 Hz, trace
+on at 20 kHz, wall clock), drives it at 600 Hz for DURATION seconds of wall time from an
+rclpy subscriber in this process, then prints the node's own /diagnostics (real-time
+factor, overruns, dropped ticks) and the received rate per topic. Usage::
 
-    python benchmarks/node_realtime.py [DURATION_S]   (default 60)
+    python benchmarks/node_realtime.py [DURATION_S] [CONFIG.yaml]   (default 60, pmn_pt)
 """
 
 import os
@@ -32,13 +32,14 @@ TOPICS = {'joint_states': JointState, 'valves': JointState, 'pressure/chamber': 
 
 def main():
     duration = float(sys.argv[1]) if len(sys.argv) > 1 else 60.0
+    config = sys.argv[2] if len(sys.argv) > 2 else os.path.join(REPO, 'config', 'pmn_pt.yaml')
     probe = Probe('node_benchmark')
     log = os.path.join(tempfile.gettempdir(), 'node_realtime.log')
     try:
         for topic, kind in TOPICS.items():
             probe.record(topic, kind)
-        with running(os.path.join(BIN, 'actuator_node'), '--params-file',
-                     os.path.join(REPO, 'config', 'pmn_pt.yaml'), log_path=log):
+        with running(os.path.join(BIN, 'actuator_node'), '--params-file', config,
+                     log_path=log):
             for topic in ('drive/amplitude', 'drive/frequency'):
                 probe.wait_for_subscribers(topic, Float64, timeout=30.0)
             probe.publish('drive/amplitude', Float64(data=1.0))
@@ -55,8 +56,8 @@ def main():
     first, last = diags[0], diags[-1]
     sim = float(last['simulation_time_s']) - float(first['simulation_time_s'])
     wall_diag = (len(diags) - 1) * 1.0
-    print(f'actuator_node, pmn_pt, 600 Hz, publish_rate 1000 Hz, trace 20 kHz, '
-          f'{duration:g} s wall')
+    print(f'actuator_node, {os.path.basename(config)}, 600 Hz, publish_rate 1000 Hz, '
+          f'trace 20 kHz, {duration:g} s wall')
     print(f'real-time factor over the run (simulated / wall, from /diagnostics): '
           f'{sim / wall_diag:.4f}')
     print(f'node-reported real-time factor, worst 1 s window: '
