@@ -166,6 +166,20 @@ def test_bad_parameters_are_refused_and_the_node_runs(probe, tmp_path):
     assert "clock_mode = 'fast': allowed 'wall' or 'sim'" in log
 
 
+def test_a_rate_the_step_cannot_tick_falls_back_and_runs(probe, tmp_path):
+    ctx, proc = _start(probe, tmp_path, '-p', 'publish_rate:=300.0')  # 3.33 ms / 10 us
+    try:
+        probe.spin(0.5)
+        js = probe.received['joint_states']
+        assert len(js) > 100
+        assert stamp_s(js[-1][1]) - stamp_s(js[-2][1]) == pytest.approx(1e-3)  # 1 kHz
+    finally:
+        ctx.__exit__(None, None, None)
+    assert proc.returncode == 0
+    assert ('tick 0.00333333 s must be a whole number of steps of 1e-05 s; using staggered '
+            'at its stable step and publish_rate 1000 Hz') in (tmp_path / 'node.log').read_text()
+
+
 def test_in_process_sim_clock_publishes_clock_every_tick():
     from rclpy.parameter import Parameter
 

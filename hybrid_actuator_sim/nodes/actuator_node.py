@@ -133,8 +133,12 @@ class ActuatorNode(Node):
         try:
             sim = ActuatorSimulator(params, lumps=lumps, **kwargs)
         except ValueError as exc:
-            self.get_logger().error(f'integrator: {exc}; using staggered at its stable step')
-            kwargs.update(method='staggered', step_s=None)
+            # E.g. a publish_rate whose tick is no whole number of steps: fall back to what
+            # always works, and say so.
+            self.get_logger().error(f'integrator: {exc}; using staggered at its stable step '
+                                    'and publish_rate 1000 Hz')
+            self._rate = 1000.0
+            kwargs.update(method='staggered', step_s=None, tick_s=1e-3)
             sim = ActuatorSimulator(params, **kwargs)
         sim.set_load_mass(declare(self, 'load.mass', 0.0, 'hung load mass m_L [kg]: adds to '
                                   'the moving mass and m_L g to the force', 0.0, 1000.0))
