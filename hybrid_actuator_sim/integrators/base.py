@@ -15,11 +15,37 @@ from ..model.derived import input_gains
 from ..model.dynamics import Commands, apply_constraints, held_commands
 from ..model.state import initial_state
 
-__all__ = ['FixedStepIntegrator', 'MIN_STEPS_PER_CYCLE']
+__all__ = ['FixedStepIntegrator', 'MIN_STEPS_PER_CYCLE', 'check_step', 'resolved_commands']
 
 _TWO_PI = 2.0 * math.pi
 #: Fewest steps per pumping cycle for a frequency to count as resolved by the step.
 MIN_STEPS_PER_CYCLE = 20
+
+
+def check_step(method, step_s):
+    """Raise ``ValueError`` unless ``step_s`` is a positive step within ``method``'s limit."""
+    if not (isinstance(step_s, (int, float)) and math.isfinite(step_s) and step_s > 0):
+        raise ValueError(f'step_s = {step_s!r}: must be a positive number of seconds')
+    if method.max_step_s is not None and step_s > method.max_step_s:
+        raise ValueError(f'step_s = {step_s:g} s: {method.name} is stable up to '
+                         f'{method.max_step_s:g} s on the reference sets')
+
+
+def resolved_commands(commands, n_cases, step_s):
+    """
+    Return ``commands`` validated and broadcast to ``n_cases``; refuse what h cannot resolve.
+
+    A frequency needs at least MIN_STEPS_PER_CYCLE steps per pumping cycle.
+    """
+    c = Commands.make(commands.frequency_hz, commands.amplitude, commands.load_mass_kg,
+                      commands.external_force_n, n_cases=n_cases,
+                      return_valve=commands.return_valve)
+    f_max = 1.0 / (MIN_STEPS_PER_CYCLE * step_s)
+    if np.any(c.frequency_hz > f_max):
+        raise ValueError(f'frequency_hz = {np.max(c.frequency_hz):g} Hz: a step of '
+                         f'{step_s:g} s resolves at most {f_max:g} Hz '
+                         f'({MIN_STEPS_PER_CYCLE} steps per cycle)')
+    return c
 
 
 class FixedStepIntegrator:
@@ -62,14 +88,12 @@ class FixedStepIntegrator:
     default_step_s = None
 
     def __init__(self, derived, commands, step_s, y0=None):
-        if not (isinstance(step_s, (int, float)) and math.isfinite(step_s) and step_s > 0):
-            raise ValueError(f'step_s = {step_s!r}: must be a positive number of seconds')
-        if self.max_step_s is not None and step_s > self.max_step_s:
-            raise ValueError(f'step_s = {step_s:g} s: {self.name} is stable up to '
-                             f'{self.max_step_s:g} s on the reference sets')
+        check_step(self, step_s)
         self.d = derived
         self.h = float(step_s)
         self.t = 0.0
+        # The return valve follows its command with the first-order lag tau_v (exact).
+        self._valve_decay = math.exp(-self.h / derived.rv_tau)
         n_cases = np.shape(commands.frequency_hz)[0] if np.ndim(commands.frequency_hz) else 1
         if y0 is None:
             y0 = initial_state(derived, n_cases)
@@ -96,25 +120,12 @@ class FixedStepIntegrator:
 
     def set_commands(self, commands):
         """Take new commands from the next step on; the drive phase stays continuous."""
-        n = self.n_cases
-        c = Commands.make(commands.frequency_hz, commands.amplitude, commands.load_mass_kg,
-                          commands.external_force_n, n_cases=n,
-                          return_valve=commands.return_valve)
-        f_max = 1.0 / (MIN_STEPS_PER_CYCLE * self.h)
-        if np.any(c.frequency_hz > f_max):
-            raise ValueError(f'frequency_hz = {np.max(c.frequency_hz):g} Hz: a step of '
-                             f'{self.h:g} s resolves at most {f_max:g} Hz '
-                             f'({MIN_STEPS_PER_CYCLE} steps per cycle)')
+        c = resolved_commands(commands, self.n_cases, self.h)
         self.commands = c
         self._G_ac, self._G_dc = input_gains(self.d.params, c.frequency_hz)
         self._omega = _TWO_PI * c.frequency_hz
         self._F_ext = c.force()
         self._m_L = c.load_mass_kg
-        self._valve_decay = math.exp(-self.h / self.d.rv_tau)
-        self._on_commands()
-
-    def _on_commands(self):
-        """Recompute anything a method caches from the commands (hook)."""
 
     def step(self):
         """Take one step of size h; on a non-finite state set status 'failed'."""
@@ -124,7 +135,6 @@ class FixedStepIntegrator:
         y = self._step_impl(self.y, self.h, held)
         apply_constraints(y, self.d)
         self.y = y
-        # The return valve follows its command with the first-order lag tau_v (exact).
         c = self.commands.return_valve
         self.valve_opening = c + (self.valve_opening - c) * self._valve_decay
         self.t += self.h

@@ -27,10 +27,9 @@ import numpy as np
 from scipy.linalg import expm
 
 from ..model.derived import input_gains
-from ..model.dynamics import Commands
 from ..model.state import SCALAR_STATES, initial_state
 from ._staggered_kernel import generate_kernel
-from .base import MIN_STEPS_PER_CYCLE, _as_samples
+from .base import _as_samples, check_step, resolved_commands
 
 __all__ = ['Staggered', 'check_lump_stability', 'realtime_lumps', 'stable_step_s']
 
@@ -38,6 +37,14 @@ _TWO_PI = 2.0 * math.pi
 _N_SCALAR = len(SCALAR_STATES)
 #: h omega the real-time lump rule allows on the fixed segments (stable below 2).
 _H_OMEGA = 1.6
+#: Fixed line segments (MODEL.md §3.8): lump-count field and its segment-length field.
+_FIXED_SEGMENTS = (('lumps_port', 'port_length'), ('lumps_tube', 'tube_length'),
+                   ('lumps_exit', 'exit_length'))
+
+
+def _wave_speed(params):
+    """Return the oil's acoustic speed c = sqrt(beta/rho0) [m/s]."""
+    return math.sqrt(params.bulk_modulus / params.oil_density)
 
 
 def realtime_lumps(params, step_s):
@@ -51,12 +58,10 @@ def realtime_lumps(params, step_s):
     MODEL.md §5: fewer lumps move the PMN mean velocity little, but the softer Terfenol-D
     fluid needs its lumps - which this rule keeps, since its lower wave speed allows them.
     """
-    c = math.sqrt(params.bulk_modulus / params.oil_density)
-    lengths = {'lumps_port': params.port_length, 'lumps_tube': params.tube_length,
-               'lumps_exit': params.exit_length}
+    c = _wave_speed(params)
     out = {name: max(1, min(getattr(params, name),
-                            int(_H_OMEGA * length / (2.0 * c * step_s))))
-           for name, length in lengths.items()}
+                            int(_H_OMEGA * getattr(params, length) / (2.0 * c * step_s))))
+           for name, length in _FIXED_SEGMENTS}
     out['lumps_return'] = params.lumps_return
     return out
 
@@ -69,17 +74,16 @@ def check_lump_stability(params, step_s):
     the drift/kick pair needs h omega < 2. The driven side is sub-cycled near the far stop
     instead (see ``_staggered_kernel``), so it is not limited here.
     """
-    c = math.sqrt(params.bulk_modulus / params.oil_density)
-    segments = (('lumps_port', params.port_length), ('lumps_tube', params.tube_length),
-                ('lumps_exit', params.exit_length))
+    c = _wave_speed(params)
     omega = _chamber_port_omega(params)
     if omega * step_s >= 2.0:
         raise ValueError(f'bulk_modulus = {params.bulk_modulus:g} Pa: the chamber-port mode '
                          f'({omega:.3g} rad/s) is unstable at a step of {step_s:g} s '
                          f'(h omega = {omega * step_s:.2f} >= 2); use a step below '
                          f'{2.0 / omega:.2g} s (stable_step_s())')
-    for name, length in segments:
+    for name, length_name in _FIXED_SEGMENTS:
         n = getattr(params, name)
+        length = getattr(params, length_name)
         omega = c / length if n == 1 else 2.0 * c * n / length
         if omega * step_s >= 2.0:
             allowed = realtime_lumps(params, step_s)[name]
@@ -141,11 +145,7 @@ class Staggered:
     default_step_s = 10e-6
 
     def __init__(self, derived, commands, step_s, y0=None):
-        if not (isinstance(step_s, (int, float)) and math.isfinite(step_s) and step_s > 0):
-            raise ValueError(f'step_s = {step_s!r}: must be a positive number of seconds')
-        if step_s > self.max_step_s:
-            raise ValueError(f'step_s = {step_s:g} s: {self.name} is stable up to '
-                             f'{self.max_step_s:g} s on the reference sets')
+        check_step(self, step_s)
         if np.size(commands.frequency_hz) != 1:
             raise ValueError(f'{self.name} integrates one case; got '
                              f'{np.size(commands.frequency_hz)} (use rk4 for a batch)')
@@ -181,14 +181,7 @@ class Staggered:
 
     def set_commands(self, commands):
         """Take new commands from the next step on; the drive phase stays continuous."""
-        c = Commands.make(commands.frequency_hz, commands.amplitude, commands.load_mass_kg,
-                          commands.external_force_n, n_cases=1,
-                          return_valve=commands.return_valve)
-        f_max = 1.0 / (MIN_STEPS_PER_CYCLE * self.h)
-        if c.frequency_hz[0] > f_max:
-            raise ValueError(f'frequency_hz = {c.frequency_hz[0]:g} Hz: a step of {self.h:g} s '
-                             f'resolves at most {f_max:g} Hz ({MIN_STEPS_PER_CYCLE} steps per '
-                             'cycle)')
+        c = resolved_commands(commands, 1, self.h)
         self.commands = c
         G_ac, G_dc = input_gains(self.d.params, c.frequency_hz)
         half_V = 0.5 * self.d.V_rated * float(c.amplitude[0])
