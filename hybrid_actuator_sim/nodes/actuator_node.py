@@ -13,7 +13,6 @@ import time
 
 import rclpy
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rcl_interfaces.msg import SetParametersResult
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, JointState
@@ -28,16 +27,10 @@ from ..simulator import ActuatorSimulator
 from . import _messages as msgs
 from ._declare import declare, declare_physics
 from ._spin import spin_until_shutdown
+from ._topics import STATE_QOS
 
 __all__ = ['ActuatorNode', 'main']
 
-# Reliable, and transient-local with 5 s of history at 1 kHz: a recorder whose discovery
-# takes a while (1-2 s with several participants here) still gets every sample from the
-# first tick on. Volatile subscribers (controllers, plotters) match as usual.
-STATE_HISTORY = 5000
-STATE_QOS = QoSProfile(depth=STATE_HISTORY, history=HistoryPolicy.KEEP_LAST,
-                       reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
 DIAGNOSTICS_PERIOD_S = 1.0  # wall seconds between /diagnostics messages
 REFUSAL_LOG_PERIOD_S = 1.0  # wall seconds between log lines for one refused input
 MAX_CALLBACK_HZ = 500.0  # wall-clock timer callbacks per second, at most

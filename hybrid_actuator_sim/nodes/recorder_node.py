@@ -15,12 +15,13 @@ import time
 
 import rclpy
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from ..logs.schemas import has_header, message_definition
 from ..logs.writer import COMPRESSIONS, McapLogWriter, header_stamp_ns
 from ._declare import declare
 from ._spin import spin_until_shutdown
+from ._topics import STATE_QOS, STATE_TOPICS
 
 __all__ = ['ACTUATOR_TOPICS', 'RecorderNode', 'main']
 
@@ -41,16 +42,10 @@ ACTUATOR_TOPICS = {
     '/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray',
     '/clock': 'rosgraph_msgs/msg/Clock',
 }
-#: State topics of actuator_node are transient-local: asking the same gets their history
-#: from before discovery completed. Every other topic (inputs from anyone's volatile
-#: publishers) is recorded volatile, which matches any publisher.
-LATCHED_TOPICS = ('joint_states', 'valves', 'commands', 'pressure/chamber', 'pressure/manifold',
-                  'pressure/return', 'pressure/accumulator', 'trace')
+#: Every topic but the actuator's state topics (STATE_QOS: their history from before
+#: discovery completed) is recorded volatile, which matches anyone's publisher.
 QOS = QoSProfile(depth=1000, history=HistoryPolicy.KEEP_LAST,
                  reliability=ReliabilityPolicy.RELIABLE)
-LATCHED_QOS = QoSProfile(depth=5000, history=HistoryPolicy.KEEP_LAST,
-                         reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
 DISCOVERY_PERIOD_S = 0.5  # how often to look for configured topics not yet subscribed
 
 
@@ -88,20 +83,14 @@ class RecorderNode(Node):
             self.get_logger().error(f'{exc}; using zstd, 1 MiB chunks, no split')
             self.writer = McapLogWriter(output)
         self.output = os.path.abspath(output)
-        self._wanted = {self._resolve(t): t for t in topics}
+        self._wanted = {self.resolve_topic_name(t): t for t in topics}
         self._subs = {}
         for resolved, name in self._wanted.items():
             if name in ACTUATOR_TOPICS:
                 self._subscribe(resolved, ACTUATOR_TOPICS[name],
-                                LATCHED_QOS if name in LATCHED_TOPICS else QOS)
+                                STATE_QOS if name in STATE_TOPICS else QOS)
         self.create_timer(DISCOVERY_PERIOD_S, self._on_discovery)
         self.get_logger().info(f'recording {len(self._wanted)} topics to {self.output}')
-
-    def _resolve(self, topic):
-        if topic.startswith('/'):
-            return topic
-        ns = self.get_namespace().rstrip('/')
-        return f'{ns}/{topic}'
 
     def _subscribe(self, topic, type_name, qos=QOS):
         try:
