@@ -21,6 +21,7 @@ import time
 
 import numpy as np
 
+from hybrid_actuator_sim.analysis.metrics import mean_velocity
 from hybrid_actuator_sim.analysis.sweep import run_sweep
 from hybrid_actuator_sim.integrators import make_integrator
 from hybrid_actuator_sim.integrators.staggered import realtime_lumps
@@ -68,10 +69,7 @@ def fast_run(params, f, step_s):
     tic = time.perf_counter()
     t, y = integ.advance(duration, record_every=1)
     wall = time.perf_counter() - tic
-    t = np.r_[0.0, t]
-    x = np.r_[d.x_L0, y[:, 0, lay.x_L]]
-    tc = t - t.mean()
-    v = float(np.dot(tc, x - x.mean()) / np.dot(tc, tc))
+    v = mean_velocity(np.r_[0.0, t], np.r_[d.x_L0, y[:, 0, lay.x_L]])
     return v, float(y[:, 0, lay.P_ch].max()), duration / wall
 
 

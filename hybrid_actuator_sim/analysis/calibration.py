@@ -22,6 +22,7 @@ from ..integrators.staggered import realtime_lumps, stable_step_s
 from ..model.derived import derive
 from ..model.dynamics import Commands
 from ..model.parameters import parameter_info
+from .metrics import steady_velocity
 
 __all__ = ['MeasuredPoint', 'FitParameter', 'CalibrationResult', 'read_measurements',
            'parse_fit', 'simulate_point', 'calibrate']
@@ -176,9 +177,7 @@ def _run(params, f, a, m, F, cycles):
     t, y = integ.advance(cycles / f, record_every=1)
     if integ.status != 'running':
         return math.nan, math.nan
-    half = t >= 0.5 * t[-1]
-    x = y[half, 0, d.layout.x_L]
-    v = float(np.polyfit(t[half], x, 1)[0])
+    v = steady_velocity(t, y[:, 0, d.layout.x_L])
     return v, float(y[:, 0, d.layout.P_h].max())
 
 

@@ -12,6 +12,7 @@ import os
 
 import numpy as np
 
+from ..analysis.metrics import mean_velocity
 from .reader import is_complete, read_messages, recover_messages
 
 __all__ = ['Log', 'load_log', 'summarize', 'format_summary', 'export_csv', 'plot_log']
@@ -38,7 +39,7 @@ class Log:
     def series(self, suffix, *fields):
         """Return (t [s] from header stamps, columns...) of a stamped topic as arrays."""
         msgs = self.find(suffix)
-        t = np.array([m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for _, _, m in msgs])
+        t = np.array([_stamp(m) for _, _, m in msgs])
         cols = [np.array([f(m) for _, _, m in msgs], dtype=float) for f in fields]
         return (t, *cols)
 
@@ -114,7 +115,7 @@ def summarize(log):
         if end is not None:
             sel &= t < end
         if sel.sum() >= 2 and np.ptp(t[sel]) > 0:
-            velocity = float(np.polyfit(t[sel], x[sel], 1)[0])
+            velocity = mean_velocity(t[sel], x[sel])
             segments.append(dict(t_start=float(t[sel][0]), t_end=float(t[sel][-1]),
                                  commands=cmd, mean_velocity_m_s=velocity,
                                  samples=int(sel.sum())))
