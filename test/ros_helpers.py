@@ -5,7 +5,6 @@ Every wait is bounded; nodes are stopped (SIGINT, then SIGKILL) even when a test
 """
 
 import contextlib
-import math
 import os
 import signal
 import subprocess
@@ -22,11 +21,8 @@ REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def ros_env():
-    """Return the environment for child nodes: loopback discovery, our domain."""
-    env = dict(os.environ)
-    env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-    env.setdefault('ROS_DOMAIN_ID', os.environ['ROS_DOMAIN_ID'])
-    return env
+    """Return the environment for child nodes: loopback discovery, our domain (conftest)."""
+    return dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
 
 
 @contextlib.contextmanager
@@ -127,14 +123,3 @@ class Probe:
 def stamp_s(msg):
     """Return a message's header stamp in seconds."""
     return msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
-
-
-def slope(t, x):
-    """Return the least-squares slope of x(t)."""
-    n = len(t)
-    mt, mx = sum(t) / n, sum(x) / n
-    return sum((a - mt) * (b - mx) for a, b in zip(t, x)) / sum((a - mt) ** 2 for a in t)
-
-
-def finite(value):
-    return isinstance(value, float) and math.isfinite(value)

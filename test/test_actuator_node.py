@@ -14,12 +14,12 @@ from sensor_msgs.msg import FluidPressure, JointState  # noqa: E402
 from std_msgs.msg import Float64, Float64MultiArray  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
-from hybrid_actuator_sim.analysis import run_sweep  # noqa: E402
+from hybrid_actuator_sim.analysis import mean_velocity, run_sweep  # noqa: E402
 from hybrid_actuator_sim.integrators.staggered import realtime_lumps  # noqa: E402
 from hybrid_actuator_sim.model import load_preset  # noqa: E402
 from hybrid_actuator_sim.simulator import TRACE_SIGNALS  # noqa: E402
 
-from ros_helpers import BIN, REPO, Probe, running, slope, stamp_s  # noqa: E402
+from ros_helpers import BIN, REPO, Probe, running, stamp_s  # noqa: E402
 
 pytestmark = pytest.mark.ros
 NODE = os.path.join(BIN, 'actuator_node')
@@ -81,7 +81,7 @@ def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
         probe.wait_for(lambda: _shaft(probe)[0][-1] > t_start + 0.2, 10.0, '0.2 s of motion')
         t, x = _shaft(probe, t_start + 0.1)
         window = [(a, b) for a, b in zip(t, x) if a <= t_start + 0.2]
-        v_node = slope([a for a, _ in window], [b for _, b in window])
+        v_node = mean_velocity([a for a, _ in window], [b for _, b in window])
         assert v_node == pytest.approx(ref['steady_velocity_m_s'], rel=0.03)
         # Bad commands: refused with a log line naming input and range; motion goes on
         # at the last good command (the shaft is mid-stroke here, ~25 mm from the stop).
@@ -91,7 +91,7 @@ def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
         t_bad = stamp_s(probe.received['joint_states'][-1][1])
         probe.wait_for(lambda: _shaft(probe)[0][-1] > t_bad + 0.06, 5.0, '60 ms more')
         t, x = _shaft(probe, t_bad + 0.01)
-        assert slope(t, x) > 0.5 * v_node  # still pumping (a short window near the stop)
+        assert mean_velocity(t, x) > 0.5 * v_node  # still pumping (a short window near the stop)
         applied = probe.received['commands'][-1][1]
         assert dict(zip(applied.name, applied.position)) == {
             'drive_frequency': 600.0, 'drive_amplitude': 1.0, 'load_force': 0.0,
