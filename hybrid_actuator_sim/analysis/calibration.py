@@ -63,6 +63,7 @@ class CalibrationResult:
     params: object  # the fitted ActuatorParameters
     fitted: dict  # name -> fitted value
     start: dict  # name -> start value
+    bounds: dict  # name -> (low, high)
     residuals_start: np.ndarray
     residuals_final: np.ndarray
     simulated: list  # per point: (steady velocity, peak manifold pressure) at the fit
@@ -282,5 +283,6 @@ def calibrate(params, points, fit, cycles=30, peak_delta_hz=50.0, max_evaluation
         warnings.append('the residual did not improve: the chosen parameters do not move '
                         'the model towards the data')
     return CalibrationResult(params=fitted_params, fitted=fitted, start=start,
+                             bounds={f.name: (f.low, f.high) for f in fit},
                              residuals_start=r0, residuals_final=r1, simulated=sims,
                              evaluations=count[0], warnings=warnings)

@@ -134,7 +134,6 @@ def main(argv=None):
                        progress=lambda n, rms: progress(
                            n, args.max_evaluations + args.global_samples))
     progress.close()
-    result.bounds = {f.name: (f.low, f.high) for f in fit}
     name = args.name or os.path.splitext(os.path.basename(args.out))[0]
     write_preset(result, base_path, args.out, name, args.data, points)
     print(f'{"parameter":28} {"start":>12} {"fitted":>12}   bounds')
