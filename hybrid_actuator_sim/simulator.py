@@ -16,7 +16,7 @@ import numpy as np
 
 from .integrators import METHODS, make_integrator
 from .integrators.base import MIN_STEPS_PER_CYCLE
-from .integrators.staggered import realtime_lumps, stable_step_s
+from .integrators.staggered import stable_step_s, with_lumps
 from .model.derived import derive
 from .model.dynamics import Commands
 
@@ -76,14 +76,11 @@ class ActuatorSimulator:
                  tick_s=1e-3, trace_rate_hz=0.0):
         if method not in METHODS:
             raise ValueError(f'method = {method!r}: allowed {", ".join(sorted(METHODS))}')
-        if lumps not in ('realtime', 'preset'):
-            raise ValueError(f"lumps = {lumps!r}: allowed 'realtime' or 'preset'")
         if not step_s:
             step_s = stable_step_s(params) if method == 'staggered' else \
                 METHODS[method].default_step_s
         step_s = float(step_s)
-        if method == 'staggered' and lumps == 'realtime':
-            params = params.with_overrides(**realtime_lumps(params, step_s))
+        params = with_lumps(params, method, step_s, lumps)
         n = tick_s / step_s
         if not (n >= 1 and abs(n - round(n)) < 1e-6):
             raise ValueError(f'tick {tick_s:g} s must be a whole number of steps of '

@@ -15,7 +15,7 @@ import time
 import numpy as np
 
 from ..integrators import METHODS, make_integrator
-from ..integrators.staggered import realtime_lumps
+from ..integrators.staggered import with_lumps
 from ..model.derived import derive
 from ..model.dynamics import Commands
 from .metrics import SlopeAccumulator
@@ -87,10 +87,7 @@ def run_sweep(params, frequencies_hz, loads_kg=(0.0,), amplitude=1.0, cycles=10,
         raise ValueError(f'jobs = {jobs!r}: must be an integer >= 1')
     step_s = METHODS[method].default_step_s if step_s is None else step_s
     Commands.make(0.0, amplitude)  # validates amplitude before any work starts
-    if lumps not in ('preset', 'realtime'):
-        raise ValueError(f"lumps = {lumps!r}: allowed 'preset' or 'realtime'")
-    if lumps == 'realtime' and method == 'staggered':
-        params = params.with_overrides(**realtime_lumps(params, step_s))
+    params = with_lumps(params, method, step_s, lumps)
     common = dict(amplitude=amplitude, cycles=cycles, method=method, step_s=step_s,
                   preset=preset)
     if mode == 'serial':

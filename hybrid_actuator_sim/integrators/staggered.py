@@ -31,7 +31,8 @@ from ..model.state import SCALAR_STATES, initial_state
 from ._staggered_kernel import generate_kernel
 from .base import _as_samples, check_step, resolved_commands
 
-__all__ = ['Staggered', 'check_lump_stability', 'realtime_lumps', 'stable_step_s']
+__all__ = ['Staggered', 'check_lump_stability', 'realtime_lumps', 'stable_step_s',
+           'with_lumps']
 
 _TWO_PI = 2.0 * math.pi
 _N_SCALAR = len(SCALAR_STATES)
@@ -64,6 +65,20 @@ def realtime_lumps(params, step_s):
            for name, length in _FIXED_SEGMENTS}
     out['lumps_return'] = params.lumps_return
     return out
+
+
+def with_lumps(params, method, step_s, lumps):
+    """
+    Return ``params`` with the lump counts of the ``lumps`` setting for ``method``.
+
+    'realtime' gives the staggered method what it affords at ``step_s``
+    (:func:`realtime_lumps`); 'preset' (and any other method) keeps the set's own.
+    """
+    if lumps not in ('realtime', 'preset'):
+        raise ValueError(f"lumps = {lumps!r}: allowed 'realtime' or 'preset'")
+    if method == 'staggered' and lumps == 'realtime':
+        return params.with_overrides(**realtime_lumps(params, step_s))
+    return params
 
 
 def check_lump_stability(params, step_s):
