@@ -47,6 +47,10 @@ class Outputs:
     rdot_in: float  # [1/s]
     return_valve: float  # opening c_v of the return valve [1]
     return_valve_rate: float  # its rate [1/s]
+    directional_valve: float  # spool position s of the directional valve [1], +1 extends
+    directional_valve_rate: float  # its rate [1/s] (constant while switching over)
+    P_vp: float  # directional valve P port [Pa] (P_h without a directional valve)
+    P_vb: float  # directional valve B port [Pa] (P_acc without one)
 
 
 class ActuatorSimulator:
@@ -151,12 +155,27 @@ class ActuatorSimulator:
                              '(physics.return_valve_diameter = 0)')
         self._update(return_valve=c)
 
+    @property
+    def has_directional_valve(self):
+        """Return whether the parameter set has a directional valve (MODEL.md §7.2)."""
+        return self.derived.layout.has_directional_valve
+
+    def set_direction(self, direction):
+        """Command the directional valve (MODEL.md §7.2): +1 extend, -1 retract."""
+        if direction not in (1, -1):
+            raise ValueError(f'valve/direction = {direction!r}: allowed +1 (extend) or -1 '
+                             '(retract)')
+        if not self.has_directional_valve:
+            raise ValueError(f'valve/direction = {direction:+d}: the preset has no directional '
+                             'valve (physics.directional_valve_diameter = 0)')
+        self._update(direction=float(direction))
+
     def _update(self, **changes):
         c = self._commands
         values = dict(frequency_hz=float(c.frequency_hz[0]), amplitude=float(c.amplitude[0]),
                       load_mass_kg=float(c.load_mass_kg[0]),
                       external_force_n=float(c.external_force_n[0]),
-                      return_valve=float(c.return_valve[0]))
+                      return_valve=float(c.return_valve[0]), direction=float(c.direction[0]))
         values.update(changes)
         self._commands = Commands.make(**values, n_cases=1)
         self.integrator.set_commands(self._commands)
@@ -219,6 +238,11 @@ class ActuatorSimulator:
         P_ret = y[lay.P['return']]
         x_free = d.d_A * y[lay.V] * d.L_a
         c_v = float(self.integrator.valve_opening[0])
+        spool = float(self.integrator.spool[0])
+        spool_target = float(self._commands.direction[0])
+        spool_rate = 0.0 if spool == spool_target else \
+            math.copysign(2.0 / d.dv_switch_time, spool_target - spool)
+        valve = lay.has_directional_valve
         return Outputs(
             t=self.t,
             shaft_position=float(y[lay.x_L] - d.x_L0), shaft_velocity=float(y[lay.v_L]),
@@ -229,7 +253,10 @@ class ActuatorSimulator:
             P_acc=float(y[lay.P_acc]), r_out=float(y[lay.r_out]),
             rdot_out=float(y[lay.rdot_out]), r_in=float(y[lay.r_in]),
             rdot_in=float(y[lay.rdot_in]), return_valve=c_v,
-            return_valve_rate=(float(self._commands.return_valve[0]) - c_v) / d.rv_tau)
+            return_valve_rate=(float(self._commands.return_valve[0]) - c_v) / d.rv_tau,
+            directional_valve=spool, directional_valve_rate=spool_rate,
+            P_vp=float(y[lay.P_vp] if valve else y[lay.P_h]),
+            P_vb=float(y[lay.P_vb] if valve else y[lay.P_acc]))
 
     @property
     def stroke_m(self):

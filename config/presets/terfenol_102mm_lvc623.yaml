@@ -71,6 +71,13 @@ parameters:
   return_valve_cd: 0.64           # discharge coefficient
   return_valve_lag: 5.0e-3        # s, solenoid needle valve
   return_valve_transition_pressure: 5.0e+3  # Pa, laminar-turbulent transition p_cr
+  # MODEL.md §7.2 directional (4/2) valve between manifold and cylinder; none here
+  # (diameter 0), so the reference values hold. See pmn_pt_bidirectional for one.
+  directional_valve_diameter: 0.0          # m, orifice per path fully open (0: no valve)
+  directional_valve_cd: 0.64               # discharge coefficient
+  directional_valve_switch_time: 5.0e-3    # s, cross-fade +1 <-> -1
+  directional_valve_port_volume: 4.0e-6    # m^3, oil in each of the P and B ports
+  directional_valve_transition_pressure: 1.0e+4  # Pa, laminar-turbulent transition
   lumps_port: 2
   lumps_tube: 8
   lumps_exit: 2

@@ -10,6 +10,7 @@ tests check it against the reference RK4.
 """
 
 import math
+import textwrap
 
 __all__ = ['generate_kernel']
 
@@ -18,7 +19,7 @@ _RETURN_H_OMEGA = 1.5
 
 _HEAD = '''\
 def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_mass, c_v,
-           c_cmd):
+           c_cmd, spool, spool_cmd):
     exp = _exp
     sqrt = _sqrt
     cos = _cos
@@ -95,11 +96,11 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
             ke = hs * {half_K_ret} / ({A_o} * L_ret)
             q_in = {A_o} * v_L
             Q_l = 0.0
-            for _ in range(n_sub):
+{valve_setup}            for _ in range(n_sub):
 {return_sub}
                 Q_l += Q{l3}
             Q_l /= n_sub
-            # --- drift: positions and pressures from the new flows ---
+{valve_average}            # --- drift: positions and pressures from the new flows ---
             x_p += {h} * v_p
             x_L += {h} * v_L
             if x_L <= {x_lo}:
@@ -111,26 +112,12 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
             rho_ch = {rho0} * exp((P_ch - {P_b}) * {inv_beta})
             P_ch += {h_beta} * (rho_ch * {A_ch} * v_p - m_out_d + m_in_d) \\
                 / (rho_ch * {A_ch} * ({L_ch} - x_p))
-            if c_v > 0.0:
-                # §7.1 return valve: the orifice law linearised about P_h, implicit in the
-                # small driving-side volume (explicit it is marginal at 10 us).
-                dP = P_h - P_acc
-                den = dP * dP + {p_cr_sq}
-                root = sqrt(sqrt(den))
-                Q_rv = {rv_gain} * c_v * dP / root
-                dQ = {rv_gain} * c_v * (den - 0.5 * dP * dP) / (den * root)
-                g = {h_beta} / ({A_o} * x_L)
-                dP_h = g * (Q{l2} - {A_o} * v_L - Q_rv) / (1.0 + g * dQ)
-                Q_rv += dQ * dP_h
-                P_h += dP_h
-            else:
-                Q_rv = 0.0
-                P_h += {h_beta} * (Q{l2} - {A_o} * v_L) / ({A_o} * x_L)
+{pressure_drift}
             c_v = c_cmd + (c_v - c_cmd) * {valve_decay}
-            x = (P_port1 - {P_b}) * {inv_beta}
+{spool_move}            x = (P_port1 - {P_b}) * {inv_beta}
             q_up = m_out_d * (1.0 - x + 0.5 * x * x) * {inv_rho0}
 {fixed_drift}
-            P_acc += {acc_gain} * (Q_l + Q_rv - m_in_d * {inv_rho0})
+            P_acc += {acc_gain} * ({acc_inflow} - m_in_d * {inv_rho0})
             if record_every and k % record_every == 0:
                 ts.append((k0 + k) * {h})
                 ys.append([V, x_p, v_p, x_L, v_L, P_acc, P_ch, P_h, m_out, m_in,
@@ -138,7 +125,8 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
     except (OverflowError, ZeroDivisionError):
         overflow = True  # a diverging state; the caller reports it as non-finite
     return ([V, x_p, v_p, x_L, v_L, P_acc, P_ch, P_h, m_out, m_in,
-             r_out, rdot_out, r_in, rdot_in, {lump_names}], phase, c_v, k, ts, ys, overflow)
+             r_out, rdot_out, r_in, rdot_in, {lump_names}], phase, c_v, spool, k, ts, ys,
+            overflow)
 '''
 
 
@@ -183,6 +171,85 @@ _SHUT = '''\
                 {m}_d = 0.0'''
 
 
+# Driving side without a directional valve: the tube exit ends at P_h (§3.4, §3.8).
+_DRIVING_SIDE = '''\
+            if c_v > 0.0:
+                # §7.1 return valve: the orifice law linearised about P_h, implicit in the
+                # small driving-side volume (explicit it is marginal at 10 us).
+                dP = P_h - P_acc
+{rv_orifice}
+                g = {h_beta} / ({A_o} * x_L)
+                dP_h = g * (Q{l2} - {A_o} * v_L - Q_rv) / (1.0 + g * G_rv)
+                Q_rv += G_rv * dP_h
+                P_h += dP_h
+            else:
+                Q_rv = 0.0
+                P_h += {h_beta} * (Q{l2} - {A_o} * v_L) / ({A_o} * x_L)'''
+
+
+# With a directional valve (§7.2): the P port (P_vp), driving side (P_h) and B port (P_vb)
+# exchange oil through four orifices whose laminar slope is far too stiff for an explicit
+# step in these small volumes. Each flow is linearised about the (sub-)step's pressures and
+# the three pressure changes solved implicitly: P_h and P_vb couple only through P_vp (an
+# arrowhead system), so the solve is closed form. The soft accumulator stays explicit. It
+# runs inside the driven side's sub-cycles (step hs, hsb = hs beta): a B port held while
+# the short lumps next to it sub-cycle sets up a growing three-step oscillation.
+_VALVE_NETWORK = '''\
+            dP = P_vp - P_h
+{pa}
+            dP = P_vb - P_acc
+{bt}
+            if c_r > 0.0:
+                dP = P_vp - P_vb
+{pb}
+                dP = P_h - P_acc
+{at}
+            else:
+                q_PB = G_PB = q_AT = G_AT = 0.0
+            if c_v > 0.0:
+                dP = P_h - P_acc
+{rv_orifice}
+                q_AT += Q_rv
+                G_AT += G_rv
+            a_A = {A_o} * x_L + {h_beta} * (G_PA + G_AT)
+            a_B = {V_port} + {h_beta} * (G_PB + G_BT)
+            r_A = {h_beta} * (q_PA - q_AT - {A_o} * v_L)
+            r_B = {h_beta} * (Q{l3} + q_PB - q_BT)
+            o_A = {h_beta} * G_PA / a_A
+            o_B = {h_beta} * G_PB / a_B
+            dP_m = ({h_beta} * (Q{l2} - q_PA - q_PB) + o_A * r_A + o_B * r_B) / (
+                {V_port} + {h_beta} * (G_PA * (1.0 - o_A) + G_PB * (1.0 - o_B)))
+            dP_A = (r_A + {h_beta} * G_PA * dP_m) / a_A
+            dP_B = (r_B + {h_beta} * G_PB * dP_m) / a_B
+            Q_T += q_AT + G_AT * dP_A + q_BT + G_BT * dP_B
+            P_vp += dP_m
+            P_h += dP_A
+            P_vb += dP_B'''
+
+
+# The spool travels at constant speed towards the commanded side (§7.2 cross-fade).
+_SPOOL_MOVE = '''\
+            if spool != spool_cmd:
+                if spool < spool_cmd:
+                    spool = min(spool + {spool_travel}, spool_cmd)
+                else:
+                    spool = max(spool - {spool_travel}, spool_cmd)'''
+
+
+# The regularised orifice law (§7.1) and its slope dQ/d(dP) at dP, for opening {c}.
+_ORIFICE = '''\
+{ind}den = dP * dP + {p_cr_sq}
+{ind}root = sqrt(sqrt(den))
+{ind}{q} = {gain} * {c} * dP / root
+{ind}{G} = {gain} * {c} * (den - 0.5 * dP * dP) / (den * root)'''
+
+
+def _orifice(q, G, c, gain, p_cr, indent):
+    """Return the text of one linearised orifice flow (q, slope G) at the local dP."""
+    return _ORIFICE.format(ind=' ' * indent, q=q, G=G, c=c, gain=_lit(gain),
+                           p_cr_sq=_lit(p_cr * p_cr))
+
+
 def _lit(value):
     """Return a float literal that round-trips exactly."""
     return repr(float(value))
@@ -200,12 +267,15 @@ def generate_kernel(d, h, reed_transition):
     l2, l3 = last[2], last[3]
     beta, rho0, P_b = d.beta, d.rho0, d.P_b
     inv_beta = 1.0 / beta
+    valve = d.layout.has_directional_valve
+    # §7.2: with a directional valve the tube exit and the driven side end in its ports.
+    exit_end, return_end = ('P_vp', 'P_vb') if valve else ('P_h', 'P_acc')
     lines = []
     # Fixed-segment lump kicks: segments are concatenated, so the downstream pressure of
-    # lump j is P(j+1), except at the tube-exit end (P_h).
+    # lump j is P(j+1), except at the tube-exit end (P_h, or the valve's P port).
     for j in range(p3):
         a, length = float(d.lump_area[j]), float(d.lump_length[j])
-        p_next = 'P_h' if j == l2 else f'P{j + 1}'
+        p_next = (exit_end if j == l2 else f'P{j + 1}')
         lam = 1.0 + h * float(d.lump_laminar[j])
         k_end = float(d.lump_end_loss[j])
         lines.append(f'            x = (P{j} - {_lit(P_b)}) * {_lit(inv_beta)}')
@@ -228,7 +298,7 @@ def generate_kernel(d, h, reed_transition):
     lines = []
     ind = '                '
     for j in range(p3, n):
-        p_next = 'P_acc' if j == l3 else f'P{j + 1}'
+        p_next = return_end if j == l3 else f'P{j + 1}'
         lines.append(f'{ind}x = (P{j} - {_lit(P_b)}) * {_lit(inv_beta)}')
         lines.append(f'{ind}b = Q{j} + g * (1.0 - x + 0.5 * x * x) * (P{j} - {p_next})')
         if j == l3:
@@ -239,6 +309,16 @@ def generate_kernel(d, h, reed_transition):
     for j in range(p3, n):
         q_up = 'q_in' if j == p3 else f'Q{j - 1}'
         lines.append(f'{ind}P{j} += dr * ({q_up} - Q{j})')
+    if valve:
+        dv = dict(gain=d.dv_gain, p_cr=d.dv_p_cr)
+        network = _VALVE_NETWORK.format(
+            pa=_orifice('q_PA', 'G_PA', 'w', indent=12, **dv),
+            bt=_orifice('q_BT', 'G_BT', 'w', indent=12, **dv),
+            pb=_orifice('q_PB', 'G_PB', 'c_r', indent=16, **dv),
+            at=_orifice('q_AT', 'G_AT', 'c_r', indent=16, **dv),
+            rv_orifice=_orifice('Q_rv', 'G_rv', 'c_v', d.rv_gain, d.rv_p_cr, 16),
+            A_o=_lit(d.A_o), h_beta='hsb', V_port=_lit(d.V_port), l2=l2, l3=l3)
+        lines.append(textwrap.indent(network, '    '))
     return_sub = '\n'.join(lines)
     n_ret = d.n_return
     c = math.sqrt(beta / rho0)
@@ -253,10 +333,24 @@ def generate_kernel(d, h, reed_transition):
     reeds = '\n'.join(
         _REED.format(r=r, rdot='rdot_' + r[2:], rc='rc_' + r[2:], **transition)
         for r in ('r_out', 'r_in'))
-    lump_names = ', '.join([f'P{j}' for j in range(n)] + [f'Q{j}' for j in range(n)])
+    lump_names = ', '.join([f'P{j}' for j in range(n)] + [f'Q{j}' for j in range(n)]
+                           + (['P_vp', 'P_vb'] if valve else []))
+    if valve:
+        pressure_drift = '            # §7.2 P_vp, P_h, P_vb: solved in the sub-cycles above.'
+        valve_setup = ('            w = 0.5 * (1.0 + spool)\n            c_r = 1.0 - w\n'
+                       f'            hsb = hs * {_lit(beta)}\n            Q_T = 0.0\n')
+        valve_average = '            Q_T /= n_sub\n'
+        spool_move = _SPOOL_MOVE.format(spool_travel=_lit(2.0 * h / d.dv_switch_time)) + '\n'
+    else:
+        pressure_drift = _DRIVING_SIDE.format(
+            rv_orifice=_orifice('Q_rv', 'G_rv', 'c_v', d.rv_gain, d.rv_p_cr, 16),
+            A_o=_lit(d.A_o), h_beta=_lit(h * beta), l2=l2)
+        spool_move = valve_setup = valve_average = ''
     in_alpha = 1.0 + h * d.intake_laminar / d.intake_inertance
     values = dict(
-        lump_names=lump_names, p0=p0, p3=p3, l2=l2, l3=l3,
+        lump_names=lump_names, pressure_drift=pressure_drift, spool_move=spool_move,
+        acc_inflow='Q_T' if valve else 'Q_l + Q_rv', valve_setup=valve_setup,
+        valve_average=valve_average, p0=p0, p3=p3, l2=l2, l3=l3,
         fixed_kick=fixed_kick, fixed_drift=fixed_drift, return_sub=return_sub, reeds=reeds,
         open_out=open_out, open_in=open_in, shut_out=shut_out, shut_in=shut_in,
         inv_P_open=1.0 / d.P_open, e_lag=math.exp(-h / d.tau),
@@ -273,10 +367,12 @@ def generate_kernel(d, h, reed_transition):
         RA_ret=float(d.lump_laminar[p3]), half_K_ret=0.5 * float(d.lump_end_loss[l3]),
         x_lo=d.x_L0, x_hi=d.L_o - d.x_L0, h_beta=h * beta, L_ch=d.L_ch,
         acc_gain=h * d.K_acc / (d.A_acc * d.A_acc),
-        rv_gain=d.rv_gain, p_cr_sq=d.rv_p_cr ** 2, valve_decay=math.exp(-h / d.rv_tau),
+        valve_decay=math.exp(-h / d.rv_tau),
     )
-    text_keys = ('lump_names', 'fixed_kick', 'fixed_drift', 'return_sub', 'reeds', 'open_out',
-                 'open_in', 'shut_out', 'shut_in', 'p0', 'p3', 'l2', 'l3')
+    text_keys = ('lump_names', 'pressure_drift', 'spool_move', 'acc_inflow', 'valve_setup',
+                 'valve_average', 'fixed_kick',
+                 'fixed_drift', 'return_sub', 'reeds', 'open_out', 'open_in', 'shut_out',
+                 'shut_in', 'p0', 'p3', 'l2', 'l3')
     source = _HEAD.format(**{k: (v if k in text_keys else _lit(v)) for k, v in values.items()})
     namespace = {'_exp': math.exp, '_sqrt': math.sqrt, '_cos': math.cos}
     return source, namespace

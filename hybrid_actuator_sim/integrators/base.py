@@ -31,15 +31,19 @@ def check_step(method, step_s):
                          f'{method.max_step_s:g} s on the reference sets')
 
 
-def resolved_commands(commands, n_cases, step_s):
+def resolved_commands(commands, n_cases, step_s, derived):
     """
     Return ``commands`` validated and broadcast to ``n_cases``; refuse what h cannot resolve.
 
-    A frequency needs at least MIN_STEPS_PER_CYCLE steps per pumping cycle.
+    A frequency needs at least MIN_STEPS_PER_CYCLE steps per pumping cycle; a retract
+    direction needs a directional valve in the parameter set.
     """
     c = Commands.make(commands.frequency_hz, commands.amplitude, commands.load_mass_kg,
                       commands.external_force_n, n_cases=n_cases,
-                      return_valve=commands.return_valve)
+                      return_valve=commands.return_valve, direction=commands.direction)
+    if np.any(c.direction < 0) and not derived.layout.has_directional_valve:
+        raise ValueError('direction = -1: this parameter set has no directional valve '
+                         '(directional_valve_diameter = 0)')
     f_max = 1.0 / (MIN_STEPS_PER_CYCLE * step_s)
     if np.any(c.frequency_hz > f_max):
         raise ValueError(f'frequency_hz = {np.max(c.frequency_hz):g} Hz: a step of '
@@ -94,6 +98,8 @@ class FixedStepIntegrator:
         self.t = 0.0
         # The return valve follows its command with the first-order lag tau_v (exact).
         self._valve_decay = math.exp(-self.h / derived.rv_tau)
+        # The directional spool moves at a constant rate: -1 <-> +1 in T_sw (MODEL.md §7.2).
+        self._spool_travel = 2.0 * self.h / derived.dv_switch_time
         n_cases = np.shape(commands.frequency_hz)[0] if np.ndim(commands.frequency_hz) else 1
         if y0 is None:
             y0 = initial_state(derived, n_cases)
@@ -106,6 +112,7 @@ class FixedStepIntegrator:
         self.y = y0
         self.phase = np.zeros(n_cases)
         self.valve_opening = np.zeros(n_cases)  # return valve c_v [1], MODEL.md §7.1
+        self.spool = np.ones(n_cases)  # directional-valve spool s [1], MODEL.md §7.2
         self.status = 'running'
         self.message = ''
         self.failed = np.zeros(n_cases, dtype=bool)
@@ -120,7 +127,7 @@ class FixedStepIntegrator:
 
     def set_commands(self, commands):
         """Take new commands from the next step on; the drive phase stays continuous."""
-        c = resolved_commands(commands, self.n_cases, self.h)
+        c = resolved_commands(commands, self.n_cases, self.h, self.d)
         self.commands = c
         self._G_ac, self._G_dc = input_gains(self.d.params, c.frequency_hz)
         self._omega = _TWO_PI * c.frequency_hz
@@ -131,12 +138,14 @@ class FixedStepIntegrator:
         """Take one step of size h; on a non-finite state set status 'failed'."""
         phase_end = self.phase + self._omega * self.h
         held = held_commands(self.y, phase_end, self.commands.amplitude, self._G_ac,
-                             self._G_dc, self.d, c_v=self.valve_opening)
+                             self._G_dc, self.d, c_v=self.valve_opening, spool=self.spool)
         y = self._step_impl(self.y, self.h, held)
         apply_constraints(y, self.d)
         self.y = y
         c = self.commands.return_valve
         self.valve_opening = c + (self.valve_opening - c) * self._valve_decay
+        self.spool = np.clip(self.commands.direction, self.spool - self._spool_travel,
+                             self.spool + self._spool_travel)
         self.t += self.h
         self.phase = np.mod(phase_end, _TWO_PI)
         self.nstep += 1
@@ -186,11 +195,12 @@ class FixedStepIntegrator:
         self.y = self.y[keep]
         self.phase = self.phase[keep]
         self.valve_opening = self.valve_opening[keep]
+        self.spool = self.spool[keep]
         self.failed = self.failed[keep]
         c = self.commands
         self.set_commands(Commands(c.frequency_hz[keep], c.amplitude[keep],
                                    c.load_mass_kg[keep], c.external_force_n[keep],
-                                   c.return_valve[keep]))
+                                   c.return_valve[keep], c.direction[keep]))
         if not np.any(self.failed):
             self.status, self.message = 'running', ''
 

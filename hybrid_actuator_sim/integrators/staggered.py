@@ -96,6 +96,13 @@ def check_lump_stability(params, step_s):
                          f'({omega:.3g} rad/s) is unstable at a step of {step_s:g} s '
                          f'(h omega = {omega * step_s:.2f} >= 2); use a step below '
                          f'{2.0 / omega:.2g} s (stable_step_s())')
+    omega = _valve_port_omega(params)
+    if omega * step_s >= 2.0:
+        raise ValueError(f'directional_valve_port_volume = '
+                         f'{params.directional_valve_port_volume:g} m^3: the B-port mode '
+                         f'({omega:.3g} rad/s) is unstable at a step of {step_s:g} s '
+                         f'(h omega = {omega * step_s:.2f} >= 2); use a larger port volume '
+                         'or a smaller step')
     for name, length_name in _FIXED_SEGMENTS:
         n = getattr(params, name)
         length = getattr(params, length_name)
@@ -122,6 +129,22 @@ def _chamber_port_omega(params):
                      / params.discharge_inertance_length * (1.0 / v_ch + 1.0 / v_port1))
 
 
+def _valve_port_omega(params):
+    """
+    Return the stiffest explicit mode a directional valve adds [rad/s] (0 without one).
+
+    The driven side's last lump flow ends in the B-port volume V_port, which the staggered
+    step holds through the driven side's sub-cycles: omega^2 = (A_o / (rho0 l)) beta / V_port
+    with the shortest lump l = x_L0 / N_return (the shaft at the far stop).
+    """
+    if params.directional_valve_diameter == 0.0:
+        return 0.0
+    a_o = math.pi * (params.cylinder_bore ** 2 - params.rod_diameter ** 2) / 4.0
+    lump = params.dead_length / params.lumps_return
+    return math.sqrt(a_o / (params.oil_density * lump) * params.bulk_modulus
+                     / params.directional_valve_port_volume)
+
+
 def stable_step_s(params, candidates=(10e-6, 8e-6, 5e-6, 4e-6, 2.5e-6, 2e-6, 1e-6)):
     """
     Return the largest candidate step [s] the staggered method is stable at for ``params``.
@@ -132,7 +155,7 @@ def stable_step_s(params, candidates=(10e-6, 8e-6, 5e-6, 4e-6, 2.5e-6, 2e-6, 1e-
     """
     for h in candidates:
         trial = params.with_overrides(**realtime_lumps(params, h))
-        if _chamber_port_omega(trial) * h < _H_OMEGA:
+        if max(_chamber_port_omega(trial), _valve_port_omega(trial)) * h < _H_OMEGA:
             return h
     return candidates[-1]
 
@@ -175,6 +198,7 @@ class Staggered:
         self._s = [float(v) for v in y]
         self.phase = np.zeros(1)
         self.valve_opening = np.zeros(1)  # return valve c_v [1], MODEL.md §7.1
+        self.spool = np.ones(1)  # directional-valve spool s [1], MODEL.md §7.2
         self.status = 'running'
         self.message = ''
         self.failed = np.zeros(1, dtype=bool)
@@ -196,7 +220,7 @@ class Staggered:
 
     def set_commands(self, commands):
         """Take new commands from the next step on; the drive phase stays continuous."""
-        c = resolved_commands(commands, 1, self.h)
+        c = resolved_commands(commands, 1, self.h, self.d)
         self.commands = c
         G_ac, G_dc = input_gains(self.d.params, c.frequency_hz)
         half_V = 0.5 * self.d.V_rated * float(c.amplitude[0])
@@ -204,6 +228,7 @@ class Staggered:
                        _TWO_PI * float(c.frequency_hz[0]) * self.h)
         self._load = (float(c.force()[0]), self.d.m_L0 + float(c.load_mass_kg[0]))
         self._valve_command = float(c.return_valve[0])
+        self._direction = float(c.direction[0])
 
     def select(self, keep):
         """Keep the single case (``keep`` must select it)."""
@@ -236,10 +261,12 @@ class Staggered:
     def _run(self, n_steps, record_every):
         u_dc, u_ac, dphase = self._drive
         F_ext, mass = self._load
-        state, phase, c_v, k, ts, ys, overflow = self._kernel(
+        state, phase, c_v, spool, k, ts, ys, overflow = self._kernel(
             self._s, n_steps, record_every, self.nstep, float(self.phase[0]), u_dc, u_ac,
-            dphase, F_ext, self.h / mass, float(self.valve_opening[0]), self._valve_command)
+            dphase, F_ext, self.h / mass, float(self.valve_opening[0]), self._valve_command,
+            float(self.spool[0]), self._direction)
         self.valve_opening = np.array([c_v])
+        self.spool = np.array([spool])
         self._s = state
         self.nstep += k
         self.nfev += k

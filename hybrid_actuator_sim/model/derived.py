@@ -87,6 +87,11 @@ class Derived:
     rv_gain: float  # C_d A_rv,max sqrt(2/rho0), m^3/(s Pa^0.5)
     rv_p_cr: float  # Pa
     rv_tau: float  # s
+    # §7.2 directional valve (dv_gain 0: none)
+    dv_gain: float  # C_d A_dv sqrt(2/rho0) per path, m^3/(s Pa^0.5)
+    dv_p_cr: float  # Pa
+    dv_switch_time: float  # s, full cross-fade -1 <-> +1
+    V_port: float  # m^3, oil volume of each valve port (P and B)
 
 
 def input_gains(params, frequency_hz):
@@ -181,4 +186,8 @@ def derive(p):
         rv_gain=p.return_valve_cd * _area(p.return_valve_diameter) * math.sqrt(
             2.0 / p.oil_density),
         rv_p_cr=p.return_valve_transition_pressure, rv_tau=p.return_valve_lag,
+        dv_gain=p.directional_valve_cd * _area(p.directional_valve_diameter) * math.sqrt(
+            2.0 / p.oil_density),
+        dv_p_cr=p.directional_valve_transition_pressure,
+        dv_switch_time=p.directional_valve_switch_time, V_port=p.directional_valve_port_volume,
     )

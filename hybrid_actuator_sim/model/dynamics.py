@@ -51,6 +51,8 @@ class Commands:
     load_mass_kg : hung mass m_L carried by the shaft [kg]; adds m_L g to F_ext.
     external_force_n : further external force on the shaft [N], positive opposes extension.
     return_valve : commanded return-valve opening c in [0, 1] (MODEL.md §7.1); 0 = closed.
+    direction : commanded directional-valve position d, +1 extend or -1 retract (§7.2);
+        only a parameter set with a directional valve accepts -1.
 
     """
 
@@ -59,16 +61,20 @@ class Commands:
     load_mass_kg: np.ndarray
     external_force_n: np.ndarray
     return_valve: np.ndarray = 0.0
+    direction: np.ndarray = 1.0
 
     @classmethod
     def make(cls, frequency_hz, amplitude=1.0, load_mass_kg=0.0, external_force_n=0.0,
-             n_cases=None, return_valve=0.0):
+             n_cases=None, return_valve=0.0, direction=1.0):
         """Validate and broadcast the commands to ``n_cases`` (or to their common shape)."""
         f, a, m, F = check_commands(frequency_hz, amplitude, load_mass_kg, external_force_n)
         c = _positive_or_zero_finite('return_valve', return_valve, high=1.0)
-        shape = np.broadcast_shapes(f.shape, a.shape, m.shape, F.shape, c.shape,
+        s = np.asarray(direction, dtype=float)
+        if not np.all((s == 1.0) | (s == -1.0)):
+            raise ValueError(f'direction = {direction!r}: allowed +1 (extend) or -1 (retract)')
+        shape = np.broadcast_shapes(f.shape, a.shape, m.shape, F.shape, c.shape, s.shape,
                                     () if n_cases is None else (n_cases,))
-        return cls(*(np.broadcast_to(x, shape).astype(float) for x in (f, a, m, F, c)))
+        return cls(*(np.broadcast_to(x, shape).astype(float) for x in (f, a, m, F, c, s)))
 
     def force(self):
         """Return the total external force F_ext = m_L g + external_force_n [N]."""
@@ -80,17 +86,19 @@ class HeldCommands:
     """
     What is held through a step.
 
-    The drive u [V] and reed commands r_c [1] (MODEL.md §5), and the return-valve opening
-    c_v [1] (§7.1: an actuator position, updated between steps like the drive phase).
+    The drive u [V] and reed commands r_c [1] (MODEL.md §5), the return-valve opening
+    c_v [1] (§7.1) and the directional-valve spool position s [1] (§7.2): actuator
+    positions, updated between steps like the drive phase.
     """
 
     u: np.ndarray
     r_c_out: np.ndarray
     r_c_in: np.ndarray
     c_v: np.ndarray = 0.0  # return-valve opening [1] (MODEL.md §7.1), held like u
+    spool: np.ndarray = 1.0  # directional-valve spool s in [-1, 1] (§7.2), +1 extends
 
 
-def held_commands(y, phase_end, amplitude, G_ac, G_dc, d, c_v=0.0):
+def held_commands(y, phase_end, amplitude, G_ac, G_dc, d, c_v=0.0, spool=1.0):
     """
     Return the :class:`HeldCommands` for the step starting at state ``y``.
 
@@ -104,6 +112,7 @@ def held_commands(y, phase_end, amplitude, G_ac, G_dc, d, c_v=0.0):
         r_c_out=sub.reed_command(P_ch - y[..., lay.P['port'].start], d),
         r_c_in=sub.reed_command(y[..., lay.P_acc] - P_ch, d),
         c_v=c_v,
+        spool=spool,
     )
 
 
@@ -131,13 +140,25 @@ def rhs(y, held, F_ext, m_L, d):
     first, last = d.segment_first, d.segment_last
     P_port1 = P[..., first[0]]
 
+    # MODEL.md §7.2: with a directional valve the tube exit ends in the valve's P port and
+    # the driven side in its B port; without one, at P_h and P_acc as in §3.8.
+    if lay.has_directional_valve:
+        P_vp, P_vb = y[..., lay.P_vp], y[..., lay.P_vb]
+        Q_PA, Q_PB, Q_AT, Q_BT = sub.directional_valve_flows(P_vp, P_h, P_vb, P_acc,
+                                                             held.spool, d)
+        exit_end, return_end = P_vp, P_vb
+        Q_to_h, Q_to_acc = Q_PA - Q_AT, Q_AT + Q_BT
+    else:
+        exit_end, return_end = P_h, P_acc
+        Q_to_h, Q_to_acc = Q[..., last[2]], Q[..., last[3]]
+
     dy = np.empty_like(y)
     dy[..., lay.V] = sub.input_lag(V, held.u, d)  # §3.1
     dy[..., lay.x_p] = v_p
     dy[..., lay.v_p] = sub.pump_piston(V, x_p, v_p, P_ch, d)  # §3.2
     dy[..., lay.P_ch] = sub.chamber(P_ch, x_p, v_p, m_out, m_in, d)  # §3.3
     Q_rv = sub.return_valve_flow(P_h, P_acc, held.c_v, d)  # §7.1 (0 while closed)
-    dy[..., lay.P_h] = sub.driving_side(P_h, x_L, v_L, Q[..., last[2]] - Q_rv, d)  # §3.4
+    dy[..., lay.P_h] = sub.driving_side(P_h, x_L, v_L, Q_to_h - Q_rv, d)  # §3.4
     dy[..., lay.x_L] = v_L
     dy[..., lay.v_L] = sub.shaft(v_L, P_h, P[..., first[3]], F_ext, m_L, d)  # §3.5
     dy[..., lay.r_out] = rdot_out
@@ -147,10 +168,13 @@ def rhs(y, held, F_ext, m_L, d):
     dy[..., lay.m_out] = sub.discharge_flow(m_out, r_out, P_ch, P_port1, d)  # §3.7
     dy[..., lay.m_in] = sub.intake_flow(m_in, r_in, P_acc, P_ch, d)
     Q_in = (m_out / sub.density(P_port1, d), Q[..., last[0]], Q[..., last[1]], d.A_o * v_L)
-    P_end = (P[..., first[1]], P[..., first[2]], P_h, P_acc)
+    P_end = (P[..., first[1]], P[..., first[2]], exit_end, return_end)
     dy[..., lay.P_lines], dy[..., lay.Q_lines] = sub.line_lumps(
         P, Q, Q_in, P_end, d.L_o - x_L, d)  # §3.8
-    dy[..., lay.P_acc] = sub.accumulator(Q[..., last[3]] + Q_rv, m_in, d)  # §3.9
+    dy[..., lay.P_acc] = sub.accumulator(Q_to_acc + Q_rv, m_in, d)  # §3.9
+    if lay.has_directional_valve:
+        dy[..., lay.P_vp] = sub.valve_port(Q[..., last[2]] - Q_PA - Q_PB, d)  # §7.2
+        dy[..., lay.P_vb] = sub.valve_port(Q[..., last[3]] + Q_PB - Q_BT, d)
     return dy
 
 

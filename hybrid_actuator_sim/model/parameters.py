@@ -138,6 +138,19 @@ class ActuatorParameters:
     return_valve_lag: float = _p(5e-3, 's', 'tau_v', 'return valve opening time constant')
     return_valve_transition_pressure: float = _p(5e3, 'Pa', 'p_cr', 'laminar-turbulent '
                                                  'transition pressure of the orifice law')
+    # §7.2 directional (4/2) valve between manifold and cylinder; absent unless sized
+    directional_valve_diameter: float = _p(0.0, 'm', 'D_dv', 'directional valve orifice '
+                                           'diameter per path, fully open (0: no valve)',
+                                           low_open=False, high=0.05)
+    directional_valve_cd: float = _p(0.64, '1', 'C_d,dv', 'directional valve discharge '
+                                     'coefficient', high=1.0)
+    directional_valve_switch_time: float = _p(5e-3, 's', 'T_sw', 'directional valve '
+                                              'switch-over (cross-fade) time', high=1.0)
+    directional_valve_port_volume: float = _p(4e-6, 'm^3', 'V_port', 'oil volume of each '
+                                              'directional valve port (P and B)')
+    directional_valve_transition_pressure: float = _p(1e4, 'Pa', 'p_cr,dv', 'laminar-'
+                                                      'turbulent transition pressure of the '
+                                                      'directional valve orifices')
     # §3.8 lump counts
     lumps_port: int = _p(2, '1', 'N_port', 'lumps of the discharge port', low=1,
                          low_open=False, high=64, kind=int)

@@ -3,8 +3,10 @@ State layout of the actuator model, defined once (MODEL.md §2), and the initial
 
 A state vector holds 14 scalar states followed by the line-lump pressures and then the
 line-lump volume flows, segment after segment (discharge port, manifold tube, tube exit,
-cylinder driven side). States are arrays of shape ``(n_states,)`` or, for a batch of
-independent cases, ``(n_cases, n_states)``; the layout indexes the last axis.
+cylinder driven side), and, only when the parameter set has a directional valve (MODEL.md
+§7.2), the pressures of its P and B ports last (so every other index is the same).
+States are arrays of shape ``(n_states,)`` or, for a batch of independent cases,
+``(n_cases, n_states)``; the layout indexes the last axis.
 """
 
 from dataclasses import dataclass
@@ -45,6 +47,13 @@ class StateLayout:
     Q_lines: slice  # all lump flows
     P: dict  # segment name -> slice of its lump pressures
     Q: dict  # segment name -> slice of its lump flows
+    P_vp: int = None  # directional-valve P-port pressure (MODEL.md §7.2), None: no valve
+    P_vb: int = None  # directional-valve B-port pressure
+
+    @property
+    def has_directional_valve(self):
+        """Return whether the layout carries the directional valve's port pressures."""
+        return self.P_vp is not None
 
     def __getattr__(self, name):
         # Scalar state indices by name (layout.P_ch == 6); cached on first use.
@@ -61,6 +70,8 @@ class StateLayout:
         for prefix in ('P', 'Q'):
             for seg, n in zip(SEGMENTS, self.lumps):
                 out += [f'{prefix}_{seg}[{k}]' for k in range(n)]
+        if self.has_directional_valve:
+            out += ['P_vp', 'P_vb']
         return out
 
 
@@ -74,9 +85,15 @@ def layout_for(params):
         P[seg] = slice(n_scalar + start, n_scalar + start + n)
         Q[seg] = slice(n_scalar + n_lumps + start, n_scalar + n_lumps + start + n)
         start += n
-    return StateLayout(lumps=lumps, n_states=n_scalar + 2 * n_lumps,
+    n_states = n_scalar + 2 * n_lumps
+    valve = {}
+    if params.directional_valve_diameter > 0.0:
+        valve = dict(P_vp=n_states, P_vb=n_states + 1)
+        n_states += 2
+    return StateLayout(lumps=lumps, n_states=n_states,
                        P_lines=slice(n_scalar, n_scalar + n_lumps),
-                       Q_lines=slice(n_scalar + n_lumps, n_scalar + 2 * n_lumps), P=P, Q=Q)
+                       Q_lines=slice(n_scalar + n_lumps, n_scalar + 2 * n_lumps), P=P, Q=Q,
+                       **valve)
 
 
 def initial_state(derived, n_cases=None):
@@ -98,6 +115,8 @@ def initial_state(derived, n_cases=None):
     y[layout.x_L] = derived.x_L0
     y[[layout.P_acc, layout.P_ch, layout.P_h]] = P_b
     y[layout.P_lines] = P_b
+    if layout.has_directional_valve:
+        y[[layout.P_vp, layout.P_vb]] = P_b
     if n_cases is None:
         return y
     return np.tile(y, (n_cases, 1))

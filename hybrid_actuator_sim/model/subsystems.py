@@ -23,7 +23,11 @@ __all__ = [
     'intake_flow',
     'line_lumps',
     'accumulator',
+    'orifice_flow',
     'return_valve_flow',
+    'spool_openings',
+    'directional_valve_flows',
+    'valve_port',
 ]
 
 
@@ -156,12 +160,55 @@ def accumulator(Q_l, m_in, d):
     return d.K_acc * (Q_l - m_in / d.rho0) / (d.A_acc * d.A_acc)
 
 
+def orifice_flow(gain, opening, dP, p_cr):
+    """
+    Return the regularised orifice flow ``gain c dP / (dP^2 + p_cr^2)^(1/4)`` [m^3/s].
+
+    ``gain`` = C_d A_max sqrt(2/rho0): turbulent (square-root law) above the transition
+    pressure p_cr, laminar (linear) below it, smooth through dP = 0 (MODEL.md §7.1).
+    """
+    return gain * opening * dP / (dP * dP + p_cr * p_cr) ** 0.25
+
+
 def return_valve_flow(P_h, P_acc, c_v, d):
     """
     Return the return-valve flow Q_rv [m^3/s] from the driving side to the accumulator.
 
     MODEL.md §7.1: ``Q_rv = C_d A_rv,max c_v sqrt(2/rho0) dP / (dP^2 + p_cr^2)^(1/4)``,
-    dP = P_h - P_acc: turbulent (sqrt law) above p_cr, laminar (linear) below, smooth.
+    dP = P_h - P_acc.
     """
-    dP = P_h - P_acc
-    return d.rv_gain * c_v * dP / (dP * dP + d.rv_p_cr * d.rv_p_cr) ** 0.25
+    return orifice_flow(d.rv_gain, c_v, P_h - P_acc, d.rv_p_cr)
+
+
+def spool_openings(spool):
+    """
+    Return the openings ``(c_PA = c_BT, c_PB = c_AT)`` of a 4/2 valve at spool position s.
+
+    s = +1 extends (P->A, B->T), s = -1 retracts (P->B, A->T); in between the paths
+    cross-fade linearly, c_PA = (1 + s)/2 (MODEL.md §7.2). Half way all four are half open
+    (an open centre), so the switch-over never blocks the pump.
+    """
+    w = 0.5 * (1.0 + spool)
+    return w, 1.0 - w
+
+
+def directional_valve_flows(P_vp, P_h, P_vb, P_acc, spool, d):
+    """
+    Return the four flows ``(Q_PA, Q_PB, Q_AT, Q_BT)`` [m^3/s] of the 4/2 valve (§7.2).
+
+    P is the valve port the manifold (tube exit) ends in, pressure P_vp; A the driving side
+    (P_h, area A_o); B the port the driven-side line ends in, P_vb; T the accumulator. Both
+    cylinder chambers have the annular area A_o of the reference model (a through-rod
+    cylinder), so A is the "bore" side only by name. Each path is an orifice of diameter
+    D_dv scaled by its opening (:func:`spool_openings`).
+    """
+    c_ext, c_ret = spool_openings(spool)
+    return (orifice_flow(d.dv_gain, c_ext, P_vp - P_h, d.dv_p_cr),
+            orifice_flow(d.dv_gain, c_ret, P_vp - P_vb, d.dv_p_cr),
+            orifice_flow(d.dv_gain, c_ret, P_h - P_acc, d.dv_p_cr),
+            orifice_flow(d.dv_gain, c_ext, P_vb - P_acc, d.dv_p_cr))
+
+
+def valve_port(Q_net, d):
+    """Return dP/dt = beta Q_net / V_port of a directional-valve port volume (§7.2)."""
+    return d.beta * Q_net / d.V_port

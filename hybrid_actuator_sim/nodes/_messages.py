@@ -12,7 +12,7 @@ __all__ = ['COMMAND_NAMES', 'stamp', 'joint_states', 'valves', 'commands', 'pres
 
 #: Names of the ``commands`` JointState entries (position = value, SI units).
 COMMAND_NAMES = ['drive_frequency', 'drive_amplitude', 'load_force', 'load_mass',
-                 'return_valve']
+                 'return_valve', 'direction']
 
 
 def stamp(t_s):
@@ -29,20 +29,34 @@ def joint_states(out, time_msg):
                       effort=[out.hydraulic_force, out.material_force])
 
 
-def valves(out, time_msg):
-    """Return the reed and return-valve openings (0..1) and their rates as a JointState."""
-    return JointState(header=_header(time_msg),
-                      name=['discharge_reed', 'intake_reed', 'return_valve'],
-                      position=[out.r_out, out.r_in, out.return_valve],
-                      velocity=[out.rdot_out, out.rdot_in, out.return_valve_rate], effort=[])
+def valves(out, time_msg, directional=False):
+    """
+    Return the valve positions and their rates as a JointState.
+
+    Reeds and return valve: opening 0..1. With a directional valve (``directional``) also
+    ``directional_valve``: spool position -1 (retract) .. +1 (extend).
+    """
+    names = ['discharge_reed', 'intake_reed', 'return_valve']
+    position = [out.r_out, out.r_in, out.return_valve]
+    velocity = [out.rdot_out, out.rdot_in, out.return_valve_rate]
+    if directional:
+        names.append('directional_valve')
+        position.append(out.directional_valve)
+        velocity.append(out.directional_valve_rate)
+    return JointState(header=_header(time_msg), name=names, position=position,
+                      velocity=velocity, effort=[])
 
 
 def commands(c, time_msg):
-    """Return the commands in effect as a JointState: f [Hz], a [1], F_ext [N], m_L [kg]."""
+    """
+    Return the commands in effect as a JointState (position = value, :data:`COMMAND_NAMES`).
+
+    f [Hz], a [1], F_ext [N], m_L [kg], return-valve opening [1], direction (+1/-1).
+    """
     return JointState(header=_header(time_msg), name=COMMAND_NAMES,
                       position=[float(c.frequency_hz[0]), float(c.amplitude[0]),
                                 float(c.external_force_n[0]), float(c.load_mass_kg[0]),
-                                float(c.return_valve[0])],
+                                float(c.return_valve[0]), float(c.direction[0])],
                       velocity=[], effort=[])
 
 

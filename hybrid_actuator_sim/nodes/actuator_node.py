@@ -16,7 +16,7 @@ from rclpy.node import Node
 from rcl_interfaces.msg import SetParametersResult
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, JointState
-from std_msgs.msg import Float64, Float64MultiArray
+from std_msgs.msg import Float64, Float64MultiArray, Int8
 from std_srvs.srv import Trigger
 from diagnostic_msgs.msg import DiagnosticArray
 
@@ -79,6 +79,7 @@ class ActuatorNode(Node):
         self.create_subscription(Float64, 'drive/amplitude', self._on_amplitude, 10)
         self.create_subscription(Float64, 'load/force', self._on_force, 10)
         self.create_subscription(Float64, 'valve/return', self._on_return_valve, 10)
+        self.create_subscription(Int8, 'valve/direction', self._on_direction, 10)
         self.create_service(Trigger, '~/reset', self._on_reset)
 
         period = 1.0 / callback_hz if self._clock_mode == 'wall' else 0.0
@@ -178,6 +179,9 @@ class ActuatorNode(Node):
     def _on_return_valve(self, msg):
         self._command('valve/return', self.simulator.set_return_valve, msg)
 
+    def _on_direction(self, msg):
+        self._command('valve/direction', self.simulator.set_direction, msg)
+
     def _on_reset(self, request, response):
         self.simulator.reset()
         response.success = True
@@ -207,7 +211,8 @@ class ActuatorNode(Node):
         if self.simulator.commands is not self._applied:
             self._applied = self.simulator.commands
             self._send(self._pub_commands, msgs.commands(self._applied, t))
-        self._send(self._pub_valves, msgs.valves(out, t))
+        self._send(self._pub_valves,
+                   msgs.valves(out, t, self.simulator.has_directional_valve))
         for name, value in (('chamber', out.P_ch), ('manifold', out.P_h),
                             ('return', out.P_l), ('accumulator', out.P_acc)):
             self._send(self._pub_p[name], msgs.pressure(value, t, name))

@@ -11,7 +11,7 @@ import time
 
 import rclpy
 from rclpy.node import Node
-from std_msgs.msg import Float64
+from std_msgs.msg import Float64, Int8
 
 from ..cli.common import non_negative_float, unit_float
 
@@ -22,7 +22,8 @@ def build_parser():
     """Return the argument parser of ``hybrid-actuator-command``."""
     p = argparse.ArgumentParser(
         prog='hybrid-actuator-command', description='Publish drive/amplitude, '
-        'drive/frequency and load/force to actuator_node (in this order).',
+        'drive/frequency, load/force, valve/return and valve/direction to actuator_node '
+        '(in this order).',
         epilog='example: hybrid-actuator-command --amplitude 1 --frequency 600\n'
                '         hybrid-actuator-command --frequency 0        # stop pumping',
         formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -33,6 +34,9 @@ def build_parser():
                    help='external force on the shaft [N], positive opposes extension')
     p.add_argument('--return-valve', type=unit_float, metavar='OPENING',
                    help='return valve opening 0..1 (retracts the shaft under a load)')
+    p.add_argument('--direction', type=int, choices=(1, -1), metavar='{1,-1}',
+                   help='directional valve: 1 extend, -1 retract (presets with a '
+                   'directional valve only)')
     p.add_argument('--namespace', default='', help='namespace of the actuator node')
     p.add_argument('--timeout', type=float, default=10.0, metavar='SECONDS',
                    help='how long to wait for the node (default: %(default)s)')
@@ -48,17 +52,17 @@ def _all_matched(node, pub, topic):
 def main(argv=None):
     """Send the commands; return 0, or 1 if the node was not found in time."""
     args = build_parser().parse_args(argv)
-    commands = [(t, v) for t, v in (('drive/amplitude', args.amplitude),
-                                    ('drive/frequency', args.frequency),
-                                    ('load/force', args.force),
-                                    ('valve/return', args.return_valve)) if v is not None]
+    commands = [(t, v, kind) for t, v, kind in (
+        ('drive/amplitude', args.amplitude, Float64), ('drive/frequency', args.frequency, Float64),
+        ('load/force', args.force, Float64), ('valve/return', args.return_valve, Float64),
+        ('valve/direction', args.direction, Int8)) if v is not None]
     if not commands:
         build_parser().error('give at least one of --frequency, --amplitude, --force, '
-                             '--return-valve')
+                             '--return-valve, --direction')
     with rclpy.init():
         node = Node('actuator_command', namespace=args.namespace or None)
-        for topic, value in commands:
-            pub = node.create_publisher(Float64, topic, 10)
+        for topic, value, kind in commands:
+            pub = node.create_publisher(kind, topic, 10)
             end = time.monotonic() + args.timeout
             name = node.resolve_topic_name(topic)
             # Publish once actuator_node's subscription, and every other one on the graph
@@ -70,7 +74,7 @@ def main(argv=None):
                           'ROS_DOMAIN_ID)?', file=sys.stderr)
                     return 1
                 rclpy.spin_once(node, timeout_sec=0.05)
-            pub.publish(Float64(data=float(value)))
+            pub.publish(kind(data=value))
             print(f'{node.resolve_topic_name(topic)} <- {value:g}')
         time.sleep(0.2)  # let the reliable writer deliver before the process exits
         node.destroy_node()
