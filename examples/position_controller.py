@@ -7,6 +7,13 @@ Tracks a position setpoint [m] on ``setpoint`` using the shaft position from
   anti-windup (the integral freezes while the amplitude saturates) and the return valve shut;
 - past it, it stops pumping and opens the return valve in proportion to the error, so the
   load pushes the shaft back (the prototypes only pump forward: retraction needs a load);
+  or, with ``use_direction`` on a preset that has a directional valve (MODEL.md §7.2,
+  e.g. pmn_pt_bidirectional), it switches ``valve/direction`` to -1 and pumps back with the
+  same PI law - no load needed. Powered retraction is fast (about 115 mm/s at 500 Hz)
+  and each reversal costs the 5 ms spool switch-over, so loop latency matters: through
+  ROS on a busy 2-core machine (20-50 ms) the 10 mm setpoint limit-cycles by several
+  mm at 500 Hz; ``-p frequency:=250.0`` halves the speed and holds 20 and 45 mm within
+  0.2 mm. (On the simulator directly, 5 ms latency, it holds every setpoint.);
 - within the dead band, drive off and valve shut: the trapped oil holds the shaft.
 
 The defaults are tuned on the pmn_pt preset with a 2 kg hung load (20 -> 45 -> 10 mm, each
@@ -14,7 +21,8 @@ held within 0.3 mm after 0.5-1 s). The valve gain is the delicate one: the valve
 5 ms and the loop runs at 200 Hz, so a fast retraction overshoots the dead band.
 
 Run it beside actuator_node (give the node a load that exceeds static friction, e.g.
-``-p load.mass:=2.0``)::
+``-p load.mass:=2.0``, or run the node with ``config/pmn_pt_bidirectional.yaml`` and the
+controller with ``-p use_direction:=true``)::
 
     python examples/position_controller.py --ros-args -p setpoint:=0.02
     ros2 topic pub --once setpoint std_msgs/msg/Float64 "{data: 0.045}"
@@ -28,11 +36,11 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rcl_interfaces.msg import ParameterDescriptor
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64
+from std_msgs.msg import Float64, Int8
 
 
 class PositionController(Node):
-    """PI pumping, proportional return valve, dead band."""
+    """PI pumping, proportional return valve (or powered retraction), dead band."""
 
     def __init__(self):
         super().__init__('position_controller')
@@ -53,12 +61,19 @@ class PositionController(Node):
         self.sequence = list(param('sequence', [0.0], 'setpoints [m] to step through by '
                                    'themselves (demo); [0.0]: none, follow the topic'))
         self.dwell = param('dwell', 2.0, 'seconds per setpoint of the sequence')
+        self.use_direction = param('use_direction', False, 'retract by pumping through the '
+                                   'directional valve instead of opening the return valve')
         self.position = None
         self.integral = 0.0
+        self.direction = 1  # +1 extend, -1 retract (directional valve)
+        self.sent_direction = None
         self.amplitude_pub = self.create_publisher(Float64, 'drive/amplitude', 10)
         self.frequency_pub = self.create_publisher(Float64, 'drive/frequency', 10)
         self.valve_pub = self.create_publisher(Float64, 'valve/return', 10)
-        self.create_subscription(JointState, 'joint_states', self.on_joint_states, 10)
+        self.direction_pub = self.create_publisher(Int8, 'valve/direction', 10) \
+            if self.use_direction else None
+        # Depth 1: only the newest sample matters, and a queue of old ones is pure lag.
+        self.create_subscription(JointState, 'joint_states', self.on_joint_states, 1)
         self.create_subscription(Float64, 'setpoint', self.on_setpoint, 10)
         self.setpoint_pub = self.create_publisher(Float64, 'setpoint', 10)
         self.next_change = None
@@ -80,6 +95,9 @@ class PositionController(Node):
         self.frequency_pub.publish(Float64(data=self.frequency if amplitude > 0 else 0.0))
         self.amplitude_pub.publish(Float64(data=amplitude))
         self.valve_pub.publish(Float64(data=valve))
+        if self.direction_pub is not None and self.direction != self.sent_direction:
+            self.direction_pub.publish(Int8(data=self.direction))  # a switch, on change only
+            self.sent_direction = self.direction
 
     def step_sequence(self):
         """Publish the next setpoint of ``sequence`` every ``dwell`` seconds (demo mode)."""
@@ -96,9 +114,14 @@ class PositionController(Node):
         """Return (drive amplitude, return-valve opening) for a position error [m]."""
         if abs(error) <= self.deadband:
             return 0.0, 0.0
-        if error < 0.0:
+        if error < 0.0 and not self.use_direction:
             self.integral = 0.0
             return 0.0, min(1.0, self.kv * -error)
+        direction = 1 if error > 0.0 else -1
+        if direction != self.direction:
+            self.direction = direction  # the spool switches; start the integral afresh
+            self.integral = 0.0
+        error = abs(error)
         unclipped = self.kp * error + self.ki * self.integral
         amplitude = min(self.max_amplitude, unclipped)
         if unclipped < self.max_amplitude:  # anti-windup: integrate only when unsaturated

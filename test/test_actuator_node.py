@@ -11,7 +11,7 @@ rclpy = pytest.importorskip('rclpy')
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from rosgraph_msgs.msg import Clock  # noqa: E402
 from sensor_msgs.msg import FluidPressure, JointState  # noqa: E402
-from std_msgs.msg import Float64, Float64MultiArray  # noqa: E402
+from std_msgs.msg import Float64, Float64MultiArray, Int8  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
 from hybrid_actuator_sim.analysis import mean_velocity, run_sweep  # noqa: E402
@@ -88,6 +88,7 @@ def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
         for topic, value in (('drive/frequency', -5.0), ('drive/amplitude', 2.0),
                              ('load/force', math.inf)):
             probe.publish(topic, Float64(data=value))
+        probe.publish('valve/direction', Int8(data=-1))  # pmn_pt has no directional valve
         t_bad = stamp_s(probe.received['joint_states'][-1][1])
         probe.wait_for(lambda: _shaft(probe)[0][-1] > t_bad + 0.06, 5.0, '60 ms more')
         t, x = _shaft(probe, t_bad + 0.01)
@@ -95,7 +96,7 @@ def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
         applied = probe.received['commands'][-1][1]
         assert dict(zip(applied.name, applied.position)) == {
             'drive_frequency': 600.0, 'drive_amplitude': 1.0, 'load_force': 0.0,
-            'load_mass': 0.0, 'return_valve': 0.0}  # the last good commands, in effect
+            'load_mass': 0.0, 'return_valve': 0.0, 'direction': 1.0}  # the last good ones
         probe.spin(1.1)  # past the per-topic log throttle
         probe.publish('drive/frequency', Float64(data=math.nan))
         probe.spin(0.2)
@@ -127,6 +128,7 @@ def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
     assert 'drive/frequency = nan Hz: allowed range' in log
     assert 'drive/amplitude = 2.0: allowed range [0, 1]' in log
     assert 'load/force = inf N: must be a finite number' in log
+    assert 'valve/direction = -1: the preset has no directional valve' in log
 
 
 def test_force_above_blocked_force_stalls_the_shaft(probe, tmp_path):
