@@ -54,15 +54,18 @@ def test_cli_writes_a_preset_with_provenance_that_loads(tmp_path, capsys):
     out = tmp_path / 'fitted.yaml'
     code = calibrate_cli.main(['--preset', 'pmn_pt', '--data', str(data), '--fit',
                                'reed_damping=0.5:6', '--out', str(out), '--cycles', '20',
+                               '--set', 'return_valve_lag=0.004',  # closed: no effect here
                                '--plot', str(tmp_path / 'fit.png')])
     assert code == 0
     fitted = load_preset(str(out))
     assert fitted.reed_damping == pytest.approx(1.5, rel=0.05)
     assert fitted.bulk_modulus == start.bulk_modulus  # everything else from the preset
+    assert fitted.return_valve_lag == 0.004  # ... but what --set changed
     import yaml
     doc = yaml.safe_load(out.read_text())
     assert doc['provenance']['data'] == str(data)
     assert doc['provenance']['fitted']['reed_damping']['bounds'] == [0.5, 6.0]
+    assert doc['provenance']['set'] == {'return_valve_lag': 0.004}
     assert (tmp_path / 'fit.png').read_bytes()[:4] == b'\x89PNG'
     assert 'rms residual' in capsys.readouterr().out
 

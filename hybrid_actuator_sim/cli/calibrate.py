@@ -57,13 +57,20 @@ def build_parser():
     return p
 
 
-def write_preset(result, base_path, out, name, data_path, points):
-    """Write the fitted preset: the base file's parameters, the fit, and its provenance."""
+def write_preset(result, base_path, out, name, data_path, points, overrides=None):
+    """
+    Write the fitted preset: the base file's parameters, the fit, and its provenance.
+
+    ``overrides`` (the ``--set`` values, {name: value}) replace base values before the fit's
+    and are recorded in the provenance as ``set``.
+    """
     import yaml
 
     with open(base_path, encoding='utf-8') as fh:
         base = yaml.safe_load(fh)
     values = dict(base['parameters'])
+    overrides = dict(overrides or {})
+    values.update(overrides)
     values.update({k: float(v) for k, v in result.fitted.items()})
     doc = {
         'name': name,
@@ -72,6 +79,7 @@ def write_preset(result, base_path, out, name, data_path, points):
         'source': f'fitted from {base.get("name", base_path)} ({base.get("source", "")})',
         'provenance': {
             'data': data_path, 'date': datetime.date.today().isoformat(),
+            'set': overrides,
             'fitted': {k: {'start': float(result.start[k]), 'value': float(v),
                            'bounds': [float(b) for b in result.bounds[k]]}
                        for k, v in result.fitted.items()},
@@ -120,7 +128,8 @@ def main(argv=None):
         parser.error(f'--global-samples {args.global_samples}: must be >= 0')
     try:
         base_path = preset_path(args.preset)
-        params = load_preset(args.preset, **dict(parse_override(o) for o in args.overrides))
+        overrides = dict(parse_override(o) for o in args.overrides)
+        params = load_preset(args.preset, **overrides)
         points = read_measurements(args.data)
         fit = [parse_fit(text, params) for text in args.fit]
         if not fit:
@@ -135,7 +144,7 @@ def main(argv=None):
                            n, args.max_evaluations + args.global_samples))
     progress.close()
     name = args.name or os.path.splitext(os.path.basename(args.out))[0]
-    write_preset(result, base_path, args.out, name, args.data, points)
+    write_preset(result, base_path, args.out, name, args.data, points, overrides)
     print(f'{"parameter":28} {"start":>12} {"fitted":>12}   bounds')
     for f in fit:
         print(f'{f.name:28} {result.start[f.name]:12.5g} {result.fitted[f.name]:12.5g}   '
