@@ -95,12 +95,9 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
             al = 1.0 + hs * {RA_ret}
             ke = hs * {half_K_ret} / ({A_o} * L_ret)
             q_in = {A_o} * v_L
-            Q_l = 0.0
-{valve_setup}            for _ in range(n_sub):
+{sub_setup}            for _ in range(n_sub):
 {return_sub}
-                Q_l += Q{l3}
-            Q_l /= n_sub
-{valve_average}            # --- drift: positions and pressures from the new flows ---
+{sub_average}            # --- drift: positions and pressures from the new flows ---
             x_p += {h} * v_p
             x_L += {h} * v_L
             if x_L <= {x_lo}:
@@ -319,6 +316,8 @@ def generate_kernel(d, h, reed_transition):
             rv_orifice=_orifice('Q_rv', 'G_rv', 'c_v', d.rv_gain, d.rv_p_cr, 16),
             A_o=_lit(d.A_o), h_beta='hsb', V_port=_lit(d.V_port), l2=l2, l3=l3)
         lines.append(textwrap.indent(network, '    '))
+    else:
+        lines.append(f'{ind}Q_l += Q{l3}')  # the driven side's mean outflow, to P_acc
     return_sub = '\n'.join(lines)
     n_ret = d.n_return
     c = math.sqrt(beta / rho0)
@@ -337,20 +336,22 @@ def generate_kernel(d, h, reed_transition):
                            + (['P_vp', 'P_vb'] if valve else []))
     if valve:
         pressure_drift = '            # §7.2 P_vp, P_h, P_vb: solved in the sub-cycles above.'
-        valve_setup = ('            w = 0.5 * (1.0 + spool)\n            c_r = 1.0 - w\n'
-                       f'            hsb = hs * {_lit(beta)}\n            Q_T = 0.0\n')
-        valve_average = '            Q_T /= n_sub\n'
+        sub_setup = ('            w = 0.5 * (1.0 + spool)\n            c_r = 1.0 - w\n'
+                     f'            hsb = hs * {_lit(beta)}\n            Q_T = 0.0\n')
+        sub_average = '            Q_T /= n_sub\n'
         spool_move = _SPOOL_MOVE.format(spool_travel=_lit(2.0 * h / d.dv_switch_time)) + '\n'
     else:
         pressure_drift = _DRIVING_SIDE.format(
             rv_orifice=_orifice('Q_rv', 'G_rv', 'c_v', d.rv_gain, d.rv_p_cr, 16),
             A_o=_lit(d.A_o), h_beta=_lit(h * beta), l2=l2)
-        spool_move = valve_setup = valve_average = ''
+        spool_move = ''
+        sub_setup = '            Q_l = 0.0\n'
+        sub_average = '            Q_l /= n_sub\n'
     in_alpha = 1.0 + h * d.intake_laminar / d.intake_inertance
     values = dict(
         lump_names=lump_names, pressure_drift=pressure_drift, spool_move=spool_move,
-        acc_inflow='Q_T' if valve else 'Q_l + Q_rv', valve_setup=valve_setup,
-        valve_average=valve_average, p0=p0, p3=p3, l2=l2, l3=l3,
+        acc_inflow='Q_T' if valve else 'Q_l + Q_rv', sub_setup=sub_setup,
+        sub_average=sub_average, p0=p0, p3=p3, l2=l2, l3=l3,
         fixed_kick=fixed_kick, fixed_drift=fixed_drift, return_sub=return_sub, reeds=reeds,
         open_out=open_out, open_in=open_in, shut_out=shut_out, shut_in=shut_in,
         inv_P_open=1.0 / d.P_open, e_lag=math.exp(-h / d.tau),
@@ -369,8 +370,8 @@ def generate_kernel(d, h, reed_transition):
         acc_gain=h * d.K_acc / (d.A_acc * d.A_acc),
         valve_decay=math.exp(-h / d.rv_tau),
     )
-    text_keys = ('lump_names', 'pressure_drift', 'spool_move', 'acc_inflow', 'valve_setup',
-                 'valve_average', 'fixed_kick',
+    text_keys = ('lump_names', 'pressure_drift', 'spool_move', 'acc_inflow', 'sub_setup',
+                 'sub_average', 'fixed_kick',
                  'fixed_drift', 'return_sub', 'reeds', 'open_out', 'open_in', 'shut_out',
                  'shut_in', 'p0', 'p3', 'l2', 'l3')
     source = _HEAD.format(**{k: (v if k in text_keys else _lit(v)) for k, v in values.items()})
