@@ -20,7 +20,6 @@ _RETURN_H_OMEGA = 1.5
 _HEAD = '''\
 def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_mass, c_v,
            c_cmd, spool, spool_cmd):
-    exp = _exp
     sqrt = _sqrt
     cos = _cos
     (V, x_p, v_p, x_L, v_L, P_acc, P_ch, P_h, m_out, m_in,
@@ -55,9 +54,9 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
                 # Open for the fraction th of the step: opened (th from the start) or
                 # closed (th up to the closing) inside it; the loss sees the mid opening.
 {open_out}
-                x = (0.5 * (P_ch + P_port1) - {P_b}) * {inv_beta}
+                s_P = P_ch + P_port1  # the loss's density at the mean pressure s_P / 2
                 b = m_out + th * {out_kick} * (P_ch - P_port1)
-                q = th * {out_loss} / ({rho0} * exp(x) * r_mid) * (b if b > 0.0 else -b)
+                q = th * {out_loss_gain} / r_mid * (b if b > 0.0 else -b)
                 m_out = 2.0 * b / (1.0 + sqrt(1.0 + 4.0 * q))
 {shut_out}
             # §3.7 intake path: laminar and quadratic losses implicit.
@@ -88,14 +87,24 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
             # §3.8 driven side: lump length (L_o - x_L)/N follows the shaft; sub-cycled
             # when the lumps get short enough near the far stop to be unstable at h.
             L_ret = ({L_o} - x_L) * {inv_n_ret}
-            n_sub = 1 if L_ret >= {L_crit} else int({L_crit} / L_ret) + 1
-            hs = {h} / n_sub
-            g = hs * {A_o} / ({rho0} * L_ret)
-            dr = hs * {beta} / ({A_o} * L_ret)
-            al = 1.0 + hs * {RA_ret}
-            ke = hs * {half_K_ret} / ({A_o} * L_ret)
             q_in = {A_o} * v_L
-{sub_setup}            for _ in range(n_sub):
+            if L_ret >= {L_crit}:
+                # One pass (most steps): the step's constants folded in.
+                hs = {h}
+                inv_L = 1.0 / L_ret
+                g = {g_h} * inv_L
+                dr = {dr_h} * inv_L
+                al = {al_h}
+                ke = {ke_h} * inv_L
+{sub_setup_once}{return_once}
+            else:
+                n_sub = int({L_crit} / L_ret) + 1
+                hs = {h} / n_sub
+                g = hs * {A_o} / ({rho0} * L_ret)
+                dr = hs * {beta} / ({A_o} * L_ret)
+                al = 1.0 + hs * {RA_ret}
+                ke = hs * {half_K_ret} / ({A_o} * L_ret)
+{sub_setup}                for _ in range(n_sub):
 {return_sub}
 {sub_average}            # --- drift: positions and pressures from the new flows ---
             x_p += {h} * v_p
@@ -106,13 +115,10 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
             elif x_L >= {x_hi}:
                 x_L = {x_hi}
                 v_L = 0.0
-            rho_ch = {rho0} * exp((P_ch - {P_b}) * {inv_beta})
-            P_ch += {h_beta} * (rho_ch * {A_ch} * v_p - m_out_d + m_in_d) \\
-                / (rho_ch * {A_ch} * ({L_ch} - x_p))
+            P_ch += {h_beta} / ({L_ch} - x_p) * (v_p + (m_in_d - m_out_d) * {chamber_gain})
 {pressure_drift}
             c_v = c_cmd + (c_v - c_cmd) * {valve_decay}
-{spool_move}            x = (P_port1 - {P_b}) * {inv_beta}
-            q_up = m_out_d * (1.0 - x + 0.5 * x * x) * {inv_rho0}
+{spool_move}            q_up = m_out_d * {port_gain}
 {fixed_drift}
             P_acc += {acc_gain} * ({acc_inflow} - m_in_d * {inv_rho0})
             if record_every and k % record_every == 0:
@@ -247,6 +253,18 @@ def _orifice(q, G, c, gain, p_cr, indent):
                            p_cr_sq=_lit(p_cr * p_cr))
 
 
+def _density_gain(gain, pressure, P_b, inv_beta):
+    """
+    Return the text of ``gain * rho0 / rho(P)`` to second order in x = (P - P_b)/beta.
+
+    gain (1 - x + x^2/2), in Horner form with the constants folded: no temporary, three
+    multiplications (the lump kicks are most of the loop's arithmetic).
+    """
+    dp = pressure if P_b == 0.0 else f'({pressure} - {_lit(P_b)})'
+    return (f'({_lit(gain)} + ({_lit(0.5 * gain * inv_beta * inv_beta)} * {dp} '
+            f'- {_lit(gain * inv_beta)}) * {dp})')
+
+
 def _lit(value):
     """Return a float literal that round-trips exactly."""
     return repr(float(value))
@@ -275,9 +293,9 @@ def generate_kernel(d, h, reed_transition):
         p_next = (exit_end if j == l2 else f'P{j + 1}')
         lam = 1.0 + h * float(d.lump_laminar[j])
         k_end = float(d.lump_end_loss[j])
-        lines.append(f'            x = (P{j} - {_lit(P_b)}) * {_lit(inv_beta)}')
-        lines.append(f'            b = Q{j} + {_lit(h * a / (rho0 * length))} * '
-                     f'(1.0 - x + 0.5 * x * x) * (P{j} - {p_next})')
+        gain = h * a / (rho0 * length)
+        lines.append(f'            b = Q{j} + {_density_gain(gain, f"P{j}", P_b, inv_beta)} '
+                     f'* (P{j} - {p_next})')
         if k_end:
             end = h * 0.5 * k_end / (a * length)
             lines.append(f'            q = {_lit(end)} * (b if b > 0.0 else -b)')
@@ -296,8 +314,8 @@ def generate_kernel(d, h, reed_transition):
     ind = '                '
     for j in range(p3, n):
         p_next = return_end if j == l3 else f'P{j + 1}'
-        lines.append(f'{ind}x = (P{j} - {_lit(P_b)}) * {_lit(inv_beta)}')
-        lines.append(f'{ind}b = Q{j} + g * (1.0 - x + 0.5 * x * x) * (P{j} - {p_next})')
+        lines.append(f'{ind}b = Q{j} + g * {_density_gain(1.0, f"P{j}", P_b, inv_beta)} '
+                     f'* (P{j} - {p_next})')
         if j == l3:
             lines.append(f'{ind}q = ke * (b if b > 0.0 else -b)')
             lines.append(f'{ind}Q{j} = 2.0 * b / (al + sqrt(al * al + 4.0 * q))')
@@ -318,7 +336,9 @@ def generate_kernel(d, h, reed_transition):
         lines.append(textwrap.indent(network, '    '))
     else:
         lines.append(f'{ind}Q_l += Q{l3}')  # the driven side's mean outflow, to P_acc
-    return_sub = '\n'.join(lines)
+    # The same text serves the single pass (indent 16) and the sub-cycle loop (20).
+    return_once = '\n'.join(lines)
+    return_sub = textwrap.indent(return_once, '    ')
     n_ret = d.n_return
     c = math.sqrt(beta / rho0)
     # Highest driven-side mode: about 2c/L per lump for a ladder, c/L for a single lump.
@@ -336,29 +356,38 @@ def generate_kernel(d, h, reed_transition):
                            + (['P_vp', 'P_vb'] if valve else []))
     if valve:
         pressure_drift = '            # §7.2 P_vp, P_h, P_vb: solved in the sub-cycles above.'
-        sub_setup = ('            w = 0.5 * (1.0 + spool)\n            c_r = 1.0 - w\n'
-                     f'            hsb = hs * {_lit(beta)}\n            Q_T = 0.0\n')
-        sub_average = '            Q_T /= n_sub\n'
+        sub_setup = ('w = 0.5 * (1.0 + spool)\nc_r = 1.0 - w\n'
+                     f'hsb = hs * {_lit(beta)}\nQ_T = 0.0\n')
+        sub_average = 'Q_T /= n_sub\n'
         spool_move = _SPOOL_MOVE.format(spool_travel=_lit(2.0 * h / d.dv_switch_time)) + '\n'
     else:
         pressure_drift = _DRIVING_SIDE.format(
             rv_orifice=_orifice('Q_rv', 'G_rv', 'c_v', d.rv_gain, d.rv_p_cr, 16),
             A_o=_lit(d.A_o), h_beta=_lit(h * beta), l2=l2)
         spool_move = ''
-        sub_setup = '            Q_l = 0.0\n'
-        sub_average = '            Q_l /= n_sub\n'
+        sub_setup = 'Q_l = 0.0\n'
+        sub_average = 'Q_l /= n_sub\n'
     in_alpha = 1.0 + h * d.intake_laminar / d.intake_inertance
     values = dict(
         lump_names=lump_names, pressure_drift=pressure_drift, spool_move=spool_move,
-        acc_inflow='Q_T' if valve else 'Q_l + Q_rv', sub_setup=sub_setup,
-        sub_average=sub_average, p0=p0, p3=p3, l2=l2, l3=l3,
-        fixed_kick=fixed_kick, fixed_drift=fixed_drift, return_sub=return_sub, reeds=reeds,
+        acc_inflow='Q_T' if valve else 'Q_l + Q_rv',
+        sub_setup=textwrap.indent(sub_setup, ' ' * 16),
+        sub_setup_once=textwrap.indent(sub_setup, ' ' * 16),
+        sub_average=textwrap.indent(sub_average, ' ' * 16), p0=p0, p3=p3, l2=l2, l3=l3,
+        fixed_kick=fixed_kick, fixed_drift=fixed_drift, return_sub=return_sub,
+        return_once=return_once, reeds=reeds,
+        g_h=h * d.A_o / rho0, dr_h=h * beta / d.A_o, al_h=1.0 + h * float(d.lump_laminar[p3]),
+        ke_h=h * 0.5 * float(d.lump_end_loss[l3]) / d.A_o,
         open_out=open_out, open_in=open_in, shut_out=shut_out, shut_in=shut_in,
         inv_P_open=1.0 / d.P_open, e_lag=math.exp(-h / d.tau),
         pump_kick=h / d.m_eff, K_a=d.K_a, dAL=d.d_A * d.L_a, A_ch=d.A_ch, K_s=d.K_s,
         pump_damp=1.0 / (1.0 + h * d.c_p / d.m_eff), r_min=d.r_min, P_b=P_b,
         inv_beta=inv_beta, out_kick=h * d.A_port / d.L_port_out,
-        out_loss=h * d.A_port / d.L_port_out * d.K_v_out * 0.5 / (d.A_port * d.A_port),
+        out_loss_gain=_density_gain(
+            h * d.A_port / d.L_port_out * d.K_v_out * 0.5 / (d.A_port * d.A_port) / rho0,
+            's_P', 2.0 * P_b, 0.5 * inv_beta),
+        chamber_gain=_density_gain(1.0 / (rho0 * d.A_ch), 'P_ch', P_b, inv_beta),
+        port_gain=_density_gain(1.0 / rho0, 'P_port1', P_b, inv_beta),
         rho0=rho0, inv_rho0=1.0 / rho0, in_kick=h / d.intake_inertance,
         in_loss_scale=h / d.intake_inertance * 0.5 / (rho0 * d.A_port * d.A_port),
         in_loss_fixed=d.K_ec * (d.A_port / d.A_t) ** 2 + d.K_bend, K_v_in=d.K_v_in,
@@ -371,9 +400,10 @@ def generate_kernel(d, h, reed_transition):
         valve_decay=math.exp(-h / d.rv_tau),
     )
     text_keys = ('lump_names', 'pressure_drift', 'spool_move', 'acc_inflow', 'sub_setup',
-                 'sub_average', 'fixed_kick',
+                 'sub_setup_once', 'sub_average', 'return_once', 'out_loss_gain',
+                 'chamber_gain', 'port_gain', 'fixed_kick',
                  'fixed_drift', 'return_sub', 'reeds', 'open_out', 'open_in', 'shut_out',
                  'shut_in', 'p0', 'p3', 'l2', 'l3')
     source = _HEAD.format(**{k: (v if k in text_keys else _lit(v)) for k, v in values.items()})
-    namespace = {'_exp': math.exp, '_sqrt': math.sqrt, '_cos': math.cos}
+    namespace = {'_sqrt': math.sqrt, '_cos': math.cos}
     return source, namespace
