@@ -14,6 +14,8 @@ import sys
 import tempfile
 import time
 
+import yaml
+
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'test'))
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ.setdefault('ROS_DOMAIN_ID', str(150 + os.getpid() % 50))
@@ -56,8 +58,10 @@ def main():
     first, last = diags[0], diags[-1]
     sim = float(last['simulation_time_s']) - float(first['simulation_time_s'])
     wall_diag = (len(diags) - 1) * 1.0
-    print(f'actuator_node, {os.path.basename(config)}, 600 Hz, publish_rate 1000 Hz, '
-          f'trace 20 kHz, {duration:g} s wall')
+    with open(config, encoding='utf-8') as fh:
+        node_params = yaml.safe_load(fh)['hybrid_actuator']['ros__parameters']
+    print(f'actuator_node, {os.path.basename(config)}, 600 Hz, publish_rate '
+          f'{node_params.get("publish_rate", 1000.0):g} Hz, trace 20 kHz, {duration:g} s wall')
     print(f'real-time factor over the run (simulated / wall, from /diagnostics): '
           f'{sim / wall_diag:.4f}')
     print(f'node-reported real-time factor, worst 1 s window: '

@@ -3,14 +3,17 @@ Real-time factor and accuracy of the real-time method against RK4 at 1 us.
 
 For every preset at 100, 200, ... 1000 Hz (no load, full amplitude, 20 cycles from rest):
 the real-time factor (simulated seconds per wall second, one core) of the ``staggered``
-method with its real-time lump counts, its mean-velocity error and its peak
-chamber-pressure error against the reference RK4 at 1 us with the preset's own lumps.
+method at the preset's real-time step (``realtime_step_s``: 10 us PMN, 5 us Terfenol-D)
+with its real-time lump counts, its mean-velocity error and its peak chamber-pressure
+error against the reference RK4 at 1 us with the preset's own lumps.
 
 The RK4 reference is slow (about 10 minutes for all presets, as a batch per preset); it is
 cached in ``benchmarks/rk4_reference.json`` and recomputed with ``--refresh`` or when the
 cached settings differ. Usage::
 
     python benchmarks/realtime.py [--presets a,b] [--step 1e-5] [--refresh]
+
+``--step`` forces one step for every preset.
 """
 
 import argparse
@@ -24,7 +27,7 @@ import numpy as np
 from hybrid_actuator_sim.analysis.metrics import mean_velocity
 from hybrid_actuator_sim.analysis.sweep import run_sweep
 from hybrid_actuator_sim.integrators import make_integrator
-from hybrid_actuator_sim.integrators.staggered import realtime_lumps
+from hybrid_actuator_sim.integrators.staggered import realtime_lumps, realtime_step_s
 from hybrid_actuator_sim.model import Commands, derive, load_preset
 
 FREQUENCIES = [100.0 * k for k in range(1, 11)]
@@ -73,31 +76,41 @@ def fast_run(params, f, step_s):
     return v, float(y[:, 0, lay.P_ch].max()), duration / wall
 
 
-def pure_speed(params, f, step_s, duration=0.2):
-    """Return the real-time factor without recording (what the node pays per tick)."""
+def pure_speed(params, f, step_s, duration=0.1, repeats=3):
+    """
+    Return the real-time factor without recording (what the node pays per tick).
+
+    The best of ``repeats`` runs of ``duration`` simulated seconds (as ``timeit`` does): on
+    a shared machine the slower runs measure the neighbours, not the kernel.
+    """
     integ = make_integrator('staggered', derive(params), Commands.make(f, 1.0), step_s)
-    tic = time.perf_counter()
-    integ.advance(duration)
-    return duration / (time.perf_counter() - tic)
+    best = 0.0
+    for _ in range(repeats):
+        tic = time.perf_counter()
+        integ.advance(duration)
+        best = max(best, duration / (time.perf_counter() - tic))
+    return best
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     ap.add_argument('--presets', default=','.join(REFERENCE_PRESETS))
     ap.add_argument('--step', type=float, default=None,
-                    help='staggered step [s] (default: the method default)')
+                    help="staggered step [s] for every preset (default: each preset's "
+                    'real-time step)')
     ap.add_argument('--refresh', action='store_true', help='recompute the RK4 reference')
     args = ap.parse_args(argv)
-    from hybrid_actuator_sim.integrators import Staggered
-    step = args.step or Staggered.default_step_s
     presets = args.presets.split(',')
     ref = reference(presets, args.refresh)
-    print(f'staggered, step {step:g} s, {CYCLES} cycles from rest, against RK4 1 us')
-    print(f'{"preset":24} {"lumps":>9} {"f [Hz]":>6} {"RTF":>6} {"RTF bare":>8} '
+    print(f'staggered, {CYCLES} cycles from rest, against RK4 1 us. RTF rec: the accuracy run, '
+          'recording every step; RTF bare: best of 3 runs without recording (what the node '
+          'pays)')
+    print(f'{"preset":24} {"h [us]":>6} {"lumps":>9} {"f [Hz]":>6} {"RTF rec":>7} {"RTF bare":>8} '
           f'{"v_ref [mm/s]":>12} {"v err":>7} {"P_ch err":>8}')
     worst = {'rtf': (np.inf, ''), 'v': (0.0, ''), 'p': (0.0, '')}
     for name in presets:
         base = load_preset(name)
+        step = args.step or realtime_step_s(base)
         lumps = realtime_lumps(base, step)
         params = base.with_overrides(**lumps)
         lump_text = '/'.join(str(v) for v in lumps.values())
@@ -107,8 +120,8 @@ def main(argv=None):
             bare = pure_speed(params, f, step)
             ev, ep = 100 * (v / v_ref - 1), 100 * (p / p_ref - 1)
             where = f'{name} {f:g} Hz'
-            print(f'{name:24} {lump_text:>9} {f:6g} {rtf:6.2f} {bare:8.2f} {1e3 * v_ref:12.2f} '
-                  f'{ev:+6.2f}% {ep:+7.2f}%')
+            print(f'{name:24} {1e6 * step:6g} {lump_text:>9} {f:6g} {rtf:7.2f} {bare:8.2f} '
+                  f'{1e3 * v_ref:12.2f} {ev:+6.2f}% {ep:+7.2f}%')
             if bare < worst['rtf'][0]:
                 worst['rtf'] = (bare, where)
             if abs(ev) > abs(worst['v'][0]):

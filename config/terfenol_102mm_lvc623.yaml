@@ -5,10 +5,14 @@ hybrid_actuator:
   ros__parameters:
     preset: terfenol_102mm_lvc623
     clock_mode: wall          # 'wall' (paced to the wall clock) or 'sim' (publishes /clock)
-    publish_rate: 1000.0      # Hz, ticks and state messages per simulated second
+    # 500 Hz: at this preset's 5 us step the kernel leaves too little of each 1 ms tick for
+    # the ROS work on 2 cores (1000 Hz measured at RTF 0.95 with 5 % ticks dropped; 500 Hz:
+    # 1.000, none dropped). For 1 kHz state, set integrator.step 1.0e-5 (the benchmark's
+    # velocity error is then up to 3.3 % instead of 1.4 %).
+    publish_rate: 500.0       # Hz, ticks and state messages per simulated second
     integrator:
       method: staggered       # 'staggered' (real time) or 'rk4' (reference, ~400x slower)
-      step: 0.0               # s; 0: the largest stable step (10 us for the reference sets)
+      step: 0.0               # s; 0: the preset's real-time step (10 us PMN, 5 us Terfenol-D)
       lumps: realtime         # 'realtime' (what the step affords) or 'preset'
     trace:
       rate: 20000.0           # Hz, high-rate trace topic; 0 turns it off

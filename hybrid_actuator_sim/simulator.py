@@ -16,7 +16,7 @@ import numpy as np
 
 from .integrators import METHODS, make_integrator
 from .integrators.base import MIN_STEPS_PER_CYCLE
-from .integrators.staggered import stable_step_s, with_lumps
+from .integrators.staggered import realtime_step_s, with_lumps
 from .model.derived import derive
 from .model.dynamics import Commands
 
@@ -63,8 +63,8 @@ class ActuatorSimulator:
     method : str
         Integrator name (``staggered`` for real time, ``rk4`` for the reference).
     step_s : float, optional
-        Integrator step [s]; default (None or 0): for ``staggered`` the largest stable step
-        for these parameters (``stable_step_s``), else the method's own.
+        Integrator step [s]; default (None or 0): for ``staggered`` the set's real-time
+        step (``realtime_step_s``: stable, and validated for accuracy), else the method's own.
     lumps : {'realtime', 'preset'}
         'realtime' replaces the lump counts by what the staggered method affords at its
         step (``realtime_lumps``); 'preset' keeps the parameter set's own.
@@ -81,7 +81,7 @@ class ActuatorSimulator:
         if method not in METHODS:
             raise ValueError(f'method = {method!r}: allowed {", ".join(sorted(METHODS))}')
         if not step_s:
-            step_s = stable_step_s(params) if method == 'staggered' else \
+            step_s = realtime_step_s(params) if method == 'staggered' else \
                 METHODS[method].default_step_s
         step_s = float(step_s)
         params = with_lumps(params, method, step_s, lumps)

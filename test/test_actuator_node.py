@@ -178,8 +178,9 @@ def test_a_rate_the_step_cannot_tick_falls_back_and_runs(probe, tmp_path):
     finally:
         ctx.__exit__(None, None, None)
     assert proc.returncode == 0
+    log = (tmp_path / 'node.log').read_text()
     assert ('tick 0.00333333 s must be a whole number of steps of 1e-05 s; using staggered '
-            'at its stable step and publish_rate 1000 Hz') in (tmp_path / 'node.log').read_text()
+            'at its real-time step and publish_rate 1000 Hz') in log
 
 
 def test_in_process_sim_clock_publishes_clock_every_tick():

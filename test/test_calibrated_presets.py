@@ -3,7 +3,7 @@
 import pytest
 
 from hybrid_actuator_sim.analysis import load_line, run_sweep
-from hybrid_actuator_sim.integrators.staggered import stable_step_s
+from hybrid_actuator_sim.integrators.staggered import realtime_step_s
 from hybrid_actuator_sim.model import G, load_preset
 
 # MODEL.md §6: measured no-load peak (velocity [m/s], frequency [Hz]) and blocked force [N]
@@ -23,7 +23,7 @@ SHIPPED = ['pmn_pt_300v_calibrated', 'terfenol_102mm_lvc623_calibrated',
 
 def _sweep(params, freqs, loads=(0.0,)):
     return run_sweep(params, freqs, loads, cycles=30, method='staggered',
-                     step_s=stable_step_s(params), lumps='realtime')
+                     step_s=realtime_step_s(params), lumps='realtime')
 
 
 @pytest.mark.slow

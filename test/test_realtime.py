@@ -5,18 +5,32 @@ import pytest
 
 from hybrid_actuator_sim.analysis import mean_velocity
 from hybrid_actuator_sim.integrators import Staggered, make_integrator
-from hybrid_actuator_sim.integrators.staggered import check_lump_stability, realtime_lumps
+from hybrid_actuator_sim.integrators.staggered import (check_lump_stability, realtime_lumps,
+                                                       realtime_step_s)
 from hybrid_actuator_sim.model import Commands, derive, input_gains, load_preset
 
 from conftest import simulate
 
-STEP = Staggered.default_step_s
+STEP = Staggered.default_step_s  # the PMN sets' real-time step
 
 
-def realtime(name, **overrides):
-    """Return a preset with the lump counts the staggered method uses at its step."""
+def step_of(name):
+    """Return the preset's real-time step [s] (10 us PMN, 5 us Terfenol-D)."""
+    return realtime_step_s(load_preset(name))
+
+
+def realtime(name, step_s=STEP, **overrides):
+    """Return a preset with the lump counts the staggered method uses at ``step_s``."""
     p = load_preset(name, **overrides)
-    return p.with_overrides(**realtime_lumps(p, STEP))
+    return p.with_overrides(**realtime_lumps(p, step_s))
+
+
+def test_real_time_steps_divide_a_tick_and_respect_the_validated_step():
+    assert step_of('pmn_pt') == STEP
+    assert step_of('terfenol_51mm_lvc5050') == pytest.approx(5e-6)  # its realtime_step
+    assert realtime_step_s(load_preset('pmn_pt', realtime_step=8e-6)) == pytest.approx(8e-6)
+    # A stiff oil gets a smaller stable step whatever the validated one.
+    assert realtime_step_s(load_preset('pmn_pt', bulk_modulus=4e9)) < STEP
 
 
 def figures(d, t, y):
@@ -34,12 +48,15 @@ def test_converges_to_rk4_with_the_same_lumps(pmn):
 
 @pytest.mark.slow
 @pytest.mark.parametrize('name, f, cycles', [
-    ('pmn_pt',               600.0, 10),
-    ('terfenol_51mm_lvc623', 300.0, 6),
+    ('pmn_pt',                600.0, 10),
+    ('terfenol_51mm_lvc623',  300.0, 6),
+    # 20 cycles from rest as in the benchmark: +3.1 % at 10 us, within 0.1 % at 5 us.
+    ('terfenol_102mm_lvc623', 700.0, 20),
 ])
 def test_agrees_with_rk4_within_the_real_time_tolerances(name, f, cycles):
     ref = figures(*simulate(load_preset(name), 'rk4', cycles / f, 1e-6, frequency_hz=f))
-    fast = figures(*simulate(realtime(name), 'staggered', cycles / f, STEP, frequency_hz=f))
+    h = step_of(name)
+    fast = figures(*simulate(realtime(name, h), 'staggered', cycles / f, h, frequency_hz=f))
     assert fast[0] == pytest.approx(ref[0], rel=0.02)  # mean velocity
     assert fast[1] == pytest.approx(ref[1], rel=0.05)  # peak chamber pressure
 
@@ -54,7 +71,8 @@ def _physical(d, y):
 
 @pytest.mark.parametrize('name', ['pmn_pt', 'terfenol_102mm_lvc5050'])
 def test_1000_hz_full_amplitude_stays_finite_and_physical(name):
-    d, t, y = simulate(realtime(name), 'staggered', 20e-3, STEP, frequency_hz=1000.0)
+    h = step_of(name)
+    d, t, y = simulate(realtime(name, h), 'staggered', 20e-3, h, frequency_hz=1000.0)
     _physical(d, y)
     assert mean_velocity(t, y[:, d.layout.x_L]) > 0
 

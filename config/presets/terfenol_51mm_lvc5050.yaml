@@ -82,3 +82,7 @@ parameters:
   lumps_tube: 8
   lumps_exit: 2
   lumps_return: 2
+  # MODEL.md §5: the staggered method's step for this set. The soft Terfenol-D oil makes
+  # the net flow a small difference of reed flows whose timing the step must resolve:
+  # at 10 us 7 of 40 benchmark points are 2-3.3 % off RK4, at 5 us none (worst 1.4 %).
+  realtime_step: 5.0e-6   # s (0: the largest stable step alone)

@@ -18,7 +18,7 @@ import math
 import numpy as np
 
 from ..integrators import make_integrator
-from ..integrators.staggered import stable_step_s, with_lumps
+from ..integrators.staggered import realtime_step_s, with_lumps
 from ..model.derived import derive
 from ..model.dynamics import Commands
 from ..model.parameters import parameter_info
@@ -172,7 +172,7 @@ def parse_fit(text, params):
 
 def _run(params, f, a, m, F, cycles):
     """Return (steady velocity [m/s], peak manifold pressure [Pa]) of one run from rest."""
-    step = stable_step_s(params)
+    step = realtime_step_s(params)
     d = derive(with_lumps(params, 'staggered', step, 'realtime'))
     integ = make_integrator('staggered', d, Commands.make(f, a, m, F), step)
     t, y = integ.advance(cycles / f, record_every=1)

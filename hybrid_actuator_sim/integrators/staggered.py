@@ -31,7 +31,7 @@ from ..model.state import SCALAR_STATES, initial_state
 from ._staggered_kernel import generate_kernel
 from .base import _as_samples, check_step, resolved_commands
 
-__all__ = ['Staggered', 'check_lump_stability', 'realtime_lumps', 'stable_step_s',
+__all__ = ['Staggered', 'check_lump_stability', 'realtime_lumps', 'realtime_step_s',
            'with_lumps']
 
 _TWO_PI = 2.0 * math.pi
@@ -95,7 +95,7 @@ def check_lump_stability(params, step_s):
         raise ValueError(f'bulk_modulus = {params.bulk_modulus:g} Pa: the chamber-port mode '
                          f'({omega:.3g} rad/s) is unstable at a step of {step_s:g} s '
                          f'(h omega = {omega * step_s:.2f} >= 2); use a step below '
-                         f'{2.0 / omega:.2g} s (stable_step_s())')
+                         f'{2.0 / omega:.2g} s (realtime_step_s())')
     omega = _valve_port_omega(params)
     if omega * step_s >= 2.0:
         raise ValueError(f'directional_valve_port_volume = '
@@ -145,15 +145,21 @@ def _valve_port_omega(params):
                      / params.directional_valve_port_volume)
 
 
-def stable_step_s(params, candidates=(10e-6, 8e-6, 5e-6, 4e-6, 2.5e-6, 2e-6, 1e-6)):
+def realtime_step_s(params, candidates=(10e-6, 8e-6, 5e-6, 4e-6, 2.5e-6, 2e-6, 1e-6)):
     """
-    Return the largest candidate step [s] the staggered method is stable at for ``params``.
+    Return the step [s] the staggered method runs ``params`` at by default.
 
-    With the lump counts of :func:`realtime_lumps` at that step; the chamber-port mode must
-    keep h omega below ``_H_OMEGA`` too. A very stiff fluid (a calibration trying a high
-    bulk modulus) so gets a smaller step instead of a diverging run.
+    The largest candidate that is stable - with the lump counts of :func:`realtime_lumps`
+    at that step, the chamber-port (and B-port) mode must keep h omega below ``_H_OMEGA``,
+    so a very stiff fluid (a calibration trying a high bulk modulus) gets a smaller step
+    instead of a diverging run - and no larger than the set's ``realtime_step``, the step
+    its accuracy was validated at against RK4 (0: stability alone). Every candidate
+    divides a 1 ms node tick.
     """
+    cap = params.realtime_step or math.inf
     for h in candidates:
+        if h > cap * (1.0 + 1e-9):
+            continue
         trial = params.with_overrides(**realtime_lumps(params, h))
         if max(_chamber_port_omega(trial), _valve_port_omega(trial)) * h < _H_OMEGA:
             return h

@@ -112,8 +112,8 @@ class ActuatorNode(Node):
             self.get_logger().error(f'integrator.method = {method!r}: allowed '
                                     f'{", ".join(sorted(METHODS))}; using staggered')
             method = 'staggered'
-        step = declare(self, 'integrator.step', 0.0, 'integrator step [s]; 0: the largest '
-                       'stable step for the preset (10 us for the reference sets)', 0.0, 2e-5,
+        step = declare(self, 'integrator.step', 0.0, "integrator step [s]; 0: the preset's "
+                       'real-time step (10 us PMN sets, 5 us Terfenol-D)', 0.0, 2e-5,
                        read_only=True)
         lumps = declare(self, 'integrator.lumps', 'realtime', "line lumps: 'realtime' (what "
                         "the step affords) or 'preset'", read_only=True,
@@ -129,7 +129,7 @@ class ActuatorNode(Node):
         except ValueError as exc:
             # E.g. a publish_rate whose tick is no whole number of steps: fall back to what
             # always works, and say so.
-            self.get_logger().error(f'integrator: {exc}; using staggered at its stable step '
+            self.get_logger().error(f'integrator: {exc}; using staggered at its real-time step '
                                     'and publish_rate 1000 Hz')
             self._rate = 1000.0
             kwargs.update(method='staggered', step_s=None, tick_s=1e-3)
