@@ -66,6 +66,8 @@ def test_cli_writes_a_preset_with_provenance_that_loads(tmp_path, capsys):
     assert doc['provenance']['data'] == str(data)
     assert doc['provenance']['fitted']['reed_damping']['bounds'] == [0.5, 6.0]
     assert doc['provenance']['set'] == {'return_valve_lag': 0.004}
+    # The step the fit was simulated at is pinned in the preset.
+    assert doc['provenance']['step_s'] == fitted.realtime_step == pytest.approx(1e-5)
     assert (tmp_path / 'fit.png').read_bytes()[:4] == b'\x89PNG'
     assert 'rms residual' in capsys.readouterr().out
 

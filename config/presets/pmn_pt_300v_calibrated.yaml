@@ -109,3 +109,4 @@ parameters:
   lumps_tube: 8
   lumps_exit: 2
   lumps_return: 2
+  realtime_step: 5.0e-06  # s, the step this fit was simulated at (pinned)

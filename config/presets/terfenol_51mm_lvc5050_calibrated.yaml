@@ -114,3 +114,4 @@ parameters:
   lumps_tube: 8
   lumps_exit: 2
   lumps_return: 2
+  realtime_step: 1.0e-05  # s, the step this fit was simulated at (pinned)

@@ -15,7 +15,7 @@ import time
 import numpy as np
 
 from ..integrators import METHODS, make_integrator
-from ..integrators.staggered import with_lumps
+from ..integrators.staggered import realtime_step_s, with_lumps
 from ..model.derived import derive
 from ..model.dynamics import Commands
 from .metrics import SlopeAccumulator
@@ -62,7 +62,8 @@ def run_sweep(params, frequencies_hz, loads_kg=(0.0,), amplitude=1.0, cycles=10,
     cycles : float
         Pumping cycles per case, from rest.
     method, step_s : str, float
-        Integrator and its step [s] (default: the method's own).
+        Integrator and its step [s] (default: for ``staggered`` the set's real-time step,
+        ``realtime_step_s``, as the node runs it; else the method's own).
     mode : {'batch', 'serial'}
         One vectorised batch, or one case at a time (for comparison).
     jobs : int
@@ -85,7 +86,9 @@ def run_sweep(params, frequencies_hz, loads_kg=(0.0,), amplitude=1.0, cycles=10,
         raise ValueError(f"mode = {mode!r}: allowed 'batch' or 'serial'")
     if not (isinstance(jobs, int) and jobs >= 1):
         raise ValueError(f'jobs = {jobs!r}: must be an integer >= 1')
-    step_s = METHODS[method].default_step_s if step_s is None else step_s
+    if step_s is None:
+        step_s = realtime_step_s(params) if method == 'staggered' else \
+            METHODS[method].default_step_s
     Commands.make(0.0, amplitude)  # validates amplitude before any work starts
     params = with_lumps(params, method, step_s, lumps)
     common = dict(amplitude=amplitude, cycles=cycles, method=method, step_s=step_s,

@@ -16,6 +16,7 @@ import numpy as np
 
 from .. import __version__
 from ..analysis.calibration import calibrate, parse_fit, read_measurements
+from ..integrators.staggered import realtime_step_s
 from ..model.parameters import load_preset, parse_override, preset_path
 from .common import Progress, positive_float
 
@@ -72,6 +73,10 @@ def write_preset(result, base_path, out, name, data_path, points, overrides=None
     overrides = dict(overrides or {})
     values.update(overrides)
     values.update({k: float(v) for k, v in result.fitted.items()})
+    # The fit holds at the step it was simulated at: pin it, so a later default cannot
+    # silently change the calibrated model.
+    step_s = realtime_step_s(result.params)
+    values['realtime_step'] = step_s
     doc = {
         'name': name,
         'description': f'{base.get("name", "")} calibrated to {os.path.basename(data_path)} '
@@ -79,7 +84,7 @@ def write_preset(result, base_path, out, name, data_path, points, overrides=None
         'source': f'fitted from {base.get("name", base_path)} ({base.get("source", "")})',
         'provenance': {
             'data': data_path, 'date': datetime.date.today().isoformat(),
-            'set': overrides,
+            'set': overrides, 'step_s': step_s,
             'fitted': {k: {'start': float(result.start[k]), 'value': float(v),
                            'bounds': [float(b) for b in result.bounds[k]]}
                        for k, v in result.fitted.items()},

@@ -49,7 +49,8 @@ def build_parser():
     p.add_argument('--method', choices=sorted(METHODS), default='rk4',
                    help='integrator (default: %(default)s)')
     p.add_argument('--step', type=positive_float, default=None, metavar='SECONDS',
-                   help='integrator step [s] (default: the method\'s own)')
+                   help="integrator step [s] (default: staggered at the preset's real-time "
+                   "step, rk4 at its 1 us)")
     p.add_argument('--lumps', choices=('realtime', 'preset'), default='realtime',
                    help="with --method staggered: 'realtime' lump counts (what its step "
                         "affords, as the node uses) or the preset's own (default: "
