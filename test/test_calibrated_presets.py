@@ -17,8 +17,9 @@ MEASURED = {
     'terfenol_51mm_lvc5050_calibrated':  (0.098, 500.0, None),
     'terfenol_102mm_lvc5050_calibrated': (0.090, 525.0, None),
 }
-SHIPPED = ['pmn_pt_300v_calibrated', 'terfenol_102mm_lvc623_calibrated',
-           'terfenol_51mm_lvc5050_calibrated', 'terfenol_102mm_lvc5050_calibrated']  # README
+SHIPPED = ['pmn_pt_calibrated', 'pmn_pt_300v_calibrated', 'terfenol_51mm_lvc623_calibrated',
+           'terfenol_102mm_lvc623_calibrated', 'terfenol_51mm_lvc5050_calibrated',
+           'terfenol_102mm_lvc5050_calibrated']  # README
 
 
 def _sweep(params, freqs, loads=(0.0,)):

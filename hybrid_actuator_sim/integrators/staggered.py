@@ -19,6 +19,10 @@ One case at a time, every state a Python float local, one pass per step (no stag
 The density in the lump inertances uses rho(P) to second order in (P - P_b)/beta
 (relative error below 1e-5 at the pressures here). Fewer lumps than the reference is the
 speed/fidelity setting (MODEL.md §5); ``benchmarks/realtime.py`` measures both.
+
+The step is per parameter set (:func:`realtime_step_s`): the largest stable one, capped by
+the set's validated ``realtime_step``. The Terfenol-D sets need 5 us: their net flow is a
+small difference of reed flows and moves about 1 % per microsecond of reed-timing error.
 """
 
 import math

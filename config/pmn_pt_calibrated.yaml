@@ -1,0 +1,22 @@
+# actuator_node parameters for the pmn_pt_calibrated preset (config/presets/pmn_pt_calibrated.yaml).
+# Run: actuator_node --ros-args --params-file config/pmn_pt_calibrated.yaml
+# The drive starts off: publish drive/frequency [Hz] and drive/amplitude [0..1] to pump.
+hybrid_actuator:
+  ros__parameters:
+    preset: pmn_pt_calibrated
+    clock_mode: wall          # 'wall' (paced to the wall clock) or 'sim' (publishes /clock)
+    publish_rate: 1000.0      # Hz, ticks and state messages per simulated second
+    integrator:
+      method: staggered       # 'staggered' (real time) or 'rk4' (reference, ~400x slower)
+      step: 0.0               # s; 0: the preset's real-time step (10 us PMN, 5 us Terfenol-D)
+      lumps: realtime         # 'realtime' (what the step affords) or 'preset'
+    trace:
+      rate: 20000.0           # Hz, high-rate trace topic; 0 turns it off
+    drive:
+      frequency: 0.0          # Hz
+      amplitude: 0.0          # fraction of the rated drive
+    load:
+      mass: 0.0               # kg, hung load
+    # Any physical parameter can be overridden here, e.g.
+    # physics:
+    #   reed_damping: 0.71
