@@ -7,7 +7,9 @@ from hybrid_actuator_sim.integrators.staggered import realtime_step_s
 from hybrid_actuator_sim.model import G, load_preset
 
 # MODEL.md §6: measured no-load peak (velocity [m/s], frequency [Hz]) and blocked force [N]
-# where one is given. Tolerances from the calibration issue: 10 %, 75 Hz, 15 %.
+# where one is given. Tolerances from the calibration issue: 10 %, 75 Hz, 15 %. §6 gives the
+# Terfenol-D 89 N for "both rods" without naming the oil; it is checked on the LVC623 fits
+# (the 51 mm LVC5050 fit gives 98.6 N, the 102 mm LVC5050 fit 41 N: see the README).
 MEASURED = {
     # name:                        (v_peak, f_peak, F_block)
     'pmn_pt_calibrated':           (0.3302, 800.0, 62.7),
