@@ -161,10 +161,11 @@ class ActuatorParameters:
     lumps_return: int = _p(2, '1', 'N_return', 'lumps of the cylinder driven side', low=1,
                            low_open=False, high=64, kind=int)
     # MODEL.md §5 numerics of the real-time method
-    realtime_step: float = _p(0.0, 's', 'h_rt', 'largest step of the staggered method '
-                              'validated against RK4 at 1 us for this set (benchmarks/'
-                              'realtime.py: mean velocity within 2 %); 0: the stability '
-                              'limit alone', low_open=False, high=20e-6)
+    realtime_step: float = _p(0.0, 's', 'h_rt', 'largest step of the staggered method for '
+                              'this set: validated against RK4 at 1 us (reference sets, '
+                              'benchmarks/realtime.py) or the step a fit was made at '
+                              '(calibrated sets); 0: the stability limit alone',
+                              low_open=False, high=20e-6)
 
     def __post_init__(self):
         for f in fields(self):
