@@ -12,18 +12,14 @@ pressures, reed openings) from the state.
 from dataclasses import dataclass
 import math
 
-import numpy as np
-
 from .integrators import METHODS, make_integrator
 from .integrators.base import MIN_STEPS_PER_CYCLE
 from .integrators.staggered import realtime_step_s, with_lumps
 from .model.derived import derive
 from .model.dynamics import Commands
+from .model.state import TRACE_SIGNALS
 
 __all__ = ['TRACE_SIGNALS', 'Outputs', 'ActuatorSimulator']
-
-#: Signals of the high-rate trace, in column order (SI units; t is simulation time [s]).
-TRACE_SIGNALS = ('t', 'x_L', 'v_L', 'P_ch', 'P_h', 'P_l', 'P_acc', 'r_out', 'r_in', 'V')
 
 
 @dataclass(frozen=True)
@@ -203,22 +199,18 @@ class ActuatorSimulator:
             self._t_offset += self.tick_s  # time goes on; the device is halted
             return None
         before = self.integrator.y[0].copy()
-        t, y = self.integrator.advance(self.tick_s, record_every=self.trace_every)
+        if self.trace_every:
+            rows = self.integrator.advance_trace(self.tick_s, self.trace_every)
+            rows[:, 0] += self._t_offset  # the integrator counts from the last reset
+        else:
+            self.integrator.advance(self.tick_s)
+            rows = None
         if not self.healthy:
             self.last_error = self.integrator.message
             self._halted_state = before
             self._update(amplitude=0.0)
             return None
-        if not self.trace_every:
-            return None
-        return self._trace(t + self._t_offset, y[:, 0, :])
-
-    def _trace(self, t, y):
-        lay = self.derived.layout
-        P_l = y[:, lay.P['return']].mean(axis=1)
-        cols = [t, y[:, lay.x_L], y[:, lay.v_L], y[:, lay.P_ch], y[:, lay.P_h], P_l,
-                y[:, lay.P_acc], y[:, lay.r_out], y[:, lay.r_in], y[:, lay.V]]
-        return np.column_stack(cols)
+        return rows
 
     def reset(self):
         """Return to the rest state of MODEL.md §3.10; time and commands carry on."""

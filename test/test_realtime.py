@@ -8,6 +8,7 @@ from hybrid_actuator_sim.integrators import Staggered, make_integrator
 from hybrid_actuator_sim.integrators.staggered import (check_lump_stability, realtime_lumps,
                                                        realtime_step_s)
 from hybrid_actuator_sim.model import Commands, derive, input_gains, load_preset
+from hybrid_actuator_sim.model.state import TRACE_SIGNALS, trace_rows
 
 from conftest import simulate
 
@@ -128,3 +129,17 @@ def test_diverging_state_is_a_status_not_a_crash():
     integ.advance(1e-3)
     assert integ.status == 'failed'
     assert 'non-finite state' in integ.message and 'staggered' in integ.message
+
+
+@pytest.mark.parametrize('name', ['pmn_pt', 'pmn_pt_bidirectional'])
+def test_the_kernel_trace_equals_the_trace_of_the_full_state(name):
+    # The node's trace comes from a recording path of its own inside the generated loop;
+    # it must match the trace taken from the full recorded state, sample for sample.
+    d = derive(realtime(name))
+    runs = [make_integrator('staggered', d, Commands.make(600.0, 1.0), STEP) for _ in range(2)]
+    fast = runs[0].advance_trace(2e-3, 5)
+    t, y = runs[1].advance(2e-3, record_every=5)
+    slow = trace_rows(d.layout, t, y[:, 0, :])
+    assert fast.shape == (40, len(TRACE_SIGNALS))
+    np.testing.assert_allclose(fast, slow, rtol=1e-12, atol=0.0)
+    assert np.array_equal(runs[0].y, runs[1].y)  # the recording does not touch the state

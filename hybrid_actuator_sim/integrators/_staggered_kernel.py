@@ -12,6 +12,8 @@ tests check it against the reference RK4.
 import math
 import textwrap
 
+from ..model.state import TRACE_SIGNALS
+
 __all__ = ['generate_kernel']
 
 # Sub-cycle the driven-side lumps while h omega would exceed this (stable below 2).
@@ -19,7 +21,7 @@ _RETURN_H_OMEGA = 1.5
 
 _HEAD = '''\
 def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_mass, c_v,
-           c_cmd, spool, spool_cmd):
+           c_cmd, spool, spool_cmd, trace=None):
     sqrt = _sqrt
     cos = _cos
     (V, x_p, v_p, x_L, v_L, P_acc, P_ch, P_h, m_out, m_in,
@@ -84,29 +86,22 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
                 if (v_new > 0.0) != (v_L > 0.0) and -{F_s} <= F <= {F_s}:
                     v_new = 0.0
                 v_L = v_new
-            # §3.8 driven side: lump length (L_o - x_L)/N follows the shaft; sub-cycled
-            # when the lumps get short enough near the far stop to be unstable at h.
+            # §3.8 driven side: lump length (L_o - x_L)/N follows the shaft. Near the far
+            # stop the lumps get too short for an explicit step at h (h omega >= 2).
             L_ret = ({L_o} - x_L) * {inv_n_ret}
             q_in = {A_o} * v_L
+            hs = {h}
+            inv_L = 1.0 / L_ret
+            g = {g_h} * inv_L
+            dr = {dr_h} * inv_L
+            al = {al_h}
+            ke = {ke_h} * inv_L
             if L_ret >= {L_crit}:
-                # One pass (most steps): the step's constants folded in.
-                hs = {h}
-                inv_L = 1.0 / L_ret
-                g = {g_h} * inv_L
-                dr = {dr_h} * inv_L
-                al = {al_h}
-                ke = {ke_h} * inv_L
+                # One explicit pass (most steps): the step's constants folded in.
 {sub_setup_once}{return_once}
             else:
-                n_sub = int({L_crit} / L_ret) + 1
-                hs = {h} / n_sub
-                g = hs * {A_o} / ({rho0} * L_ret)
-                dr = hs * {beta} / ({A_o} * L_ret)
-                al = 1.0 + hs * {RA_ret}
-                ke = hs * {half_K_ret} / ({A_o} * L_ret)
-{sub_setup}                for _ in range(n_sub):
-{return_sub}
-{sub_average}            # --- drift: positions and pressures from the new flows ---
+{short_lumps}
+            # --- drift: positions and pressures from the new flows ---
             x_p += {h} * v_p
             x_L += {h} * v_L
             if x_L <= {x_lo}:
@@ -122,9 +117,12 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
 {fixed_drift}
             P_acc += {acc_gain} * ({acc_inflow} - m_in_d * {inv_rho0})
             if record_every and k % record_every == 0:
-                ts.append((k0 + k) * {h})
-                ys.append([V, x_p, v_p, x_L, v_L, P_acc, P_ch, P_h, m_out, m_in,
-                           r_out, rdot_out, r_in, rdot_in, {lump_names}])
+                if trace is None:
+                    ts.append((k0 + k) * {h})
+                    ys.append([V, x_p, v_p, x_L, v_L, P_acc, P_ch, P_h, m_out, m_in,
+                               r_out, rdot_out, r_in, rdot_in, {lump_names}])
+                else:  # only the TRACE_SIGNALS, flat: what the node publishes every tick
+                    trace.extend(({trace_values}))
     except (OverflowError, ZeroDivisionError):
         overflow = True  # a diverging state; the caller reports it as non-finite
     return ([V, x_p, v_p, x_L, v_L, P_acc, P_ch, P_h, m_out, m_in,
@@ -172,6 +170,20 @@ _SHUT = '''\
             else:
                 {m} = 0.0
                 {m}_d = 0.0'''
+
+
+# Driven-side lumps too short for h, with a directional valve: sub-cycled at hs = h/n_sub
+# together with the valve network, which couples to the last lump (see _VALVE_NETWORK).
+_SUB_CYCLED = '''\
+                n_sub = int({L_crit} / L_ret) + 1
+                hs = {h} / n_sub
+                g = hs * {A_o} / ({rho0} * L_ret)
+                dr = hs * {beta} / ({A_o} * L_ret)
+                al = 1.0 + hs * {RA_ret}
+                ke = hs * {half_K_ret} / ({A_o} * L_ret)
+{sub_setup}                for _ in range(n_sub):
+{return_sub}
+{sub_average}'''
 
 
 # Driving side without a directional valve: the tube exit ends at P_h (§3.4, §3.8).
@@ -247,6 +259,47 @@ _ORIFICE = '''\
 {ind}{G} = {gain} * {c} * (den - 0.5 * dP * dP) / (den * root)'''
 
 
+def _implicit_return(lumps, P_b, inv_beta):
+    """
+    Return the text of a backward-Euler step of the driven-side lumps (indent 16).
+
+    Unconditionally stable, so no sub-cycling near the far stop. With the new pressures
+    P_j + dr (Q_j-1 - Q_j) in the kicks, the new flows solve a tridiagonal system (Thomas
+    algorithm, written out); q_in and P_acc are the known ends, the end loss ke|Q|Q is
+    linearised about the old flow. It damps only the lumps' own acoustic modes (above
+    1e5 rad/s here), which no pumping frequency reaches.
+    """
+    ind = ' ' * 16
+    last = lumps[-1]
+    out = []
+    for i, j in enumerate(lumps):
+        p_next = 'P_acc' if j == last else f'P{j + 1}'
+        out.append(f'{ind}G{i} = g * {_density_gain(1.0, f"P{j}", P_b, inv_beta)}')
+        out.append(f'{ind}w{i} = G{i} * dr')
+        al = 'al + ke * (Q{0} if Q{0} > 0.0 else -Q{0})'.format(j) if j == last else 'al'
+        diag = f'{al} + w{i}' if j == last else f'{al} + 2.0 * w{i}'
+        rhs = f'Q{j} + G{i} * (P{j} - {p_next})' + (' + w0 * q_in' if i == 0 else '')
+        if i == 0:
+            out.append(f'{ind}den = {diag}')
+            out.append(f'{ind}c{i} = -w{i} / den')
+            out.append(f'{ind}d{i} = ({rhs}) / den')
+        else:
+            # Forward sweep: eliminate Q_{i-1} (sub-diagonal -w_i).
+            out.append(f'{ind}den = {diag} + w{i} * c{i - 1}')
+            if j != last:
+                out.append(f'{ind}c{i} = -w{i} / den')
+            out.append(f'{ind}d{i} = ({rhs} + w{i} * d{i - 1}) / den')
+    n = len(lumps)
+    out.append(f'{ind}Q{last} = d{n - 1}')
+    for i in range(n - 2, -1, -1):
+        out.append(f'{ind}Q{lumps[i]} = d{i} - c{i} * Q{lumps[i + 1]}')
+    for i, j in enumerate(lumps):
+        q_up = 'q_in' if i == 0 else f'Q{j - 1}'
+        out.append(f'{ind}P{j} += dr * ({q_up} - Q{j})')
+    out.append(f'{ind}Q_l = Q{last}')
+    return '\n'.join(out)
+
+
 def _orifice(q, G, c, gain, p_cr, indent):
     """Return the text of one linearised orifice flow (q, slope G) at the local dP."""
     return _ORIFICE.format(ind=' ' * indent, q=q, G=G, c=c, gain=_lit(gain),
@@ -263,6 +316,14 @@ def _density_gain(gain, pressure, P_b, inv_beta):
     dp = pressure if P_b == 0.0 else f'({pressure} - {_lit(P_b)})'
     return (f'({_lit(gain)} + ({_lit(0.5 * gain * inv_beta * inv_beta)} * {dp} '
             f'- {_lit(gain * inv_beta)}) * {dp})')
+
+
+def _trace_values(h, return_lumps):
+    """Return the kernel expressions of :data:`TRACE_SIGNALS`, comma-separated."""
+    lumps = list(return_lumps)
+    P_l = f'({" + ".join(f"P{j}" for j in lumps)}) * {_lit(1.0 / len(lumps))}'
+    special = {'t': f'(k0 + k) * {_lit(h)}', 'P_l': P_l}
+    return ', '.join(special.get(name, name) for name in TRACE_SIGNALS)
 
 
 def _lit(value):
@@ -360,21 +421,25 @@ def generate_kernel(d, h, reed_transition):
                      f'hsb = hs * {_lit(beta)}\nQ_T = 0.0\n')
         sub_average = 'Q_T /= n_sub\n'
         spool_move = _SPOOL_MOVE.format(spool_travel=_lit(2.0 * h / d.dv_switch_time)) + '\n'
+        short_lumps = _SUB_CYCLED.format(
+            L_crit=_lit(L_crit), h=_lit(h), A_o=_lit(d.A_o), rho0=_lit(rho0), beta=_lit(beta),
+            RA_ret=_lit(float(d.lump_laminar[p3])),
+            half_K_ret=_lit(0.5 * float(d.lump_end_loss[l3])),
+            sub_setup=textwrap.indent(sub_setup, ' ' * 16), return_sub=return_sub,
+            sub_average=textwrap.indent(sub_average, ' ' * 16))
     else:
         pressure_drift = _DRIVING_SIDE.format(
             rv_orifice=_orifice('Q_rv', 'G_rv', 'c_v', d.rv_gain, d.rv_p_cr, 16),
             A_o=_lit(d.A_o), h_beta=_lit(h * beta), l2=l2)
         spool_move = ''
         sub_setup = 'Q_l = 0.0\n'
-        sub_average = 'Q_l /= n_sub\n'
+        short_lumps = _implicit_return(list(range(p3, n)), P_b, inv_beta)
     in_alpha = 1.0 + h * d.intake_laminar / d.intake_inertance
     values = dict(
         lump_names=lump_names, pressure_drift=pressure_drift, spool_move=spool_move,
         acc_inflow='Q_T' if valve else 'Q_l + Q_rv',
-        sub_setup=textwrap.indent(sub_setup, ' ' * 16),
-        sub_setup_once=textwrap.indent(sub_setup, ' ' * 16),
-        sub_average=textwrap.indent(sub_average, ' ' * 16), p0=p0, p3=p3, l2=l2, l3=l3,
-        fixed_kick=fixed_kick, fixed_drift=fixed_drift, return_sub=return_sub,
+        sub_setup_once=textwrap.indent(sub_setup, ' ' * 16), short_lumps=short_lumps,
+        p0=p0, p3=p3, l2=l2, l3=l3, fixed_kick=fixed_kick, fixed_drift=fixed_drift,
         return_once=return_once, reeds=reeds,
         g_h=h * d.A_o / rho0, dr_h=h * beta / d.A_o, al_h=1.0 + h * float(d.lump_laminar[p3]),
         ke_h=h * 0.5 * float(d.lump_end_loss[l3]) / d.A_o,
@@ -394,16 +459,15 @@ def generate_kernel(d, h, reed_transition):
         in_alpha_m1=in_alpha - 1.0,
         A_o=d.A_o, v_min=d.v_min, F_s=d.F_s, F_d=d.F_d, c_L=d.c_L,
         L_o=d.L_o, inv_n_ret=1.0 / n_ret, L_crit=L_crit, h=h, beta=beta,
-        RA_ret=float(d.lump_laminar[p3]), half_K_ret=0.5 * float(d.lump_end_loss[l3]),
         x_lo=d.x_L0, x_hi=d.L_o - d.x_L0, h_beta=h * beta, L_ch=d.L_ch,
         acc_gain=h * d.K_acc / (d.A_acc * d.A_acc),
         valve_decay=math.exp(-h / d.rv_tau),
     )
-    text_keys = ('lump_names', 'pressure_drift', 'spool_move', 'acc_inflow', 'sub_setup',
-                 'sub_setup_once', 'sub_average', 'return_once', 'out_loss_gain',
-                 'chamber_gain', 'port_gain', 'fixed_kick',
-                 'fixed_drift', 'return_sub', 'reeds', 'open_out', 'open_in', 'shut_out',
-                 'shut_in', 'p0', 'p3', 'l2', 'l3')
-    source = _HEAD.format(**{k: (v if k in text_keys else _lit(v)) for k, v in values.items()})
+    text_keys = ('lump_names', 'pressure_drift', 'spool_move', 'acc_inflow',
+                 'sub_setup_once', 'short_lumps', 'return_once', 'out_loss_gain',
+                 'chamber_gain', 'port_gain', 'fixed_kick', 'fixed_drift', 'reeds',
+                 'open_out', 'open_in', 'shut_out', 'shut_in', 'p0', 'p3', 'l2', 'l3')
+    source = _HEAD.format(**{k: (v if k in text_keys else _lit(v)) for k, v in values.items()},
+                          trace_values=_trace_values(h, range(p3, n)))
     namespace = {'_sqrt': math.sqrt, '_cos': math.cos}
     return source, namespace

@@ -13,7 +13,7 @@ import numpy as np
 
 from ..model.derived import input_gains
 from ..model.dynamics import Commands, apply_constraints, held_commands
-from ..model.state import initial_state
+from ..model.state import initial_state, trace_rows
 
 __all__ = ['FixedStepIntegrator', 'MIN_STEPS_PER_CYCLE', 'check_step', 'resolved_commands']
 
@@ -189,6 +189,16 @@ class FixedStepIntegrator:
             if self.status == 'failed':
                 break
         return _as_samples(ts, ys, self.n_cases, self.d.layout.n_states)
+
+    def advance_trace(self, duration_s, every):
+        """
+        Integrate ``duration_s`` seconds; return the trace of the first case.
+
+        Rows of :data:`~hybrid_actuator_sim.model.state.TRACE_SIGNALS` every ``every``-th
+        step, shape (n_samples, 10), with t counted from this integrator's start.
+        """
+        t, y = self.advance(duration_s, record_every=every)
+        return trace_rows(self.d.layout, t, y[:, 0, :])
 
     def select(self, keep):
         """Keep only the cases ``keep`` (index array or mask) in the batch."""

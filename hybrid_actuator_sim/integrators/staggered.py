@@ -31,7 +31,7 @@ import numpy as np
 from scipy.linalg import expm
 
 from ..model.derived import input_gains
-from ..model.state import SCALAR_STATES, initial_state
+from ..model.state import SCALAR_STATES, TRACE_SIGNALS, initial_state
 from ._staggered_kernel import generate_kernel
 from .base import _as_samples, check_step, resolved_commands
 
@@ -268,13 +268,25 @@ class Staggered:
         ts, ys = self._run(n_steps, record_every)
         return _as_samples(ts, ys, 1, self.d.layout.n_states)
 
-    def _run(self, n_steps, record_every):
+    def advance_trace(self, duration_s, every):
+        """
+        Integrate ``duration_s`` seconds; return the trace, as the batch integrators do.
+
+        Rows of :data:`~hybrid_actuator_sim.model.state.TRACE_SIGNALS` every ``every``-th
+        step, shape (n_samples, 10). The kernel records just these signals into one flat
+        list: the full state and its numpy reshaping cost the node 10 % of a tick.
+        """
+        trace = []
+        self._run(self.steps_for(duration_s), every, trace)
+        return np.array(trace).reshape(-1, len(TRACE_SIGNALS))
+
+    def _run(self, n_steps, record_every, trace=None):
         u_dc, u_ac, dphase = self._drive
         F_ext, mass = self._load
         state, phase, c_v, spool, k, ts, ys, overflow = self._kernel(
             self._s, n_steps, record_every, self.nstep, float(self.phase[0]), u_dc, u_ac,
             dphase, F_ext, self.h / mass, float(self.valve_opening[0]), self._valve_command,
-            float(self.spool[0]), self._direction)
+            float(self.spool[0]), self._direction, trace)
         self.valve_opening = np.array([c_v])
         self.spool = np.array([spool])
         self._s = state

@@ -13,7 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ['SCALAR_STATES', 'SEGMENTS', 'StateLayout', 'layout_for', 'initial_state']
+__all__ = ['SCALAR_STATES', 'SEGMENTS', 'TRACE_SIGNALS', 'StateLayout', 'initial_state',
+           'layout_for', 'trace_rows']
 
 #: Scalar states in order, with MODEL.md symbols as names.
 SCALAR_STATES = (
@@ -35,6 +36,10 @@ SCALAR_STATES = (
 
 #: Line segments in state order (MODEL.md §3.8).
 SEGMENTS = ('port', 'tube', 'exit', 'return')
+
+#: Signals of the high-rate trace, in column order (SI units): t simulation time [s], P_l the
+#: mean pressure of the driven-side lumps, the rest states of the same name.
+TRACE_SIGNALS = ('t', 'x_L', 'v_L', 'P_ch', 'P_h', 'P_l', 'P_acc', 'r_out', 'r_in', 'V')
 
 
 @dataclass(frozen=True)
@@ -120,3 +125,11 @@ def initial_state(derived, n_cases=None):
     if n_cases is None:
         return y
     return np.tile(y, (n_cases, 1))
+
+
+def trace_rows(layout, t, y):
+    """Return :data:`TRACE_SIGNALS` at times ``t`` (n,) of states ``y`` (n, n_states): (n, 10)."""
+    P_l = y[:, layout.P['return']].mean(axis=1)
+    return np.column_stack([t, y[:, layout.x_L], y[:, layout.v_L], y[:, layout.P_ch],
+                            y[:, layout.P_h], P_l, y[:, layout.P_acc], y[:, layout.r_out],
+                            y[:, layout.r_in], y[:, layout.V]])
