@@ -107,11 +107,10 @@ def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
         # The probe lags the node; the response says when (simulation time) it reset.
         t_reset = float(re.search(r't = ([0-9.]+) s', response.message).group(1))
         probe.wait_for(lambda: _shaft(probe)[0][-1] > t_reset + 0.01, 5.0, 'samples after')
-        x_before = x[-1]
-        _, x = _shaft(probe, t_reset + 0.5e-3)
-        # Back at the retracted stop, and pumping again from there (about 0.2 mm per
-        # tick at first; the probe may see the first sample a few ticks late).
-        assert x[0] < 0.1 * x_before
+        t, x = _shaft(probe, t_reset + 0.5e-3)
+        # Back at the retracted stop at t_reset, and pumping again from there. A loaded
+        # probe may miss the first samples, so bound x by what the pump can do since.
+        assert x[0] <= 0.4 * (t[0] - t_reset)  # m: below 0.4 m/s, twice pmn_pt's peak
         # The trace carries the tick's sub-samples at 20 kHz, labelled.
         tr = probe.received['trace'][-1][1]
         assert tr.layout.dim[1].label == ','.join(TRACE_SIGNALS)

@@ -140,15 +140,18 @@ def test_report_summary_csv_and_plots(split_run, tmp_path, capsys):
     assert s['complete'] and s['counts']['/joint_states'] > 500
     assert s['peak_pressures_pa']['chamber'] > 1e5
     seg = [g for g in s['segments'] if g['commands'].get('drive_frequency') == 600.0]
-    # The same command sequence offline: 1 s at 300 Hz, then 0.3 s at 600 Hz.
+    # The same command sequence offline, for the simulated time each command held in the
+    # recording (about 1 s at 300 Hz, then 0.3 s at 600 Hz; less if the node lagged).
+    ticks = {g['commands'].get('drive_frequency'): round((g['t_end'] - g['t_start']) / 1e-3)
+             for g in s['segments'] if g['commands'].get('drive_amplitude') == 0.15}
     sim = ActuatorSimulator(load_preset('pmn_pt'))
     sim.set_amplitude(0.15)
     sim.set_frequency(300.0)
-    for _ in range(1000):
+    for _ in range(ticks[300.0]):
         sim.tick()
     sim.set_frequency(600.0)
     t, x = [], []
-    for _ in range(300):
+    for _ in range(ticks[600.0]):
         sim.tick()
         t.append(sim.t)
         x.append(sim.outputs().shaft_position)

@@ -16,7 +16,8 @@ from ..model.state import TRACE_SIGNALS
 
 __all__ = ['generate_kernel']
 
-# Sub-cycle the driven-side lumps while h omega would exceed this (stable below 2).
+# Leave the explicit driven-side pass (implicit, or sub-cycled with a valve) while h omega
+# would exceed this (the explicit pass is stable below 2).
 _RETURN_H_OMEGA = 1.5
 
 _HEAD = '''\

@@ -14,7 +14,9 @@ One case at a time, every state a Python float local, one pass per step (no stag
 - stick/slip (§3.5): Karnopp evaluated on the step's state; a velocity that would cross zero
   under Coulomb friction while the force is within +-F_s sticks instead of chattering;
 - "drift": positions and pressures from the new flows (symplectic Euler, stable for
-  h omega < 2 on the acoustic modes).
+  h omega < 2 on the acoustic modes);
+- near the far stop, where the driven-side lumps are too short for that, a backward-Euler
+  step of their ladder (sub-cycles with a directional valve, whose network couples in).
 
 The density in the lump inertances uses rho(P) to second order in (P - P_b)/beta
 (relative error below 1e-5 at the pressures here). Fewer lumps than the reference is the
@@ -59,7 +61,7 @@ def realtime_lumps(params, step_s):
     The symplectic drift/kick of a lump ladder is stable while h omega < 2, and the
     highest mode of a lump of length L/N is omega ~ 2 c N / L (c = sqrt(beta/rho0)), so each
     fixed segment gets ``N = floor(_H_OMEGA L / (2 c h))`` lumps, at least 1 and at most the
-    preset's own. The driven side keeps its own count (it is sub-cycled near the far stop).
+    preset's own. The driven side keeps its own count (implicit near the far stop).
     MODEL.md §5: fewer lumps move the PMN mean velocity little, but the softer Terfenol-D
     fluid needs its lumps - which this rule keeps, since its lower wave speed allows them.
     """
@@ -90,8 +92,8 @@ def check_lump_stability(params, step_s):
     Raise ``ValueError`` if a segment's lumps are too short for the step to be stable.
 
     Estimated highest mode: omega = 2 c N / L for N > 1 lumps, c / L for a single lump;
-    the drift/kick pair needs h omega < 2. The driven side is sub-cycled near the far stop
-    instead (see ``_staggered_kernel``), so it is not limited here.
+    the drift/kick pair needs h omega < 2. The driven side is implicit (or sub-cycled)
+    near the far stop instead (see ``_staggered_kernel``), so it is not limited here.
     """
     c = _wave_speed(params)
     omega = _chamber_port_omega(params)
