@@ -4,12 +4,24 @@ Run a node until Ctrl-C or SIGTERM, treating the shutdown race as a normal exit.
 rclpy shuts the context down from its signal handler; a timer callback that is publishing
 at that moment then fails with an RCLError ("context is invalid"). That is the end of the
 run, not an error.
+
+rclpy's SIGINT handler then calls the Python handler it found at ``rclpy.init``, which by
+default raises KeyboardInterrupt at whatever bytecode runs: between a publish and its
+count, or inside a write. :func:`quiet_interrupts`, called before ``rclpy.init``, makes
+that handler raise nothing, so the run ends through the shutdown alone.
 """
+
+import signal
 
 import rclpy
 from rclpy.executors import ExternalShutdownException
 
-__all__ = ['spin_until_shutdown']
+__all__ = ['quiet_interrupts', 'spin_until_shutdown']
+
+
+def quiet_interrupts():
+    """Make SIGINT only shut rclpy down (call before ``rclpy.init``; see module text)."""
+    signal.signal(signal.SIGINT, lambda signum, frame: None)
 
 
 def spin_until_shutdown(node):

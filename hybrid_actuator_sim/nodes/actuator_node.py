@@ -26,7 +26,7 @@ from ..pacing import WallClockPacer
 from ..simulator import ActuatorSimulator
 from . import _messages as msgs
 from ._declare import declare, declare_physics
-from ._spin import spin_until_shutdown
+from ._spin import quiet_interrupts, spin_until_shutdown
 from ._topics import STATE_QOS
 
 __all__ = ['ActuatorNode', 'main']
@@ -243,6 +243,7 @@ class ActuatorNode(Node):
 def main(args=None):
     """Run the actuator node until shutdown (Ctrl-C or SIGTERM)."""
     node = None
+    quiet_interrupts()  # counts and files stay exact at Ctrl-C
     try:
         with rclpy.init(args=args):
             node = ActuatorNode()

@@ -20,7 +20,7 @@ from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from ..logs.schemas import has_header, message_definition
 from ..logs.writer import COMPRESSIONS, McapLogWriter, header_stamp_ns
 from ._declare import declare
-from ._spin import spin_until_shutdown
+from ._spin import quiet_interrupts, spin_until_shutdown
 from ._topics import STATE_QOS, STATE_TOPICS
 
 __all__ = ['ACTUATOR_TOPICS', 'RecorderNode', 'main']
@@ -125,6 +125,7 @@ class RecorderNode(Node):
 def main(args=None):
     """Record until SIGINT or SIGTERM, then finish the file."""
     node = None
+    quiet_interrupts()  # counts and files stay exact at Ctrl-C
     try:
         with rclpy.init(args=args):
             node = RecorderNode()
