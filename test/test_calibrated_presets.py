@@ -8,16 +8,15 @@ from hybrid_actuator_sim.model import G, load_preset
 
 # MODEL.md §6: measured no-load peak (velocity [m/s], frequency [Hz]) and blocked force [N]
 # where one is given. Tolerances from the calibration issue: 10 %, 75 Hz, 15 %. §6 gives the
-# Terfenol-D 89 N for "both rods" without naming the oil; it is checked on the LVC623 fits
-# (the 51 mm LVC5050 fit gives 98.6 N, the 102 mm LVC5050 fit 41 N: see the README).
+# Terfenol-D 89 N for "both rods" without naming the oil, so every Terfenol-D fit meets it.
 MEASURED = {
     # name:                        (v_peak, f_peak, F_block)
     'pmn_pt_calibrated':           (0.3302, 800.0, 62.7),
     'pmn_pt_300v_calibrated':      (0.2235, 600.0, None),
     'terfenol_51mm_lvc623_calibrated':   (0.084, 325.0, 89.0),
     'terfenol_102mm_lvc623_calibrated':  (0.088, 350.0, 89.0),
-    'terfenol_51mm_lvc5050_calibrated':  (0.098, 500.0, None),
-    'terfenol_102mm_lvc5050_calibrated': (0.090, 525.0, None),
+    'terfenol_51mm_lvc5050_calibrated':  (0.098, 500.0, 89.0),
+    'terfenol_102mm_lvc5050_calibrated': (0.090, 525.0, 89.0),
 }
 SHIPPED = ['pmn_pt_calibrated', 'pmn_pt_300v_calibrated', 'terfenol_51mm_lvc623_calibrated',
            'terfenol_102mm_lvc623_calibrated', 'terfenol_51mm_lvc5050_calibrated',

@@ -8,42 +8,58 @@ provenance:
   data: config/calibration/terfenol_102mm_lvc5050.csv
   date: '2026-12-13'
   set:
+    realtime_step: 1.0e-05
     reed_thickness: 0.000136
     bulk_modulus: 400000000.0
-    input_c2: 3.25e-08
     reed_damping: 0.5
     port_diameter: 0.0043
-    free_strain: 0.00021
+    input_c2: 5.5e-08
+    input_c1: 0.00019
+    active_modulus: 45000000000.0
+    discharge_loss: 80.0
+    free_strain: 0.00035
+  step_s: 1.0e-05
   fitted:
     free_strain:
-      start: 0.00021
-      value: 0.0002099931499758199
+      start: 0.00035
+      value: 0.00033825819787823986
       bounds:
       - 0.0001
-      - 0.0006
-  rms_residual_start: 0.001306931606333383
-  rms_residual_final: 3.993210947310283e-05
+      - 0.0008
+    discharge_loss:
+      start: 80.0
+      value: 80.3021017869762
+      bounds:
+      - 20.0
+      - 300.0
+  rms_residual_start: 0.008765949638806706
+  rms_residual_final: 0.001444708029166825
   points:
   - frequency_hz: 525.0
     load_kg: 0.0
     force_n: 0.0
     measured_m_s: 0.09
-    simulated_m_s: 0.09001191958417887
+    simulated_m_s: 0.08972252497757277
+  - frequency_hz: 525.0
+    load_kg: 4.5362
+    force_n: 0.0
+    measured_m_s: 0.045
+    simulated_m_s: 0.04500436740046768
   warnings: []
 parameters:
   rated_voltage: 1.0
-  free_strain: 0.0002099931499758199
+  free_strain: 0.00033825819787823986
   input_lag: 1.0e-05
   input_model: second_order
   input_polynomial:
   - 1.0
   input_gain: 1.0
   input_gain_dc: 1.0
-  input_c2: 3.25e-08
-  input_c1: 0.0003636
+  input_c2: 5.5e-08
+  input_c1: 0.00019
   active_length: 0.1016
   active_diameter: 0.0127
-  active_modulus: 30000000000.0
+  active_modulus: 45000000000.0
   active_density: 9250.0
   piston_mass: 0.2
   preload_stiffness: 10800000.0
@@ -85,7 +101,7 @@ parameters:
   reed_damping: 0.5
   reed_min_opening: 0.0001
   reed_open_pressure: 20685.0
-  discharge_loss: 15.0
+  discharge_loss: 80.3021017869762
   intake_loss: 10.0
   bend_loss: 0.75
   entry_loss: 0.75
@@ -102,4 +118,4 @@ parameters:
   lumps_tube: 8
   lumps_exit: 2
   lumps_return: 2
-  realtime_step: 1.0e-05  # s, the step this fit was simulated at (pinned)
+  realtime_step: 1.0e-05
