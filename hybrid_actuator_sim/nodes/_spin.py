@@ -20,8 +20,14 @@ __all__ = ['quiet_interrupts', 'spin_until_shutdown']
 
 
 def quiet_interrupts():
-    """Make SIGINT only shut rclpy down (call before ``rclpy.init``; see module text)."""
-    signal.signal(signal.SIGINT, lambda signum, frame: None)
+    """
+    Make SIGINT only shut rclpy down (call before ``rclpy.init``; see module text).
+
+    Only Python's default handler is replaced: an ignored SIGINT (a background job of a
+    script, stopped by SIGTERM) stays as it was.
+    """
+    if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+        signal.signal(signal.SIGINT, lambda signum, frame: None)
 
 
 def spin_until_shutdown(node):
