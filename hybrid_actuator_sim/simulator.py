@@ -12,9 +12,9 @@ pressures, reed openings) from the state.
 from dataclasses import dataclass
 import math
 
-from .integrators import METHODS, make_integrator
+from .integrators import METHODS, default_step_s, make_integrator
 from .integrators.base import MIN_STEPS_PER_CYCLE
-from .integrators.staggered import realtime_step_s, with_lumps
+from .integrators.staggered import with_lumps
 from .model.derived import derive
 from .model.dynamics import Commands
 from .model.state import TRACE_SIGNALS
@@ -77,8 +77,7 @@ class ActuatorSimulator:
         if method not in METHODS:
             raise ValueError(f'method = {method!r}: allowed {", ".join(sorted(METHODS))}')
         if not step_s:
-            step_s = realtime_step_s(params) if method == 'staggered' else \
-                METHODS[method].default_step_s
+            step_s = default_step_s(method, params)
         step_s = float(step_s)
         params = with_lumps(params, method, step_s, lumps)
         n = tick_s / step_s

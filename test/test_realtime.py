@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from hybrid_actuator_sim.analysis import mean_velocity
-from hybrid_actuator_sim.integrators import Staggered, make_integrator
+from hybrid_actuator_sim.integrators import Staggered, default_step_s, make_integrator
 from hybrid_actuator_sim.integrators.staggered import (check_lump_stability, realtime_lumps,
                                                        realtime_step_s)
 from hybrid_actuator_sim.model import Commands, derive, input_gains, load_preset
@@ -32,6 +32,12 @@ def test_real_time_steps_divide_a_tick_and_respect_the_validated_step():
     assert realtime_step_s(load_preset('pmn_pt', realtime_step=8e-6)) == pytest.approx(8e-6)
     # A stiff oil gets a smaller stable step whatever the validated one.
     assert realtime_step_s(load_preset('pmn_pt', bulk_modulus=4e9)) < STEP
+    # Every default goes through the same rule.
+    terfenol = realtime('terfenol_51mm_lvc5050', 5e-6)
+    assert default_step_s('staggered', terfenol) == pytest.approx(5e-6)
+    assert default_step_s('rk4', terfenol) == 1e-6
+    integ = make_integrator('staggered', derive(terfenol), Commands.make(300.0, 1.0))
+    assert integ.h == pytest.approx(5e-6)
 
 
 def figures(d, t, y):

@@ -14,8 +14,8 @@ import time
 
 import numpy as np
 
-from ..integrators import METHODS, make_integrator
-from ..integrators.staggered import realtime_step_s, with_lumps
+from ..integrators import METHODS, default_step_s, make_integrator
+from ..integrators.staggered import with_lumps
 from ..model.derived import derive
 from ..model.dynamics import Commands
 from .metrics import SlopeAccumulator
@@ -87,8 +87,7 @@ def run_sweep(params, frequencies_hz, loads_kg=(0.0,), amplitude=1.0, cycles=10,
     if not (isinstance(jobs, int) and jobs >= 1):
         raise ValueError(f'jobs = {jobs!r}: must be an integer >= 1')
     if step_s is None:
-        step_s = realtime_step_s(params) if method == 'staggered' else \
-            METHODS[method].default_step_s
+        step_s = default_step_s(method, params)
     Commands.make(0.0, amplitude)  # validates amplitude before any work starts
     params = with_lumps(params, method, step_s, lumps)
     common = dict(amplitude=amplitude, cycles=cycles, method=method, step_s=step_s,

@@ -91,7 +91,6 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
             # stop the lumps get too short for an explicit step at h (h omega >= 2).
             L_ret = ({L_o} - x_L) * {inv_n_ret}
             q_in = {A_o} * v_L
-            hs = {h}
             inv_L = 1.0 / L_ret
             g = {g_h} * inv_L
             dr = {dr_h} * inv_L
@@ -177,11 +176,12 @@ _SHUT = '''\
 # together with the valve network, which couples to the last lump (see _VALVE_NETWORK).
 _SUB_CYCLED = '''\
                 n_sub = int({L_crit} / L_ret) + 1
-                hs = {h} / n_sub
-                g = hs * {A_o} / ({rho0} * L_ret)
-                dr = hs * {beta} / ({A_o} * L_ret)
-                al = 1.0 + hs * {RA_ret}
-                ke = hs * {half_K_ret} / ({A_o} * L_ret)
+                # g, dr, ke and al - 1 are proportional to the step: scale them to hs.
+                inv_n = 1.0 / n_sub
+                g *= inv_n
+                dr *= inv_n
+                ke *= inv_n
+                al = 1.0 + (al - 1.0) * inv_n
 {sub_setup}                for _ in range(n_sub):
 {return_sub}
 {sub_average}'''
@@ -418,28 +418,29 @@ def generate_kernel(d, h, reed_transition):
                            + (['P_vp', 'P_vb'] if valve else []))
     if valve:
         pressure_drift = '            # §7.2 P_vp, P_h, P_vb: solved in the sub-cycles above.'
+        # hsb = hs beta: the step the valve network's pressures take (one pass or a sub-cycle).
         sub_setup = ('w = 0.5 * (1.0 + spool)\nc_r = 1.0 - w\n'
-                     f'hsb = hs * {_lit(beta)}\nQ_T = 0.0\n')
+                     'hsb = {hs_beta}\nQ_T = 0.0\n')
+        sub_setup_once = sub_setup.format(hs_beta=_lit(h * beta))
+        sub_setup = sub_setup.format(hs_beta=f'{_lit(h * beta)} * inv_n')
         sub_average = 'Q_T /= n_sub\n'
         spool_move = _SPOOL_MOVE.format(spool_travel=_lit(2.0 * h / d.dv_switch_time)) + '\n'
         short_lumps = _SUB_CYCLED.format(
-            L_crit=_lit(L_crit), h=_lit(h), A_o=_lit(d.A_o), rho0=_lit(rho0), beta=_lit(beta),
-            RA_ret=_lit(float(d.lump_laminar[p3])),
-            half_K_ret=_lit(0.5 * float(d.lump_end_loss[l3])),
-            sub_setup=textwrap.indent(sub_setup, ' ' * 16), return_sub=return_sub,
+            L_crit=_lit(L_crit), sub_setup=textwrap.indent(sub_setup, ' ' * 16),
+            return_sub=return_sub,
             sub_average=textwrap.indent(sub_average, ' ' * 16))
     else:
         pressure_drift = _DRIVING_SIDE.format(
             rv_orifice=_orifice('Q_rv', 'G_rv', 'c_v', d.rv_gain, d.rv_p_cr, 16),
             A_o=_lit(d.A_o), h_beta=_lit(h * beta), l2=l2)
         spool_move = ''
-        sub_setup = 'Q_l = 0.0\n'
+        sub_setup_once = 'Q_l = 0.0\n'
         short_lumps = _implicit_return(list(range(p3, n)), P_b, inv_beta)
     in_alpha = 1.0 + h * d.intake_laminar / d.intake_inertance
     values = dict(
         lump_names=lump_names, pressure_drift=pressure_drift, spool_move=spool_move,
         acc_inflow='Q_T' if valve else 'Q_l + Q_rv',
-        sub_setup_once=textwrap.indent(sub_setup, ' ' * 16), short_lumps=short_lumps,
+        sub_setup_once=textwrap.indent(sub_setup_once, ' ' * 16), short_lumps=short_lumps,
         p0=p0, p3=p3, l2=l2, l3=l3, fixed_kick=fixed_kick, fixed_drift=fixed_drift,
         return_once=return_once, reeds=reeds,
         g_h=h * d.A_o / rho0, dr_h=h * beta / d.A_o, al_h=1.0 + h * float(d.lump_laminar[p3]),
