@@ -15,6 +15,7 @@ import math
 from .integrators import METHODS, default_step_s, make_integrator
 from .integrators.base import MIN_STEPS_PER_CYCLE
 from .integrators.staggered import with_lumps
+from .model.conservation import acting_state
 from .model.derived import derive
 from .model.dynamics import Commands
 from .model.state import TRACE_SIGNALS
@@ -226,6 +227,7 @@ class ActuatorSimulator:
         d = self.derived
         lay = d.layout
         y = self.integrator.y[0] if self._halted_state is None else self._halted_state
+        y = acting_state(y, d)  # a cavitating volume reports the floor, not its content
         P_ret = y[lay.P['return']]
         x_free = d.d_A * y[lay.V] * d.L_a
         c_v = float(self.integrator.valve_opening[0])

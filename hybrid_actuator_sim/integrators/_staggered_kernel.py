@@ -10,6 +10,7 @@ tests check it against the reference RK4.
 """
 
 import math
+import re
 import textwrap
 
 from ..model.state import TRACE_SIGNALS
@@ -32,7 +33,13 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
     k = 0
     overflow = False
     try:
+        # Each volume's oil as its density ratio D = rho/rho0 (model/conservation.py).
+{to_content}
         for k in range(1, n_steps + 1):
+            # Pressures from the contents. Below the cavitation floor a content is short of
+            # filling its volume (a vapour cavity): the floor acts, E* (conservation.py).
+{from_content}
+{effective}
             # Held through the step (MODEL.md §5): r_c from the start state, u at the end.
             dP = (P_ch - P{p0}) * {inv_P_open}
             rc_out = 1.0 if dP > 1.0 else (-1.0 if dP < -1.0 else dP)
@@ -87,13 +94,29 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
                 if (v_new > 0.0) != (v_L > 0.0) and -{F_s} <= F <= {F_s}:
                     v_new = 0.0
                 v_L = v_new
-            # §3.8 driven side: lump length (L_o - x_L)/N follows the shaft. Near the far
-            # stop the lumps get too short for an explicit step at h (h omega >= 2).
-            L_ret = ({L_o} - x_L) * {inv_n_ret}
-            q_in = {A_o} * v_L
+            # §3.5 end stops, before any volume sees the motion: a step that would carry
+            # the shaft past a stop moves it exactly onto it. The driving side, the
+            # driven-side lumps and x_L then all see one displacement, so no oil is made.
+            x_new = x_L + {h} * v_L
+            if x_new >= {x_hi}:
+                x_new = {x_hi}
+                v_L = 0.0
+            elif x_new <= {x_lo}:
+                x_new = {x_lo}
+                v_L = 0.0
+            q_in = {A_o} * (x_new - x_L) * {inv_h}  # the displacement flow of this step
+            # Flows are oil content per second (mass flow / rho0). The displacement moves
+            # the driven side's oil at its density D into its first lump (§3.8's Q_0), and
+            # the driving side's volume grows by q_in at D_h: the contents stay exact.
+            q_ret = q_in * {return_density}
+            D_h0 = D_h
+            # §3.8 driven side: lump length (L_o - x_L)/N follows the shaft, at the step's
+            # end. Near the far stop the lumps get too short for an explicit step at h.
+            L_ret = ({L_o} - x_new) * {inv_n_ret}
             inv_L = 1.0 / L_ret
             g = {g_h} * inv_L
             dr = {dr_h} * inv_L
+            drc = {drc_h} * inv_L
             al = {al_h}
             ke = {ke_h} * inv_L
             if L_ret >= {L_crit}:
@@ -103,20 +126,16 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
 {short_lumps}
             # --- drift: positions and pressures from the new flows ---
             x_p += {h} * v_p
-            x_L += {h} * v_L
-            if x_L <= {x_lo}:
-                x_L = {x_lo}
-                v_L = 0.0
-            elif x_L >= {x_hi}:
-                x_L = {x_hi}
-                v_L = 0.0
-            P_ch += {h_beta} / ({L_ch} - x_p) * (v_p + (m_in_d - m_out_d) * {chamber_gain})
+            x_L = x_new
+            # §3.3 chamber: its oil, less what the reeds passed, in the new volume.
+            D_ch += {h} * (D_ch * v_p + (m_in_d - m_out_d) * {inv_rho0_A_ch}) / ({L_ch} - x_p)
 {pressure_drift}
             c_v = c_cmd + (c_v - c_cmd) * {valve_decay}
-{spool_move}            q_up = m_out_d * {port_gain}
+{spool_move}            q_up = m_out_d * {inv_rho0}
 {fixed_drift}
             P_acc += {acc_gain} * ({acc_inflow} - m_in_d * {inv_rho0})
             if record_every and k % record_every == 0:
+{from_content_record}
                 if trace is None:
                     ts.append((k0 + k) * {h})
                     ys.append([V, x_p, v_p, x_L, v_L, P_acc, P_ch, P_h, m_out, m_in,
@@ -125,6 +144,11 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
                     trace.extend(({trace_values}))
     except (OverflowError, ZeroDivisionError):
         overflow = True  # a diverging state; the caller reports it as non-finite
+    else:
+        try:
+{from_content_exit}
+        except ZeroDivisionError:
+            overflow = True
     return ([V, x_p, v_p, x_L, v_L, P_acc, P_ch, P_h, m_out, m_in,
              r_out, rdot_out, r_in, rdot_in, {lump_names}], phase, c_v, spool, k, ts, ys,
             overflow)
@@ -180,6 +204,7 @@ _SUB_CYCLED = '''\
                 inv_n = 1.0 / n_sub
                 g *= inv_n
                 dr *= inv_n
+                drc *= inv_n
                 ke *= inv_n
                 al = 1.0 + (al - 1.0) * inv_n
 {sub_setup}                for _ in range(n_sub):
@@ -192,15 +217,16 @@ _DRIVING_SIDE = '''\
             if c_v > 0.0:
                 # §7.1 return valve: the orifice law linearised about P_h, implicit in the
                 # small driving-side volume (explicit it is marginal at 10 us).
-                dP = P_h - P_acc
+                dP = E_h - E_acc
 {rv_orifice}
-                g = {h_beta} / ({A_o} * x_L)
-                dP_h = g * (Q{l2} - {A_o} * v_L - Q_rv) / (1.0 + g * G_rv)
-                Q_rv += G_rv * dP_h
-                P_h += dP_h
+                inv_V = 1.0 / ({A_o} * x_L)
+                g = {h_beta} * inv_V
+                q = Q{l2} - q_in * D_h
+                Q_rv += G_rv * g * (q - Q_rv) / (1.0 + g * G_rv)
+                D_h += {h} * (q - Q_rv) * inv_V
             else:
                 Q_rv = 0.0
-                P_h += {h_beta} * (Q{l2} - {A_o} * v_L) / ({A_o} * x_L)'''
+                D_h += {h} * (Q{l2} - q_in * D_h) / ({A_o} * x_L)'''
 
 
 # With a directional valve (§7.2): the P port (P_vp), driving side (P_h) and B port (P_vb)
@@ -229,7 +255,7 @@ _VALVE_NETWORK = '''\
                 G_AT += G_rv
             a_A = {A_o} * x_L + {h_beta} * (G_PA + G_AT)
             a_B = {V_port} + {h_beta} * (G_PB + G_BT)
-            r_A = {h_beta} * (q_PA - q_AT - {A_o} * v_L)
+            r_A = {h_beta} * (q_PA - q_AT - q_in * D_h0)
             r_B = {h_beta} * (Q{l3} + q_PB - q_BT)
             o_A = {h_beta} * G_PA / a_A
             o_B = {h_beta} * G_PB / a_B
@@ -237,10 +263,15 @@ _VALVE_NETWORK = '''\
                 {V_port} + {h_beta} * (G_PA * (1.0 - o_A) + G_PB * (1.0 - o_B)))
             dP_A = (r_A + {h_beta} * G_PA * dP_m) / a_A
             dP_B = (r_B + {h_beta} * G_PB * dP_m) / a_B
-            Q_T += q_AT + G_AT * dP_A + q_BT + G_BT * dP_B
-            P_vp += dP_m
-            P_h += dP_A
-            P_vb += dP_B'''
+            # The linearised pressure changes give the flows; the contents move by them.
+            q_PA += G_PA * (dP_m - dP_A)
+            q_PB += G_PB * (dP_m - dP_B)
+            q_AT += G_AT * dP_A
+            q_BT += G_BT * dP_B
+            Q_T += q_AT + q_BT
+            D_vp += hs * (Q{l2} - q_PA - q_PB) * {inv_V_port}
+            D_h += hs * (q_PA - q_AT - q_in * D_h0) / ({A_o} * x_new)
+            D_vb += hs * (Q{l3} + q_PB - q_BT) * {inv_V_port}'''
 
 
 # The spool travels at constant speed towards the commanded side (§7.2 cross-fade).
@@ -260,7 +291,34 @@ _ORIFICE = '''\
 {ind}{G} = {gain} * {c} * (den - 0.5 * dP * dP) / (den * root)'''
 
 
-def _implicit_return(lumps, P_b, inv_beta):
+# A pressure read: a state (P_ch, P_h, P_acc, P_vp, P_vb, lump P3) or a template slot (P{p0}).
+_PRESSURE_READ = re.compile(r'\bP(_ch|_h|_acc|_vp|_vb|\d+|\{[pl]\d\})(?![\w{])')
+_PRESSURE_WRITE = re.compile(r'^(\s*P(?:_ch|_h|_acc|_vp|_vb|\d+|\{[pl]\d\})\s*\+?=)(.*)$')
+
+
+def _acting(text):
+    """
+    Return ``text`` with every pressure it reads replaced by the acting pressure E*.
+
+    A pressure state below the cavitation floor holds the content of a volume with a
+    vapour cavity in it; flows and forces see the floor (``_EFFECTIVE``). Assignments to
+    pressure states (the drifts) keep their targets.
+    """
+    out = []
+    for line in text.split('\n'):
+        m = _PRESSURE_WRITE.match(line)
+        head, body = (m.group(1), m.group(2)) if m else ('', line)
+        out.append(head + _PRESSURE_READ.sub(r'E\1', body))
+    return '\n'.join(out)
+
+
+def _effective(names, floor, indent):
+    """Return the lines ``E3 = P3 if P3 > floor else floor`` for pressure states ``names``."""
+    f = _lit(floor)
+    return '\n'.join(f'{" " * indent}E{n[1:]} = {n} if {n} > {f} else {f}' for n in names)
+
+
+def _implicit_return(lumps):
     """
     Return the text of a backward-Euler step of the driven-side lumps (indent 16).
 
@@ -275,11 +333,11 @@ def _implicit_return(lumps, P_b, inv_beta):
     out = []
     for i, j in enumerate(lumps):
         p_next = 'P_acc' if j == last else f'P{j + 1}'
-        out.append(f'{ind}G{i} = g * {_density_gain(1.0, f"P{j}", P_b, inv_beta)}')
+        out.append(f'{ind}G{i} = g')
         out.append(f'{ind}w{i} = G{i} * dr')
         al = 'al + ke * (Q{0} if Q{0} > 0.0 else -Q{0})'.format(j) if j == last else 'al'
         diag = f'{al} + w{i}' if j == last else f'{al} + 2.0 * w{i}'
-        rhs = f'Q{j} + G{i} * (P{j} - {p_next})' + (' + w0 * q_in' if i == 0 else '')
+        rhs = f'Q{j} + G{i} * (P{j} - {p_next})' + (' + w0 * q_ret' if i == 0 else '')
         if i == 0:
             out.append(f'{ind}den = {diag}')
             out.append(f'{ind}c{i} = -w{i} / den')
@@ -295,10 +353,32 @@ def _implicit_return(lumps, P_b, inv_beta):
     for i in range(n - 2, -1, -1):
         out.append(f'{ind}Q{lumps[i]} = d{i} - c{i} * Q{lumps[i + 1]}')
     for i, j in enumerate(lumps):
-        q_up = 'q_in' if i == 0 else f'Q{j - 1}'
-        out.append(f'{ind}P{j} += dr * ({q_up} - Q{j})')
+        q_up = 'q_ret' if i == 0 else f'Q{j - 1}'
+        out.append(f'{ind}D{j} += drc * ({q_up} - Q{j})')
     out.append(f'{ind}Q_l = Q{last}')
     return '\n'.join(out)
+
+
+def _to_content(names, P_b, beta, indent):
+    """
+    Return the lines ``D3 = (2 beta + p) / (2 beta - p)``, p = P3 - P_b, for ``names``.
+
+    D = rho/rho0 is the oil content per unit volume, the Pade form of exp(p/beta)
+    (model/conservation.py): contents add exactly, pressures follow from them.
+    """
+    out = []
+    for n in names:
+        p = n if P_b == 0.0 else f'({n} - {_lit(P_b)})'
+        out.append(f'{" " * indent}D{n[1:]} = ({_lit(2.0 * beta)} + {p}) / '
+                   f'({_lit(2.0 * beta)} - {p})')
+    return '\n'.join(out)
+
+
+def _from_content(names, P_b, beta, indent):
+    """Return the lines ``P3 = P_b + 2 beta (D3 - 1) / (D3 + 1)``: pressures of contents."""
+    base = '' if P_b == 0.0 else f'{_lit(P_b)} + '
+    return '\n'.join(f'{" " * indent}{n} = {base}{_lit(2.0 * beta)} * (D{n[1:]} - 1.0) / '
+                     f'(D{n[1:]} + 1.0)' for n in names)
 
 
 def _orifice(q, G, c, gain, p_cr, indent):
@@ -319,11 +399,17 @@ def _density_gain(gain, pressure, P_b, inv_beta):
             f'- {_lit(gain * inv_beta)}) * {dp})')
 
 
-def _trace_values(h, return_lumps):
-    """Return the kernel expressions of :data:`TRACE_SIGNALS`, comma-separated."""
+def _trace_values(h, return_lumps, floor):
+    """Return the kernel expressions of :data:`TRACE_SIGNALS` (acting pressures), joined."""
+    f = _lit(floor)
+
+    def acting(name):
+        return f'({name} if {name} > {f} else {f})'
+
     lumps = list(return_lumps)
-    P_l = f'({" + ".join(f"P{j}" for j in lumps)}) * {_lit(1.0 / len(lumps))}'
-    special = {'t': f'(k0 + k) * {_lit(h)}', 'P_l': P_l}
+    P_l = f'({" + ".join(acting(f"P{j}") for j in lumps)}) * {_lit(1.0 / len(lumps))}'
+    special = {'t': f'(k0 + k) * {_lit(h)}', 'P_l': P_l,
+               **{name: acting(name) for name in ('P_ch', 'P_h', 'P_acc')}}
     return ', '.join(special.get(name, name) for name in TRACE_SIGNALS)
 
 
@@ -355,9 +441,8 @@ def generate_kernel(d, h, reed_transition):
         p_next = (exit_end if j == l2 else f'P{j + 1}')
         lam = 1.0 + h * float(d.lump_laminar[j])
         k_end = float(d.lump_end_loss[j])
-        gain = h * a / (rho0 * length)
-        lines.append(f'            b = Q{j} + {_density_gain(gain, f"P{j}", P_b, inv_beta)} '
-                     f'* (P{j} - {p_next})')
+        # Content flow (mass flow / rho0): its inertance is rho0 L / A, density-free.
+        lines.append(f'            b = Q{j} + {_lit(h * a / (rho0 * length))} * (P{j} - {p_next})')
         if k_end:
             end = h * 0.5 * k_end / (a * length)
             lines.append(f'            q = {_lit(end)} * (b if b > 0.0 else -b)')
@@ -365,42 +450,46 @@ def generate_kernel(d, h, reed_transition):
                          ' + 4.0 * q))')
         else:
             lines.append(f'            Q{j} = b * {_lit(1.0 / lam)}')
-    fixed_kick = '\n'.join(lines)
+    fixed_kick = _acting('\n'.join(lines))
     lines = []
     for j in range(p3):
         a, length = float(d.lump_area[j]), float(d.lump_length[j])
         q_up = 'q_up' if j == p0 else f'Q{j - 1}'
-        lines.append(f'            P{j} += {_lit(h * beta / (a * length))} * ({q_up} - Q{j})')
+        lines.append(f'            D{j} += {_lit(h / (a * length))} * ({q_up} - Q{j})')
     fixed_drift = '\n'.join(lines)
     lines = []
     ind = '                '
     for j in range(p3, n):
         p_next = return_end if j == l3 else f'P{j + 1}'
-        lines.append(f'{ind}b = Q{j} + g * {_density_gain(1.0, f"P{j}", P_b, inv_beta)} '
-                     f'* (P{j} - {p_next})')
+        lines.append(f'{ind}b = Q{j} + g * (P{j} - {p_next})')
         if j == l3:
             lines.append(f'{ind}q = ke * (b if b > 0.0 else -b)')
             lines.append(f'{ind}Q{j} = 2.0 * b / (al + sqrt(al * al + 4.0 * q))')
         else:
             lines.append(f'{ind}Q{j} = b / al')
     for j in range(p3, n):
-        q_up = 'q_in' if j == p3 else f'Q{j - 1}'
-        lines.append(f'{ind}P{j} += dr * ({q_up} - Q{j})')
+        q_up = 'q_ret' if j == p3 else f'Q{j - 1}'
+        lines.append(f'{ind}D{j} += drc * ({q_up} - Q{j})')
     if valve:
         dv = dict(gain=d.dv_gain, p_cr=d.dv_p_cr)
-        network = _VALVE_NETWORK.format(
+        network = _acting(_VALVE_NETWORK).format(
             pa=_orifice('q_PA', 'G_PA', 'w', indent=12, **dv),
             bt=_orifice('q_BT', 'G_BT', 'w', indent=12, **dv),
             pb=_orifice('q_PB', 'G_PB', 'c_r', indent=16, **dv),
             at=_orifice('q_AT', 'G_AT', 'c_r', indent=16, **dv),
             rv_orifice=_orifice('Q_rv', 'G_rv', 'c_v', d.rv_gain, d.rv_p_cr, 16),
-            A_o=_lit(d.A_o), h_beta='hsb', V_port=_lit(d.V_port), l2=l2, l3=l3)
+            A_o=_lit(d.A_o), h_beta='hsb', V_port=_lit(d.V_port), l2=l2, l3=l3,
+            inv_V_port=_lit(1.0 / d.V_port))
         lines.append(textwrap.indent(network, '    '))
     else:
         lines.append(f'{ind}Q_l += Q{l3}')  # the driven side's mean outflow, to P_acc
     # The same text serves the single pass (indent 16) and the sub-cycle loop (20).
-    return_once = '\n'.join(lines)
-    return_sub = textwrap.indent(return_once, '    ')
+    return_once = _acting('\n'.join(lines))
+    # Sub-cycles move the driven side's pressures (and the valve's): refresh their E*.
+    sub_pressures = [f'P{j}' for j in range(p3, n)] + (['P_h', 'P_vp', 'P_vb'] if valve else [])
+    return_sub = (_from_content(sub_pressures, P_b, beta, 20) + '\n'
+                  + _effective(sub_pressures, d.P_floor, 20) + '\n'
+                  + textwrap.indent(return_once, '    '))
     n_ret = d.n_return
     c = math.sqrt(beta / rho0)
     # Highest driven-side mode: about 2c/L per lump for a ladder, c/L for a single lump.
@@ -420,9 +509,9 @@ def generate_kernel(d, h, reed_transition):
         pressure_drift = '            # §7.2 P_vp, P_h, P_vb: solved in the sub-cycles above.'
         # hsb = hs beta: the step the valve network's pressures take (one pass or a sub-cycle).
         sub_setup = ('w = 0.5 * (1.0 + spool)\nc_r = 1.0 - w\n'
-                     'hsb = {hs_beta}\nQ_T = 0.0\n')
-        sub_setup_once = sub_setup.format(hs_beta=_lit(h * beta))
-        sub_setup = sub_setup.format(hs_beta=f'{_lit(h * beta)} * inv_n')
+                     'hs = {hs}\nhsb = {hs_beta}\nQ_T = 0.0\n')
+        sub_setup_once = sub_setup.format(hs=_lit(h), hs_beta=_lit(h * beta))
+        sub_setup = sub_setup.format(hs=f'{_lit(h)} * inv_n', hs_beta=f'{_lit(h * beta)} * inv_n')
         sub_average = 'Q_T /= n_sub\n'
         spool_move = _SPOOL_MOVE.format(spool_travel=_lit(2.0 * h / d.dv_switch_time)) + '\n'
         short_lumps = _SUB_CYCLED.format(
@@ -432,10 +521,10 @@ def generate_kernel(d, h, reed_transition):
     else:
         pressure_drift = _DRIVING_SIDE.format(
             rv_orifice=_orifice('Q_rv', 'G_rv', 'c_v', d.rv_gain, d.rv_p_cr, 16),
-            A_o=_lit(d.A_o), h_beta=_lit(h * beta), l2=l2)
+            A_o=_lit(d.A_o), h_beta=_lit(h * beta), h=_lit(h), l2=l2)
         spool_move = ''
         sub_setup_once = 'Q_l = 0.0\n'
-        short_lumps = _implicit_return(list(range(p3, n)), P_b, inv_beta)
+        short_lumps = _acting(_implicit_return(list(range(p3, n))))
     in_alpha = 1.0 + h * d.intake_laminar / d.intake_inertance
     values = dict(
         lump_names=lump_names, pressure_drift=pressure_drift, spool_move=spool_move,
@@ -443,7 +532,7 @@ def generate_kernel(d, h, reed_transition):
         sub_setup_once=textwrap.indent(sub_setup_once, ' ' * 16), short_lumps=short_lumps,
         p0=p0, p3=p3, l2=l2, l3=l3, fixed_kick=fixed_kick, fixed_drift=fixed_drift,
         return_once=return_once, reeds=reeds,
-        g_h=h * d.A_o / rho0, dr_h=h * beta / d.A_o, al_h=1.0 + h * float(d.lump_laminar[p3]),
+        g_h=h * d.A_o / rho0, dr_h=h * beta / d.A_o, drc_h=h / d.A_o, al_h=1.0 + h * float(d.lump_laminar[p3]),
         ke_h=h * 0.5 * float(d.lump_end_loss[l3]) / d.A_o,
         open_out=open_out, open_in=open_in, shut_out=shut_out, shut_in=shut_in,
         inv_P_open=1.0 / d.P_open, e_lag=math.exp(-h / d.tau),
@@ -453,23 +542,35 @@ def generate_kernel(d, h, reed_transition):
         out_loss_gain=_density_gain(
             h * d.A_port / d.L_port_out * d.K_v_out * 0.5 / (d.A_port * d.A_port) / rho0,
             's_P', 2.0 * P_b, 0.5 * inv_beta),
-        chamber_gain=_density_gain(1.0 / (rho0 * d.A_ch), 'P_ch', P_b, inv_beta),
-        port_gain=_density_gain(1.0 / rho0, 'P_port1', P_b, inv_beta),
+        return_density=f'({" + ".join(f"D{j}" for j in range(p3, n))}) * {_lit(1.0 / n_ret)}',
+        inv_rho0_A_ch=1.0 / (rho0 * d.A_ch),
         rho0=rho0, inv_rho0=1.0 / rho0, in_kick=h / d.intake_inertance,
         in_loss_scale=h / d.intake_inertance * 0.5 / (rho0 * d.A_port * d.A_port),
         in_loss_fixed=d.K_ec * (d.A_port / d.A_t) ** 2 + d.K_bend, K_v_in=d.K_v_in,
         in_alpha_m1=in_alpha - 1.0,
         A_o=d.A_o, v_min=d.v_min, F_s=d.F_s, F_d=d.F_d, c_L=d.c_L,
         L_o=d.L_o, inv_n_ret=1.0 / n_ret, L_crit=L_crit, h=h, beta=beta,
-        x_lo=d.x_L0, x_hi=d.L_o - d.x_L0, h_beta=h * beta, L_ch=d.L_ch,
+        x_lo=d.x_L0, x_hi=d.L_o - d.x_L0, inv_h=1.0 / h, h_beta=h * beta, L_ch=d.L_ch,
         acc_gain=h * d.K_acc / (d.A_acc * d.A_acc),
         valve_decay=math.exp(-h / d.rv_tau),
     )
     text_keys = ('lump_names', 'pressure_drift', 'spool_move', 'acc_inflow',
                  'sub_setup_once', 'short_lumps', 'return_once', 'out_loss_gain',
-                 'chamber_gain', 'port_gain', 'fixed_kick', 'fixed_drift', 'reeds',
+                 'return_density', 'fixed_kick', 'fixed_drift', 'reeds', 'effective',
+                 'to_content', 'from_content', 'from_content_record', 'from_content_exit',
                  'open_out', 'open_in', 'shut_out', 'shut_in', 'p0', 'p3', 'l2', 'l3')
-    source = _HEAD.format(**{k: (v if k in text_keys else _lit(v)) for k, v in values.items()},
-                          trace_values=_trace_values(h, range(p3, n)))
+    pressures = (['P_ch', 'P_h', 'P_acc'] + [f'P{j}' for j in range(n)]
+                 + (['P_vp', 'P_vb'] if valve else []))
+    pressures_d = [name for name in pressures if name != 'P_acc']  # the oil volumes
+    values['effective'] = _effective(pressures, d.P_floor, 12)
+    values['to_content'] = _to_content(pressures_d, P_b, beta, 8)
+    values['from_content'] = _from_content(pressures_d, P_b, beta, 12)
+    values['from_content_record'] = _from_content(pressures_d, P_b, beta, 16)
+    values['from_content_exit'] = _from_content(pressures_d, P_b, beta, 12)
+    # The kick reads acting pressures only; the drift moves the contents.
+    start, end = _HEAD.index('# Held through the step'), _HEAD.index('# --- drift')
+    head = _HEAD[:start] + _acting(_HEAD[start:end]) + _HEAD[end:]
+    source = head.format(**{k: (v if k in text_keys else _lit(v)) for k, v in values.items()},
+                          trace_values=_trace_values(h, range(p3, n), d.P_floor))
     namespace = {'_sqrt': math.sqrt, '_cos': math.cos}
     return source, namespace

@@ -12,6 +12,7 @@ import math
 import numpy as np
 
 from ..model.derived import input_gains
+from ..model.conservation import acting_state
 from ..model.dynamics import Commands, apply_constraints, held_commands
 from ..model.state import initial_state, trace_rows
 
@@ -198,7 +199,7 @@ class FixedStepIntegrator:
         step, shape (n_samples, 10), with t counted from this integrator's start.
         """
         t, y = self.advance(duration_s, record_every=every)
-        return trace_rows(self.d.layout, t, y[:, 0, :])
+        return trace_rows(self.d.layout, t, acting_state(y[:, 0, :], self.d))
 
     def select(self, keep):
         """Keep only the cases ``keep`` (index array or mask) in the batch."""

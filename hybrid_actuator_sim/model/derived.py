@@ -75,6 +75,8 @@ class Derived:
     P_b: float
     A_acc: float
     K_acc: float  # N/m
+    P_floor: float  # Pa, cavitation: no pressure acts below it (MODEL.md §5b)
+    P_rated: float  # Pa, hydraulics rating
     # line lumps (§3.8): per-lump arrays over the concatenated segments
     lump_area: np.ndarray  # m^2
     lump_length: np.ndarray  # m (driven-side entries are recomputed from x_L)
@@ -179,6 +181,7 @@ def derive(p):
         intake_laminar=laminar(A_t) * p.tube_length + laminar(A_port) * p.port_length,
         rho0=p.oil_density, beta=p.bulk_modulus, P_b=p.bias_pressure, A_acc=A_acc,
         K_acc=p.gas_stiffness_ratio * p.bulk_modulus * A_acc / p.accumulator_length,
+        P_floor=p.cavitation_pressure, P_rated=p.pressure_rating,
         lump_area=lump_area, lump_length=np.array(lump_length),
         lump_laminar=8.0 * math.pi * p.viscosity / lump_area,
         lump_end_loss=np.array(lump_end_loss),

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import subsystems as sub
+from .conservation import acting_state
 from .derived import G, input_gains
 from .state import SCALAR_STATES, layout_for
 
@@ -106,6 +107,7 @@ def held_commands(y, phase_end, amplitude, G_ac, G_dc, d, c_v=0.0, spool=1.0):
     phase at the step's end (MODEL.md §5).
     """
     lay = d.layout
+    y = acting_state(y, d)
     P_ch = y[..., lay.P_ch]
     return HeldCommands(
         u=sub.drive_signal(phase_end, amplitude, G_ac, G_dc, d),
@@ -133,6 +135,9 @@ def rhs(y, held, F_ext, m_L, d):
 
     """
     lay = d.layout
+    # Pressure states are contents; below the cavitation floor the floor acts
+    # (model/conservation.py). The derivatives are content rates either way.
+    y = acting_state(y, d)
     (V, x_p, v_p, x_L, v_L, P_acc, P_ch, P_h, m_out, m_in,
      r_out, rdot_out, r_in, rdot_in) = np.moveaxis(y[..., :_N_SCALAR], -1, 0)
     P = y[..., lay.P_lines]

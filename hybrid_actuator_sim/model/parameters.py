@@ -109,6 +109,14 @@ class ActuatorParameters:
     bulk_modulus: float = _p(50e3 * PSI, 'Pa', 'beta', 'effective oil bulk modulus')
     bias_pressure: float = _p(0.0, 'Pa', 'P_b', 'bias (pre-charge) pressure, gauge',
                               low=-_INF)
+    cavitation_pressure: float = _p(
+        3e3 - 101325.0 - 300 * PSI, 'Pa', 'P_cav', 'lowest pressure the oil sustains, in the '
+        "model's pressure datum: vapour pressure (3 kPa absolute) less the atmosphere and the "
+        'bias the set stands for (300 psi for the PMN sets, 50 psi for the Terfenol-D sets, '
+        'whose bias is folded into beta)', low=-_INF, high=0.0, low_open=False)
+    pressure_rating: float = _p(1000 * PSI, 'Pa', 'P_rated', 'rated pressure of the '
+                                'hydraulics (manifold, cylinder): a pressure above it is '
+                                'reported (assumed 1000 psi)')
     gas_stiffness_ratio: float = _p(1e-3, '1', 'beta_gas/beta',
                                     'accumulator gas stiffness relative to the oil')
     # §3.6 reed valves

@@ -1,0 +1,78 @@
+"""
+The oil's mass balance and the cavitation floor (MODEL.md §5b), defined once.
+
+The circuit is closed: the pump chamber, the line lumps, both cylinder sides, the valve
+ports and the accumulator exchange oil and nothing else, so its total mass must stay what
+it was at the start. :func:`oil_content` is that mass divided by rho0 [m^3], read from a
+state; ``integrators/staggered`` moves exactly this content between volumes, so its
+balance closes to round-off:
+
+- every oil volume V at P holds V D(y), D = rho/rho0 = (2 + y)/(2 - y), y = (P - P_b)/beta:
+  the [1/1] Pade form of MODEL.md §3's rho0 exp(y), whose tangent modulus beta (1 - y^2/4)
+  is §3's beta to 1e-4 at the pressures here. Its inverse, P = P_b + 2 beta (D - 1)/(D + 1),
+  costs one division, so the method can carry D and add contents exactly;
+- the accumulator holds its oil volume A_acc^2 P_acc / K_acc above the rest charge (§3.9).
+
+Flows between volumes are contents per second (mass flow / rho0), so a flow that leaves
+one volume enters the next unchanged. (MODEL.md §3 passes one volume flow between lumps of
+different density, which makes or loses mass in proportion to the pressure drop: the
+reference RK4 integrates §3 as written.)
+
+A pressure state below the cavitation floor P_cav is content short of filling its volume:
+a vapour cavity of V (P_cav - P)/beta. Flows and forces see the floor
+(:func:`acting_state`); the cavity fills again before the pressure rises.
+"""
+
+import numpy as np
+
+__all__ = ['acting_pressure', 'acting_state', 'oil_content', 'pressure_indices']
+
+
+def pressure_indices(layout):
+    """Return the state indices of every pressure (chamber, P_h, P_acc, lumps, valve)."""
+    idx = [layout.P_ch, layout.P_h, layout.P_acc]
+    idx += list(range(layout.P_lines.start, layout.P_lines.stop))
+    if layout.has_directional_valve:
+        idx += [layout.P_vp, layout.P_vb]
+    return np.array(idx)
+
+
+def acting_pressure(P, d):
+    """Return the pressure that acts on flows and forces: never below the floor [Pa]."""
+    return np.maximum(P, d.P_floor)
+
+
+def acting_state(y, d):
+    """Return a copy of state(s) ``y`` with every pressure at least the cavitation floor."""
+    y = np.array(y, dtype=float)
+    idx = pressure_indices(d.layout)
+    y[..., idx] = np.maximum(y[..., idx], d.P_floor)
+    return y
+
+
+def oil_content(y, d):
+    """
+    Return the oil in the circuit, mass / rho0 [m^3], of state(s) ``y`` (module text).
+
+    Only differences in time mean something: the accumulator's rest charge is left out.
+    """
+    lay = d.layout
+    y = np.asarray(y, dtype=float)
+
+    def content(P, V):
+        p = P - d.P_b
+        return V * (2.0 * d.beta + p) / (2.0 * d.beta - p)
+
+    x_L = y[..., lay.x_L]
+    total = content(y[..., lay.P_ch], d.A_ch * (d.L_ch - y[..., lay.x_p]))
+    total = total + content(y[..., lay.P_h], d.A_o * x_L)
+    first_return = d.segment_first[3]
+    P = y[..., lay.P_lines]
+    fixed = d.lump_area[:first_return] * d.lump_length[:first_return]
+    total = total + np.sum(content(P[..., :first_return], fixed), axis=-1)
+    V_return = np.asarray(d.A_o * (d.L_o - x_L) / d.n_return)
+    total = total + np.sum(content(P[..., first_return:], V_return[..., None]), axis=-1)
+    if lay.has_directional_valve:
+        total = total + content(y[..., lay.P_vp], d.V_port) + content(y[..., lay.P_vb],
+                                                                      d.V_port)
+    return total + d.A_acc ** 2 / d.K_acc * y[..., lay.P_acc]
