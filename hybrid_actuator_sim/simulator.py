@@ -15,12 +15,20 @@ import math
 from .integrators import METHODS, default_step_s, make_integrator
 from .integrators.base import MIN_STEPS_PER_CYCLE
 from .integrators.staggered import with_lumps
-from .model.conservation import acting_state
+from .model.conservation import acting_state, oil_content
 from .model.derived import derive
 from .model.dynamics import Commands
 from .model.state import TRACE_SIGNALS
 
-__all__ = ['TRACE_SIGNALS', 'Outputs', 'ActuatorSimulator']
+__all__ = ['TRACE_SIGNALS', 'Outputs', 'ActuatorSimulator', 'MASS_BALANCE_LIMIT',
+           'MONITORED_PRESSURES']
+
+#: Relative oil mass-balance error past which the staggered integration is reported broken:
+#: it closes to about 1e-13 (model/conservation.py), so anything near this is a defect.
+MASS_BALANCE_LIMIT = 1e-6
+#: The pressures checked against the hydraulics' rating, as Outputs fields.
+MONITORED_PRESSURES = ('P_ch', 'P_h', 'P_l', 'P_acc')
+_TRACE_PRESSURE_COLUMNS = tuple(TRACE_SIGNALS.index(name) for name in MONITORED_PRESSURES)
 
 
 @dataclass(frozen=True)
@@ -210,7 +218,36 @@ class ActuatorSimulator:
             self._halted_state = before
             self._update(amplitude=0.0)
             return None
+        self._track_peaks(rows)
         return rows
+
+    # --- monitors -------------------------------------------------------------------
+    @property
+    def mass_balance_error(self):
+        """
+        Return the oil mass made (+) or lost (-) since the last reset, relative [1].
+
+        The circuit is closed (model/conservation.py): no oil crosses its boundary, so the
+        integrated net inflow is zero and the balance is the stored content now against at
+        the reset, over the circuit's oil volume at rest.
+        """
+        y = self.integrator.y[0] if self._halted_state is None else self._halted_state
+        return float((oil_content(y, self.derived) - self._content0) / self._oil_volume)
+
+    def take_peak_pressures(self):
+        """Return ``{name: peak [Pa]}`` of MONITORED_PRESSURES since the last call."""
+        peaks, self._peaks = self._peaks, {}
+        return peaks
+
+    def _track_peaks(self, rows):
+        if rows is not None and len(rows):
+            top = rows[:, _TRACE_PRESSURE_COLUMNS].max(axis=0)
+        else:
+            out = self.outputs()
+            top = [getattr(out, name) for name in MONITORED_PRESSURES]
+        for name, value in zip(MONITORED_PRESSURES, top):
+            if value > self._peaks.get(name, -math.inf):
+                self._peaks[name] = float(value)
 
     def reset(self):
         """Return to the rest state of MODEL.md §3.10; time and commands carry on."""
@@ -220,6 +257,11 @@ class ActuatorSimulator:
                                           self.step_s)
         self._halted_state = None
         self.last_error = ''
+        y0 = self.integrator.y[0]
+        self._content0 = oil_content(y0, self.derived)
+        self._oil_volume = self._content0 - self.derived.A_acc ** 2 / self.derived.K_acc \
+            * y0[self.derived.layout.P_acc]
+        self._peaks = {}
 
     # --- outputs --------------------------------------------------------------------
     def outputs(self):
@@ -250,8 +292,3 @@ class ActuatorSimulator:
             directional_valve=spool, directional_valve_rate=spool_rate,
             P_vp=float(y[lay.P_vp] if valve else y[lay.P_h]),
             P_vb=float(y[lay.P_vb] if valve else y[lay.P_acc]))
-
-    @property
-    def stroke_m(self):
-        """Return the usable stroke L_o - 2 x_L0 [m]."""
-        return self.derived.L_o - 2.0 * self.derived.x_L0

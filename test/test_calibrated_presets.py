@@ -36,8 +36,12 @@ def test_calibrated_preset_reproduces_the_measured_prototype(name):
     freqs = [f for f in (f_peak + 25.0 * k for k in range(-8, 9)) if 100.0 <= f <= 1000.0]
     rows = _sweep(params, freqs)
     best = max(rows, key=lambda r: r['steady_velocity_m_s'])
-    # The measured peak is a maximum: the model's is within 75 Hz and 10 % of it.
-    assert abs(best['frequency_hz'] - f_peak) <= 75.0
+    # The measured peak is a maximum: the model's is within 75 Hz and 10 % of it. A flat
+    # top (pmn_pt_calibrated: 336-339 mm/s over 700-775 Hz) has its argmax set by 1 %
+    # wiggles, so the peak's frequency is the centre of the points within 1 % of the top.
+    top = [r['frequency_hz'] for r in rows
+           if r['steady_velocity_m_s'] >= 0.99 * best['steady_velocity_m_s']]
+    assert abs(sum(top) / len(top) - f_peak) <= 75.0
     assert best['steady_velocity_m_s'] == pytest.approx(v_peak, rel=0.10)
     if F_block is not None:
         # Blocked force as MODEL.md §6 defines it: the force-velocity line of hung masses

@@ -313,9 +313,21 @@ def _acting(text):
 
 
 def _effective(names, floor, indent):
-    """Return the lines ``E3 = P3 if P3 > floor else floor`` for pressure states ``names``."""
+    """
+    Return the lines ``E3 = P3 if P3 > floor else floor`` for pressure states ``names``.
+
+    A cavitating volume whose oil is all gone (D <= 0: a line run dry, far outside what the
+    lumped model describes) stops the run as a divergence instead of going negative.
+    """
     f = _lit(floor)
-    return '\n'.join(f'{" " * indent}E{n[1:]} = {n} if {n} > {f} else {f}' for n in names)
+    return '\n'.join(
+        f'{" " * indent}E{n[1:]} = {n} if {n} > {f} else '
+        + (f'({f} if D{n[1:]} > 0.0 else _ran_dry())' if n != 'P_acc' else f)
+        for n in names)
+
+
+def _ran_dry():
+    raise OverflowError('a volume ran out of oil')
 
 
 def _implicit_return(lumps):
@@ -532,7 +544,8 @@ def generate_kernel(d, h, reed_transition):
         sub_setup_once=textwrap.indent(sub_setup_once, ' ' * 16), short_lumps=short_lumps,
         p0=p0, p3=p3, l2=l2, l3=l3, fixed_kick=fixed_kick, fixed_drift=fixed_drift,
         return_once=return_once, reeds=reeds,
-        g_h=h * d.A_o / rho0, dr_h=h * beta / d.A_o, drc_h=h / d.A_o, al_h=1.0 + h * float(d.lump_laminar[p3]),
+        g_h=h * d.A_o / rho0, dr_h=h * beta / d.A_o, drc_h=h / d.A_o,
+        al_h=1.0 + h * float(d.lump_laminar[p3]),
         ke_h=h * 0.5 * float(d.lump_end_loss[l3]) / d.A_o,
         open_out=open_out, open_in=open_in, shut_out=shut_out, shut_in=shut_in,
         inv_P_open=1.0 / d.P_open, e_lag=math.exp(-h / d.tau),
@@ -571,6 +584,6 @@ def generate_kernel(d, h, reed_transition):
     start, end = _HEAD.index('# Held through the step'), _HEAD.index('# --- drift')
     head = _HEAD[:start] + _acting(_HEAD[start:end]) + _HEAD[end:]
     source = head.format(**{k: (v if k in text_keys else _lit(v)) for k, v in values.items()},
-                          trace_values=_trace_values(h, range(p3, n), d.P_floor))
-    namespace = {'_sqrt': math.sqrt, '_cos': math.cos}
+                         trace_values=_trace_values(h, range(p3, n), d.P_floor))
+    namespace = {'_sqrt': math.sqrt, '_cos': math.cos, '_ran_dry': _ran_dry}
     return source, namespace

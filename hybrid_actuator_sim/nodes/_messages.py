@@ -8,7 +8,7 @@ from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from ..simulator import TRACE_SIGNALS
 
 __all__ = ['COMMAND_NAMES', 'stamp', 'joint_states', 'valves', 'commands', 'pressure',
-           'trace', 'diagnostics']
+           'trace', 'diagnostics', 'diagnostic_level']
 
 #: Names of the ``commands`` JointState entries (position = value, SI units).
 COMMAND_NAMES = ['drive_frequency', 'drive_amplitude', 'load_force', 'load_mass',
@@ -89,6 +89,29 @@ def diagnostics(time_msg, level, message, values):
                               hardware_id='hybrid_actuator_sim', message=message,
                               values=[KeyValue(key=k, value=str(v)) for k, v in values.items()])
     return DiagnosticArray(header=_header(time_msg), status=[status])
+
+
+def diagnostic_level(healthy, error, dropped_in_window, mass_balance_error,
+                     mass_balance_limit, peaks, rating):
+    """
+    Return ``(level, message)`` of the simulator's status, the worst condition first.
+
+    ERROR: the integration diverged, or the oil mass balance is past its limit (a defect
+    of the method, never physics). WARN: a pressure above the hydraulics' rating (named),
+    or ticks dropped in this window (only while it happens). OK otherwise.
+    """
+    if not healthy:
+        return ERROR, f'integration diverged: {error}'
+    if abs(mass_balance_error) > mass_balance_limit:
+        return ERROR, (f'oil mass balance off by {mass_balance_error:.3e} (limit '
+                       f'{mass_balance_limit:g}): the integration makes or loses oil')
+    over = [f'{name} {value / 1e6:.3g} MPa' for name, value in peaks.items() if value > rating]
+    if over:
+        return WARN, f'pressure above the {rating / 1e6:.3g} MPa rating: {", ".join(over)}'
+    if dropped_in_window:
+        return WARN, (f'cannot keep up with the wall clock: {dropped_in_window} ticks '
+                      'dropped in the last second')
+    return OK, 'running'
 
 
 def _header(time_msg):

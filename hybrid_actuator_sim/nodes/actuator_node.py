@@ -23,7 +23,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from ..integrators import METHODS
 from ..model.parameters import load_preset
 from ..pacing import WallClockPacer
-from ..simulator import ActuatorSimulator
+from ..simulator import MASS_BALANCE_LIMIT, ActuatorSimulator
 from . import _messages as msgs
 from ._declare import declare, declare_physics
 from ._spin import quiet_interrupts, spin_until_shutdown
@@ -84,7 +84,7 @@ class ActuatorNode(Node):
 
         period = 1.0 / callback_hz if self._clock_mode == 'wall' else 0.0
         self._tick_timer = self.create_timer(period, self._on_tick)
-        self._window = (time.monotonic(), self.simulator.t)
+        self._window = (time.monotonic(), self.simulator.t, 0)  # wall, sim time, dropped
         self._diag_timer = self.create_timer(DIAGNOSTICS_PERIOD_S, self._on_diagnostics)
         self.get_logger().info(
             f'{self._preset}: {self.simulator.method} at {self.simulator.step_s:g} s, lumps '
@@ -220,21 +220,25 @@ class ActuatorNode(Node):
             self._send(self._pub_trace, msgs.trace(rows))
 
     def _on_diagnostics(self):
-        wall, sim_t = time.monotonic(), self.simulator.t
+        wall, sim_t, dropped = time.monotonic(), self.simulator.t, self._pacer.slipped
         rtf = (sim_t - self._window[1]) / max(wall - self._window[0], 1e-9)
-        self._window = (wall, sim_t)
+        dropped_now = dropped - self._window[2]
+        self._window = (wall, sim_t, dropped)
         sim = self.simulator
-        if not sim.healthy:
-            level, text = msgs.ERROR, f'integration diverged: {sim.last_error}'
-        elif self._clock_mode == 'wall' and self._pacer.slipped:
-            level, text = msgs.WARN, (f'cannot keep up with the wall clock: '
-                                      f'{self._pacer.slipped} ticks dropped')
-        else:
-            level, text = msgs.OK, 'running'
+        balance = sim.mass_balance_error
+        peaks = sim.take_peak_pressures()
+        level, text = msgs.diagnostic_level(
+            healthy=sim.healthy, error=sim.last_error, dropped_in_window=dropped_now,
+            mass_balance_error=balance if sim.method == 'staggered' else 0.0,
+            mass_balance_limit=MASS_BALANCE_LIMIT, peaks=peaks, rating=sim.derived.P_rated)
         values = {'real_time_factor': f'{rtf:.3f}', 'clock_mode': self._clock_mode,
                   'method': sim.method, 'step_s': f'{sim.step_s:g}',
                   'substeps_per_tick': sim.steps_per_tick, 'ticks': sim.ticks,
-                  'overruns': self._pacer.overruns, 'dropped_ticks': self._pacer.slipped,
+                  'overruns': self._pacer.overruns, 'dropped_ticks': dropped,
+                  'dropped_ticks_window': dropped_now,
+                  'mass_balance_error': f'{balance:.3e}',
+                  'pressure_rating_pa': f'{sim.derived.P_rated:.6g}',
+                  **{f'peak_{name}_pa': f'{value:.6g}' for name, value in peaks.items()},
                   'integrator_status': sim.integrator.status,
                   'simulation_time_s': f'{sim_t:.6f}'}
         self._pub_diag.publish(msgs.diagnostics(msgs.stamp(sim_t), level, text, values))

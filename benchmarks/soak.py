@@ -1,0 +1,63 @@
+"""
+Soak: minutes of simulated time in the states a controller leaves the actuator in.
+
+For every shipped preset (or those given) and every case of
+``hybrid_actuator_sim.analysis.soak.CASES`` (parked at the far stop under full drive,
+pushed back to the retracted stop, pushed and pulled above the blocked force, a seeded
+random command sequence), ROS-free and as fast as the kernel runs. Prints the oil
+mass-balance error, the lowest acting pressure against the cavitation floor, the peak and
+settled driving-side pressure against the sealed-chamber bound and the rating, the pump
+piston's drift and whether everything stayed finite. Usage::
+
+    python benchmarks/soak.py [SECONDS] [PRESET ...] [--jobs N]
+
+Default: 600 s per case, every shipped preset, one process per core. Targets: mass balance
+within 1e-6; nothing below the floor; P_h settled at or below the sealed-chamber bound and
+its drift within 1 % of it; the piston drift under 1 um; everything finite.
+"""
+
+import argparse
+from concurrent.futures import ProcessPoolExecutor
+import os
+import sys
+
+from hybrid_actuator_sim.analysis.soak import CASES, run_case
+from hybrid_actuator_sim.model import load_preset
+from hybrid_actuator_sim.model.parameters import preset_names
+
+
+def _one(job):
+    preset, case, seconds = job
+    return preset, run_case(load_preset(preset), case, seconds)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    ap.add_argument('seconds', nargs='?', type=float, default=600.0)
+    ap.add_argument('presets', nargs='*')
+    ap.add_argument('--jobs', type=int, default=os.cpu_count() or 1)
+    args = ap.parse_args(argv)
+    presets = args.presets or preset_names()
+    jobs = [(p, c, args.seconds) for p in presets for c in CASES]
+    print(f'soak: {args.seconds:g} s simulated per case, staggered at each preset\'s '
+          f'real-time step, {args.jobs} process(es)')
+    print(f'{"preset":34} {"case":22} {"mass bal.":>10} {"min P":>8} {"floor":>8} '
+          f'{"peak P_h":>8} {"settled":>8} {"bound":>8} {"rating":>7} {"drift P_h":>9} '
+          f'{"x_p drift":>9} {"ok":>3} {"RTF":>5}   [pressures MPa]')
+    worst = 0.0
+    with ProcessPoolExecutor(args.jobs) as pool:
+        for preset, r in pool.map(_one, jobs):
+            worst = max(worst, abs(r['mass_balance_error']))
+            print(f'{preset:34} {r["case"]:22} {r["mass_balance_error"]:10.2e} '
+                  f'{r["min_pressure"] / 1e6:8.3f} {r["floor"] / 1e6:8.3f} '
+                  f'{r["peak_P_h"] / 1e6:8.3f} {r["P_h_settled"] / 1e6:8.3f} '
+                  f'{r["sealed_pressure"] / 1e6:8.3f} {r["rating"] / 1e6:7.2f} '
+                  f'{r["P_h_drift"] / 1e6:9.5f} {r["piston_drift"] * 1e6:8.3f}u '
+                  f'{"yes" if r["finite"] else "NO":>3} '
+                  f'{r["duration_s"] / r["wall_s"]:5.2f}', flush=True)
+    print(f'worst mass-balance error: {worst:.2e}')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,159 @@
+"""
+Long runs in the states a controller leaves the actuator in, and what they must keep.
+
+Each case is a command timeline run for minutes of simulated time through
+:class:`~hybrid_actuator_sim.simulator.ActuatorSimulator` (no ROS). :func:`run_case`
+returns the oil mass-balance error, the pressure extremes, the settling of the driving
+side against :func:`sealed_chamber_pressure`, and the pump piston's drift. Used by
+``benchmarks/soak.py`` (600 s per case) and ``test/test_conservation.py`` (20 s).
+"""
+
+import math
+
+import numpy as np
+
+from ..model.derived import input_gains
+from ..simulator import ActuatorSimulator
+
+__all__ = ['CASES', 'run_case', 'sealed_chamber_pressure', 'blocked_force']
+
+#: An event time meaning: as soon as the shaft reaches the far stop.
+FAR_STOP = 'far_stop'
+#: The soak cases, each a command timeline (see :func:`_timeline`).
+CASES = ('far_stop', 'retracted_stop_pushed', 'push_above_blocked', 'pull_above_blocked',
+         'random_commands')
+
+
+def sealed_chamber_pressure(d, frequency_hz, amplitude, P_start=0.0):
+    """
+    Return the highest pressure the pump can make [Pa]: the chamber sealed at P_start.
+
+    Both reeds shut, the stack at its peak free displacement x_free = d_A u_max L_a
+    (u_max = V_rated a (G_dc + G_ac)/2, MODEL.md §3.1) compresses the chamber oil, whose
+    stiffness K_c = beta A_ch^2 / V_ch acts in series with the stack K_a and beside the
+    preload spring K_s (§3.2-3.3, quasi-static: the pump mode is far above the drive):
+
+        P = P_start + (K_a x_free / A_ch) K_c / (K_a + K_s + K_c)
+
+    The discharge reed passes flow only while P_ch exceeds the manifold, so a blocked
+    driving side settles at or below this: the reed balance, where the cycle's forward and
+    back flows through the reed cancel.
+    """
+    G_ac, G_dc = input_gains(d.params, frequency_hz)
+    u_max = 0.5 * d.V_rated * amplitude * (float(G_dc) + float(G_ac))
+    x_free = d.d_A * u_max * d.L_a
+    K_c = d.beta * d.A_ch ** 2 / (d.A_ch * d.L_ch)
+    return P_start + d.K_a * x_free / d.A_ch * K_c / (d.K_a + d.K_s + K_c)
+
+
+def blocked_force(d, frequency_hz=600.0, amplitude=1.0):
+    """Return the force the sealed-chamber pressure holds on the shaft [N]."""
+    return sealed_chamber_pressure(d, frequency_hz, amplitude) * d.A_o
+
+
+def _timeline(case, d, duration_s, seed):
+    """Return [(t_s or FAR_STOP, {command: value})] of a case, in order."""
+    F_block = blocked_force(d)
+    if case == 'far_stop':
+        return [(0.0, dict(frequency=600.0, amplitude=1.0))]
+    if case == 'retracted_stop_pushed':
+        # Pump out, then let a pushing load drive it back through the return valve.
+        return [(0.0, dict(frequency=600.0, amplitude=1.0)),
+                (0.3, dict(frequency=0.0, force=0.5 * F_block, return_valve=1.0))]
+    if case == 'push_above_blocked':
+        return [(0.0, dict(frequency=600.0, amplitude=1.0, force=2.0 * F_block))]
+    if case == 'pull_above_blocked':
+        # Parked at the far stop, then pulled: the stop holds it.
+        return [(0.0, dict(frequency=600.0, amplitude=1.0)),
+                (FAR_STOP, dict(force=-2.0 * F_block))]
+    if case == 'random_commands':
+        rng = np.random.default_rng(seed)
+        events, t = [], 0.0
+        while t < duration_s:
+            events.append((t, dict(frequency=float(rng.choice([0.0, 200.0, 400.0, 600.0,
+                                                               800.0, 1000.0])),
+                                   amplitude=float(rng.uniform(0.0, 1.0)),
+                                   force=float(rng.uniform(-0.8, 0.8) * F_block),
+                                   return_valve=float(rng.choice([0.0, 0.0, 0.3, 1.0])))))
+            t += float(rng.uniform(0.2, 2.0))
+        return events
+    raise ValueError(f'case = {case!r}: allowed {", ".join(CASES)}')
+
+
+def _due(when, t, sim):
+    if when == FAR_STOP:
+        d = sim.derived
+        return sim.outputs().shaft_position >= d.L_o - 2.0 * d.x_L0 - 1e-9
+    return when <= t + 1e-12
+
+
+def _apply(sim, commands):
+    setters = dict(frequency=sim.set_frequency, amplitude=sim.set_amplitude,
+                   force=sim.set_force, return_valve=sim.set_return_valve)
+    for name, value in commands.items():
+        if name == 'return_valve' and sim.params.return_valve_diameter == 0.0:
+            continue
+        setters[name](value)
+
+
+def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
+    """
+    Run one soak case; return a dict of what it kept (module docstring).
+
+    Keys: ``mass_balance_error`` [1], ``min_pressure`` and ``peak_P_h`` [Pa] (acting
+    pressures from the 20 kHz trace), ``floor``, ``rating`` and ``sealed_pressure`` [Pa],
+    ``P_h_settled`` [Pa] (mean over the last quarter), ``P_h_drift`` [Pa] (last quarter's
+    mean less the third quarter's), ``piston_drift`` [m] (the same for x_p), ``finite``,
+    ``healthy`` and ``wall_s``.
+    """
+    import time
+
+    sim = ActuatorSimulator(params, trace_rate_hz=trace_rate_hz)
+    events = _timeline(case, sim.derived, duration_s, seed)
+    n_ticks = int(round(duration_s / sim.tick_s))
+    quarter = n_ticks // 4
+    sums = {'P_h': [0.0, 0.0], 'x_p': [0.0, 0.0]}  # third and last quarter
+    min_p, peak_h, finite = math.inf, -math.inf, True
+    tic = time.perf_counter()
+    k_event = 0
+    for k in range(n_ticks):
+        t = k * sim.tick_s
+        while k_event < len(events) and _due(events[k_event][0], t, sim):
+            _apply(sim, events[k_event][1])
+            k_event += 1
+        rows = sim.tick()
+        if rows is not None and len(rows):
+            pressures = rows[:, 3:7]  # P_ch, P_h, P_l, P_acc (TRACE_SIGNALS)
+            finite &= bool(np.all(np.isfinite(rows)))
+            min_p = min(min_p, float(pressures.min()))
+            peak_h = max(peak_h, float(rows[:, 4].max()))
+        window = (k - 2 * quarter) // quarter  # 0: third quarter, 1: last
+        if window in (0, 1):
+            out = sim.outputs()
+            sums['P_h'][window] += out.P_h
+            sums['x_p'][window] += out.piston_position
+    wall = time.perf_counter() - tic
+    mean = {key: [v / max(quarter, 1) for v in pair] for key, pair in sums.items()}
+    d = sim.derived
+    return dict(
+        case=case, duration_s=duration_s, mass_balance_error=sim.mass_balance_error,
+        min_pressure=min_p, peak_P_h=peak_h, floor=d.P_floor, rating=d.P_rated,
+        sealed_pressure=max(sealed_chamber_pressure(d, 600.0, 1.0),
+                            _held_pressure(case, d)),
+        P_h_settled=mean['P_h'][1], P_h_drift=mean['P_h'][1] - mean['P_h'][0],
+        piston_drift=mean['x_p'][1] - mean['x_p'][0], finite=finite and sim.healthy,
+        healthy=sim.healthy, wall_s=wall)
+
+
+def _held_pressure(case, d):
+    """
+    Return the most that trapped oil can see from a pushing load [Pa] (else 0).
+
+    A load stepped onto the oil column (a spring) overshoots to twice its static pressure
+    (F + F_s)/A_o before the losses settle it.
+    """
+    if case in ('retracted_stop_pushed', 'push_above_blocked', 'random_commands'):
+        push = {'retracted_stop_pushed': 0.5, 'push_above_blocked': 2.0,
+                'random_commands': 0.8}[case] * blocked_force(d)
+        return 2.0 * (push + d.F_s) / d.A_o
+    return 0.0
