@@ -48,9 +48,11 @@ def test_a_long_run_makes_no_oil_and_settles(preset, case):
 
 def test_the_far_stop_settles_below_the_sealed_chamber_pressure():
     """
-    Parked at the far stop under full drive, P_h levels off where the discharge reed stops
-    passing net flow: at most the sealed-chamber pressure, and no higher after 20 s than
-    after 10 s (before the fix it rose 0.72 MPa/s without bound, the accumulator with it).
+    Parked at the far stop under full drive, P_h levels off.
+
+    It settles where the discharge reed stops passing net flow: at most the sealed-chamber
+    pressure, and no higher after 20 s than after 10 s (before the fix it rose 0.72 MPa/s
+    without bound, the accumulator with it).
     """
     params = load_preset('pmn_pt')
     sim = ActuatorSimulator(params)
