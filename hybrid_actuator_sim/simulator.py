@@ -18,7 +18,7 @@ from .integrators.staggered import with_lumps
 from .model.conservation import acting_state, oil_content
 from .model.derived import derive
 from .model.dynamics import Commands
-from .model.state import TRACE_SIGNALS
+from .model.state import TRACE_SIGNALS, trace_rows
 
 __all__ = ['TRACE_SIGNALS', 'Outputs', 'ActuatorSimulator', 'MASS_BALANCE_LIMIT',
            'MONITORED_PRESSURES']
@@ -239,12 +239,21 @@ class ActuatorSimulator:
         peaks, self._peaks = self._peaks, {}
         return peaks
 
+    @property
+    def mass_balance_limit(self):
+        """
+        Return the relative mass-balance error past which the integration is broken [1].
+
+        MASS_BALANCE_LIMIT for ``staggered``, which closes to round-off; no limit (inf) for
+        the RK4 reference, which integrates MODEL.md §3 as written and is not conservative.
+        """
+        return MASS_BALANCE_LIMIT if self.method == 'staggered' else math.inf
+
     def _track_peaks(self, rows):
-        if rows is not None and len(rows):
-            top = rows[:, _TRACE_PRESSURE_COLUMNS].max(axis=0)
-        else:
-            out = self.outputs()
-            top = [getattr(out, name) for name in MONITORED_PRESSURES]
+        if rows is None or not len(rows):  # no trace: the tick's end state, as a trace row
+            rows = trace_rows(self.derived.layout, [self.t],
+                              acting_state(self.integrator.y, self.derived))
+        top = rows[:, _TRACE_PRESSURE_COLUMNS].max(axis=0)
         for name, value in zip(MONITORED_PRESSURES, top):
             if value > self._peaks.get(name, -math.inf):
                 self._peaks[name] = float(value)

@@ -9,6 +9,7 @@ side against :func:`sealed_chamber_pressure`, and the pump piston's drift. Used 
 """
 
 import math
+import time
 
 import numpy as np
 
@@ -22,6 +23,11 @@ FAR_STOP = 'far_stop'
 #: The soak cases, each a command timeline (see :func:`_timeline`).
 CASES = ('far_stop', 'retracted_stop_pushed', 'push_above_blocked', 'pull_above_blocked',
          'random_commands')
+#: Pumping frequency of the held cases [Hz].
+DRIVE_HZ = 600.0
+#: The largest pushing load of each case that pushes, as a fraction of the blocked force.
+PUSH_FRACTION = {'retracted_stop_pushed': 0.5, 'push_above_blocked': 2.0,
+                 'random_commands': 0.8}
 
 
 def sealed_chamber_pressure(d, frequency_hz, amplitude, P_start=0.0):
@@ -46,7 +52,7 @@ def sealed_chamber_pressure(d, frequency_hz, amplitude, P_start=0.0):
     return P_start + d.K_a * x_free / d.A_ch * K_c / (d.K_a + d.K_s + K_c)
 
 
-def blocked_force(d, frequency_hz=600.0, amplitude=1.0):
+def blocked_force(d, frequency_hz=DRIVE_HZ, amplitude=1.0):
     """Return the force the sealed-chamber pressure holds on the shaft [N]."""
     return sealed_chamber_pressure(d, frequency_hz, amplitude) * d.A_o
 
@@ -54,18 +60,18 @@ def blocked_force(d, frequency_hz=600.0, amplitude=1.0):
 def _timeline(case, d, duration_s, seed):
     """Return [(t_s or FAR_STOP, {command: value})] of a case, in order."""
     F_block = blocked_force(d)
+    push = PUSH_FRACTION.get(case, 0.0) * F_block
+    drive = dict(frequency=DRIVE_HZ, amplitude=1.0)
     if case == 'far_stop':
-        return [(0.0, dict(frequency=600.0, amplitude=1.0))]
+        return [(0.0, drive)]
     if case == 'retracted_stop_pushed':
         # Pump out, then let a pushing load drive it back through the return valve.
-        return [(0.0, dict(frequency=600.0, amplitude=1.0)),
-                (0.3, dict(frequency=0.0, force=0.5 * F_block, return_valve=1.0))]
+        return [(0.0, drive), (0.3, dict(frequency=0.0, force=push, return_valve=1.0))]
     if case == 'push_above_blocked':
-        return [(0.0, dict(frequency=600.0, amplitude=1.0, force=2.0 * F_block))]
+        return [(0.0, dict(drive, force=push))]
     if case == 'pull_above_blocked':
-        # Parked at the far stop, then pulled: the stop holds it.
-        return [(0.0, dict(frequency=600.0, amplitude=1.0)),
-                (FAR_STOP, dict(force=-2.0 * F_block))]
+        # Parked at the far stop, then pulled with twice the blocked force: the stop holds.
+        return [(0.0, drive), (FAR_STOP, dict(force=-2.0 * F_block))]
     if case == 'random_commands':
         rng = np.random.default_rng(seed)
         events, t = [], 0.0
@@ -73,7 +79,7 @@ def _timeline(case, d, duration_s, seed):
             events.append((t, dict(frequency=float(rng.choice([0.0, 200.0, 400.0, 600.0,
                                                                800.0, 1000.0])),
                                    amplitude=float(rng.uniform(0.0, 1.0)),
-                                   force=float(rng.uniform(-0.8, 0.8) * F_block),
+                                   force=float(rng.uniform(-push, push)),
                                    return_valve=float(rng.choice([0.0, 0.0, 0.3, 1.0])))))
             t += float(rng.uniform(0.2, 2.0))
         return events
@@ -106,8 +112,6 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
     mean less the third quarter's), ``piston_drift`` [m] (the same for x_p), ``finite``,
     ``healthy`` and ``wall_s``.
     """
-    import time
-
     sim = ActuatorSimulator(params, trace_rate_hz=trace_rate_hz)
     events = _timeline(case, sim.derived, duration_s, seed)
     n_ticks = int(round(duration_s / sim.tick_s))
@@ -138,7 +142,7 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
     return dict(
         case=case, duration_s=duration_s, mass_balance_error=sim.mass_balance_error,
         min_pressure=min_p, peak_P_h=peak_h, floor=d.P_floor, rating=d.P_rated,
-        sealed_pressure=max(sealed_chamber_pressure(d, 600.0, 1.0),
+        sealed_pressure=max(sealed_chamber_pressure(d, DRIVE_HZ, 1.0),
                             _held_pressure(case, d)),
         P_h_settled=mean['P_h'][1], P_h_drift=mean['P_h'][1] - mean['P_h'][0],
         piston_drift=mean['x_p'][1] - mean['x_p'][0], finite=finite and sim.healthy,
@@ -152,8 +156,6 @@ def _held_pressure(case, d):
     A load stepped onto the oil column (a spring) overshoots to twice its static pressure
     (F + F_s)/A_o before the losses settle it.
     """
-    if case in ('retracted_stop_pushed', 'push_above_blocked', 'random_commands'):
-        push = {'retracted_stop_pushed': 0.5, 'push_above_blocked': 2.0,
-                'random_commands': 0.8}[case] * blocked_force(d)
-        return 2.0 * (push + d.F_s) / d.A_o
-    return 0.0
+    if case not in PUSH_FRACTION:
+        return 0.0
+    return 2.0 * (PUSH_FRACTION[case] * blocked_force(d) + d.F_s) / d.A_o

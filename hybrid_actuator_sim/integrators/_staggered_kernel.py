@@ -301,8 +301,8 @@ def _acting(text):
     Return ``text`` with every pressure it reads replaced by the acting pressure E*.
 
     A pressure state below the cavitation floor holds the content of a volume with a
-    vapour cavity in it; flows and forces see the floor (``_EFFECTIVE``). Assignments to
-    pressure states (the drifts) keep their targets.
+    vapour cavity in it; flows and forces see the floor (:func:`_effective`). Assignments
+    to pressure states (the drifts) keep their targets.
     """
     out = []
     for line in text.split('\n'):
@@ -319,11 +319,16 @@ def _effective(names, floor, indent):
     A cavitating volume whose oil is all gone (D <= 0: a line run dry, far outside what the
     lumped model describes) stops the run as a divergence instead of going negative.
     """
+    def dry(n):  # the accumulator holds gas, not oil: it cannot run dry
+        return None if n == 'P_acc' else f'({_lit(floor)} if D{n[1:]} > 0.0 else _ran_dry())'
+
+    return '\n'.join(f'{" " * indent}E{n[1:]} = {_floored(n, floor, dry(n))}' for n in names)
+
+
+def _floored(name, floor, below=None):
+    """Return the text of ``name`` held at the cavitation floor (``below`` under it)."""
     f = _lit(floor)
-    return '\n'.join(
-        f'{" " * indent}E{n[1:]} = {n} if {n} > {f} else '
-        + (f'({f} if D{n[1:]} > 0.0 else _ran_dry())' if n != 'P_acc' else f)
-        for n in names)
+    return f'{name} if {name} > {f} else {below or f}'
 
 
 def _ran_dry():
@@ -413,10 +418,8 @@ def _density_gain(gain, pressure, P_b, inv_beta):
 
 def _trace_values(h, return_lumps, floor):
     """Return the kernel expressions of :data:`TRACE_SIGNALS` (acting pressures), joined."""
-    f = _lit(floor)
-
     def acting(name):
-        return f'({name} if {name} > {f} else {f})'
+        return f'({_floored(name, floor)})'
 
     lumps = list(return_lumps)
     P_l = f'({" + ".join(acting(f"P{j}") for j in lumps)}) * {_lit(1.0 / len(lumps))}'

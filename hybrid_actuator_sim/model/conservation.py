@@ -25,7 +25,7 @@ a vapour cavity of V (P_cav - P)/beta. Flows and forces see the floor
 
 import numpy as np
 
-__all__ = ['acting_pressure', 'acting_state', 'oil_content', 'pressure_indices']
+__all__ = ['acting_state', 'oil_content', 'pressure_indices']
 
 
 def pressure_indices(layout):
@@ -35,11 +35,6 @@ def pressure_indices(layout):
     if layout.has_directional_valve:
         idx += [layout.P_vp, layout.P_vb]
     return np.array(idx)
-
-
-def acting_pressure(P, d):
-    """Return the pressure that acts on flows and forces: never below the floor [Pa]."""
-    return np.maximum(P, d.P_floor)
 
 
 def acting_state(y, d):

@@ -23,7 +23,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from ..integrators import METHODS
 from ..model.parameters import load_preset
 from ..pacing import WallClockPacer
-from ..simulator import MASS_BALANCE_LIMIT, ActuatorSimulator
+from ..simulator import ActuatorSimulator
 from . import _messages as msgs
 from ._declare import declare, declare_physics
 from ._spin import quiet_interrupts, spin_until_shutdown
@@ -229,8 +229,8 @@ class ActuatorNode(Node):
         peaks = sim.take_peak_pressures()
         level, text = msgs.diagnostic_level(
             healthy=sim.healthy, error=sim.last_error, dropped_in_window=dropped_now,
-            mass_balance_error=balance if sim.method == 'staggered' else 0.0,
-            mass_balance_limit=MASS_BALANCE_LIMIT, peaks=peaks, rating=sim.derived.P_rated)
+            mass_balance_error=balance, mass_balance_limit=sim.mass_balance_limit,
+            peaks=peaks, rating=sim.derived.P_rated)
         values = {'real_time_factor': f'{rtf:.3f}', 'clock_mode': self._clock_mode,
                   'method': sim.method, 'step_s': f'{sim.step_s:g}',
                   'substeps_per_tick': sim.steps_per_tick, 'ticks': sim.ticks,
