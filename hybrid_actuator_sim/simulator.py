@@ -9,7 +9,7 @@ quantities a controller reads (shaft position from the retracted stop, hydraulic
 pressures, reed openings) from the state.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 import math
 
 from .integrators import METHODS, default_step_s, make_integrator
@@ -20,8 +20,8 @@ from .model.derived import derive
 from .model.dynamics import Commands
 from .model.state import TRACE_SIGNALS, trace_rows
 
-__all__ = ['TRACE_SIGNALS', 'Outputs', 'ActuatorSimulator', 'MASS_BALANCE_LIMIT',
-           'MONITORED_PRESSURES']
+__all__ = ['TRACE_SIGNALS', 'Outputs', 'OUTPUT_FIELDS', 'COMMAND_FIELDS', 'CommandLimits',
+           'ActuatorSimulator', 'MASS_BALANCE_LIMIT', 'MONITORED_PRESSURES']
 
 #: Relative oil mass-balance error past which the staggered integration is reported broken:
 #: it closes to about 1e-13 (model/conservation.py), so anything near this is a defect.
@@ -29,6 +29,84 @@ MASS_BALANCE_LIMIT = 1e-6
 #: The pressures checked against the hydraulics' rating, as Outputs fields.
 MONITORED_PRESSURES = ('P_ch', 'P_h', 'P_l', 'P_acc')
 _TRACE_PRESSURE_COLUMNS = tuple(TRACE_SIGNALS.index(name) for name in MONITORED_PRESSURES)
+
+
+#: The commands of one actuator, in the order of the ``commands`` topic (SI units).
+COMMAND_FIELDS = ('frequency_hz', 'amplitude', 'external_force_n', 'load_mass_kg',
+                  'return_valve', 'direction')
+
+
+@dataclass(frozen=True)
+class CommandLimits:
+    """
+    What one run accepts as commands, and the check of each (one place for both).
+
+    Each method takes one raw input and returns it as a float, or raises ``ValueError``
+    naming the input (by its topic) and the allowed range. The simulator uses it, and so
+    does the node, which validates before a command goes to the plant process.
+    """
+
+    max_frequency_hz: float  # the highest frequency the step resolves [Hz]
+    step_s: float  # the integrator step [s], named in the frequency refusal
+    has_return_valve: bool
+    has_directional_valve: bool
+
+    @classmethod
+    def of(cls, params, derived, step_s):
+        """Return the limits of a run of ``params`` at integrator step ``step_s`` [s]."""
+        return cls(max_frequency_hz=1.0 / (MIN_STEPS_PER_CYCLE * step_s), step_s=step_s,
+                   has_return_valve=params.return_valve_diameter > 0.0,
+                   has_directional_valve=derived.layout.has_directional_valve)
+
+    def frequency(self, frequency_hz):
+        """Check a pumping frequency f [Hz]; 0 stops the drive."""
+        f = float(frequency_hz)
+        if not (math.isfinite(f) and 0.0 <= f <= self.max_frequency_hz):
+            raise ValueError(f'drive/frequency = {frequency_hz!r} Hz: allowed range '
+                             f'[0, {self.max_frequency_hz:g}] (the step {self.step_s:g} s '
+                             f'resolves at most {self.max_frequency_hz:g} Hz)')
+        return f
+
+    def amplitude(self, amplitude):
+        """Check a drive amplitude a, a fraction of the rated drive in [0, 1]."""
+        a = float(amplitude)
+        if not (math.isfinite(a) and 0.0 <= a <= 1.0):
+            raise ValueError(f'drive/amplitude = {amplitude!r}: allowed range [0, 1]')
+        return a
+
+    def force(self, force_n):
+        """Check an external force on the shaft [N], positive opposes extension."""
+        F = float(force_n)
+        if not math.isfinite(F):
+            raise ValueError(f'load/force = {force_n!r} N: must be a finite number')
+        return F
+
+    def load_mass(self, mass_kg):
+        """Check a hung load mass m_L [kg]."""
+        m = float(mass_kg)
+        if not (math.isfinite(m) and m >= 0.0):
+            raise ValueError(f'load mass = {mass_kg!r} kg: allowed range [0, inf)')
+        return m
+
+    def return_valve(self, opening):
+        """Check a return-valve opening c in [0, 1] (MODEL.md §7.1)."""
+        c = float(opening)
+        if not (math.isfinite(c) and 0.0 <= c <= 1.0):
+            raise ValueError(f'valve/return = {opening!r}: allowed range [0, 1]')
+        if c > 0.0 and not self.has_return_valve:
+            raise ValueError(f'valve/return = {c:g}: the preset has no return valve '
+                             '(physics.return_valve_diameter = 0)')
+        return c
+
+    def direction(self, direction):
+        """Check a directional-valve command (MODEL.md §7.2): +1 extend, -1 retract."""
+        if direction not in (1, -1):
+            raise ValueError(f'valve/direction = {direction!r}: allowed +1 (extend) or -1 '
+                             '(retract)')
+        if not self.has_directional_valve:
+            raise ValueError(f'valve/direction = {direction:+d}: the preset has no directional '
+                             'valve (physics.directional_valve_diameter = 0)')
+        return float(direction)
 
 
 @dataclass(frozen=True)
@@ -56,6 +134,10 @@ class Outputs:
     directional_valve_rate: float  # its rate [1/s] (constant while switching over)
     P_vp: float  # directional valve P port [Pa] (P_h without a directional valve)
     P_vb: float  # directional valve B port [Pa] (P_acc without one)
+
+
+#: The Outputs fields in order (a plant process ships them as one row of floats).
+OUTPUT_FIELDS = tuple(f.name for f in fields(Outputs))
 
 
 class ActuatorSimulator:
@@ -103,6 +185,7 @@ class ActuatorSimulator:
             raise ValueError(f'trace rate = {trace_rate_hz!r} Hz: must be >= 0')
         self.trace_every = max(1, int(round(1.0 / (trace_rate_hz * step_s)))) \
             if trace_rate_hz else 0
+        self.limits = CommandLimits.of(params, self.derived, step_s)
         self._commands = Commands.make(0.0, 0.0, n_cases=1)
         self.last_error = ''
         self.ticks = 0
@@ -112,7 +195,7 @@ class ActuatorSimulator:
     @property
     def max_frequency_hz(self):
         """Return the highest frequency the step resolves [Hz]."""
-        return 1.0 / (MIN_STEPS_PER_CYCLE * self.step_s)
+        return self.limits.max_frequency_hz
 
     @property
     def commands(self):
@@ -121,65 +204,45 @@ class ActuatorSimulator:
 
     def set_frequency(self, frequency_hz):
         """Set the pumping frequency f [Hz], 0 stops the drive; effective next tick."""
-        f = float(frequency_hz)
-        if not (math.isfinite(f) and 0.0 <= f <= self.max_frequency_hz):
-            raise ValueError(f'drive/frequency = {frequency_hz!r} Hz: allowed range '
-                             f'[0, {self.max_frequency_hz:g}] (the step {self.step_s:g} s '
-                             f'resolves at most {self.max_frequency_hz:g} Hz)')
-        self._update(frequency_hz=f)
+        self.apply_commands(frequency_hz=self.limits.frequency(frequency_hz))
 
     def set_amplitude(self, amplitude):
         """Set the drive amplitude a, a fraction of the rated drive in [0, 1]."""
-        a = float(amplitude)
-        if not (math.isfinite(a) and 0.0 <= a <= 1.0):
-            raise ValueError(f'drive/amplitude = {amplitude!r}: allowed range [0, 1]')
-        self._update(amplitude=a)
+        self.apply_commands(amplitude=self.limits.amplitude(amplitude))
 
     def set_force(self, force_n):
         """Set the external force on the shaft [N], positive opposes extension."""
-        F = float(force_n)
-        if not math.isfinite(F):
-            raise ValueError(f'load/force = {force_n!r} N: must be a finite number')
-        self._update(external_force_n=F)
+        self.apply_commands(external_force_n=self.limits.force(force_n))
 
     def set_load_mass(self, mass_kg):
         """Set the hung load mass m_L [kg] (adds m_L to the moving mass and m_L g)."""
-        m = float(mass_kg)
-        if not (math.isfinite(m) and m >= 0.0):
-            raise ValueError(f'load mass = {mass_kg!r} kg: allowed range [0, inf)')
-        self._update(load_mass_kg=m)
+        self.apply_commands(load_mass_kg=self.limits.load_mass(mass_kg))
 
     def set_return_valve(self, opening):
         """Command the return valve (MODEL.md §7.1) opening c in [0, 1]; 0 closes it."""
-        c = float(opening)
-        if not (math.isfinite(c) and 0.0 <= c <= 1.0):
-            raise ValueError(f'valve/return = {opening!r}: allowed range [0, 1]')
-        if c > 0.0 and self.params.return_valve_diameter == 0.0:
-            raise ValueError(f'valve/return = {c:g}: the preset has no return valve '
-                             '(physics.return_valve_diameter = 0)')
-        self._update(return_valve=c)
+        self.apply_commands(return_valve=self.limits.return_valve(opening))
 
     @property
     def has_directional_valve(self):
         """Return whether the parameter set has a directional valve (MODEL.md §7.2)."""
-        return self.derived.layout.has_directional_valve
+        return self.limits.has_directional_valve
 
     def set_direction(self, direction):
         """Command the directional valve (MODEL.md §7.2): +1 extend, -1 retract."""
-        if direction not in (1, -1):
-            raise ValueError(f'valve/direction = {direction!r}: allowed +1 (extend) or -1 '
-                             '(retract)')
-        if not self.has_directional_valve:
-            raise ValueError(f'valve/direction = {direction:+d}: the preset has no directional '
-                             'valve (physics.directional_valve_diameter = 0)')
-        self._update(direction=float(direction))
+        self.apply_commands(direction=self.limits.direction(direction))
 
-    def _update(self, **changes):
-        c = self._commands
-        values = dict(frequency_hz=float(c.frequency_hz[0]), amplitude=float(c.amplitude[0]),
-                      load_mass_kg=float(c.load_mass_kg[0]),
-                      external_force_n=float(c.external_force_n[0]),
-                      return_valve=float(c.return_valve[0]), direction=float(c.direction[0]))
+    def command_values(self):
+        """Return the commands in effect as ``{COMMAND_FIELDS name: value}``."""
+        return {name: float(getattr(self._commands, name)[0]) for name in COMMAND_FIELDS}
+
+    def apply_commands(self, **changes):
+        """
+        Take the given commands (COMMAND_FIELDS names, already validated) from the next tick.
+
+        The setters validate one input each; this is what they, and a plant process taking
+        a whole validated command record, call.
+        """
+        values = self.command_values()
         values.update(changes)
         self._commands = Commands.make(**values, n_cases=1)
         self.integrator.set_commands(self._commands)
@@ -216,7 +279,7 @@ class ActuatorSimulator:
         if not self.healthy:
             self.last_error = self.integrator.message
             self._halted_state = before
-            self._update(amplitude=0.0)
+            self.apply_commands(amplitude=0.0)
             return None
         self._track_peaks(rows)
         return rows
