@@ -1,0 +1,234 @@
+"""
+The plant process: integrate, take commands at tick boundaries, keep wall-clock deadlines.
+
+Started by :class:`~hybrid_actuator_sim.plant.client.PlantProcess` as
+``python -m hybrid_actuator_sim.plant.process NOTIFY_FD``. The handshake runs over
+stdin/stdout (pickles): the spec comes in, ``('ready', PlantFacts)`` or ``('error', text)``
+goes out, then one byte on stdin starts the clock. After that stdout is silent and stdin
+only tells the plant its parent is gone (end of file), as do ``PR_SET_PDEATHSIG`` and
+``getppid()``: the plant never outlives its node.
+
+The loop, in wall mode, for tick k (1-based) due at ``origin + k * tick_s``:
+
+1. take the command block if it changed (it applies to this tick: the first boundary
+   after it reached the plant), and a reset if one was asked;
+2. integrate the tick and write its record;
+3. sleep until the tick's due time, then commit the record and write one byte to the
+   notify pipe. A record is never released before its time, as a sensor sample is not.
+
+Computing past the due time is an overrun. Falling more than ``max_catchup_ticks`` behind
+drops that many ticks (the clock origin moves on): the only way the plant loses time, and
+it is counted. In sim mode there is no deadline; the plant waits instead while the ring
+is full (back-pressure), so the node never misses a tick.
+"""
+
+import ctypes
+import gc
+import os
+import pickle
+import signal
+import sys
+import time
+
+import numpy as np
+
+from ..simulator import ActuatorSimulator, COMMAND_FIELDS, MONITORED_PRESSURES, OUTPUT_FIELDS
+from .ring import STATUS, RecordLayout, SharedTicks
+from .spec import PlantFacts
+
+__all__ = ['main']
+
+_PR_SET_PDEATHSIG = 1
+_FULL_RING_POLL_S = 2e-4  # how often a sim-mode plant looks whether the node read on
+_GC_YOUNG_LIMIT = 50_000  # collect the young generation past this many allocations
+
+
+def _die_with_parent():
+    """Ask Linux to SIGTERM us when the parent exits (no-op elsewhere)."""
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+    except (OSError, AttributeError):
+        pass
+
+
+def _raise_priority(priority):
+    """Return '' if ``priority`` (1-99: SCHED_FIFO) was granted, else why not."""
+    if priority <= 0:
+        return ''
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+        return ''
+    except (PermissionError, OSError, AttributeError) as exc:
+        fifo = exc
+    try:
+        os.setpriority(os.PRIO_PROCESS, 0, -10)
+        return (f'realtime_priority {priority}: SCHED_FIFO not permitted ({fifo}); running '
+                'at nice -10 instead')
+    except (PermissionError, OSError) as exc:
+        return (f'realtime_priority {priority}: neither SCHED_FIFO ({fifo}) nor a raised '
+                f'nice level ({exc}) is permitted; running at normal priority')
+
+
+class _Plant:
+    """The loop of the module text, around one ActuatorSimulator."""
+
+    def __init__(self, spec, notify_fd):
+        self.spec = spec
+        sim = ActuatorSimulator(spec.params, method=spec.method, step_s=spec.step_s or None,
+                                lumps=spec.lumps, tick_s=spec.tick_s,
+                                trace_rate_hz=spec.trace_rate_hz)
+        sim.apply_commands(**spec.commands)
+        self.sim = sim
+        rows = -(-sim.steps_per_tick // sim.trace_every) + 1 if sim.trace_every else 0
+        self.layout = RecordLayout(rows)
+        self.shared = SharedTicks.create(self.layout, spec.ring_capacity)
+        self.notify_fd = notify_fd
+        os.set_blocking(notify_fd, False)
+        self.record = np.zeros(self.layout.width)
+        self._col = {name: self.layout.column(name) for name in RecordLayout.SCALARS}
+        self._outputs = self.layout.slice('outputs')
+        self._commands = self.layout.slice('commands')
+        self._peaks = self.layout.slice('peaks')
+        self._trace_count = self.layout.column('trace_count')
+        self._trace = self.layout.slice('trace')
+        self._sequence = 0.0
+        self._resets = 0.0
+        self.stop = False
+
+    def facts(self, priority_note):
+        sim = self.sim
+        return PlantFacts(limits=sim.limits, method=sim.method, step_s=sim.step_s,
+                          steps_per_tick=sim.steps_per_tick, tick_s=sim.tick_s,
+                          lumps=tuple(sim.derived.layout.lumps), trace_every=sim.trace_every,
+                          layout=self.layout, capacity=self.shared.capacity,
+                          mass_balance_limit=sim.mass_balance_limit,
+                          pressure_rating_pa=sim.derived.P_rated, path=self.shared.path,
+                          priority_note=priority_note)
+
+    # --- one tick ---------------------------------------------------------------------
+    def _take_commands(self):
+        got = self.shared.read_commands()
+        if got is None or got[0] == self._sequence:
+            return
+        self._sequence, values, resets = got
+        self.sim.apply_commands(**dict(zip(COMMAND_FIELDS, values.tolist())))
+        if resets != self._resets:
+            self._resets = resets
+            self.sim.reset()
+            self.shared.set('reset_t', self.sim.t)
+            self.shared.set('reset_done', resets)
+
+    def _integrate(self, k):
+        sim = self.sim
+        healthy = sim.healthy
+        rows = sim.tick()
+        if healthy and not sim.healthy:
+            print(f'hybrid_actuator plant: integration diverged: {sim.last_error}; drive '
+                  'stopped, call ~/reset', file=sys.stderr, flush=True)
+        rec, col = self.record, self._col
+        out = sim.outputs()
+        rec[col['tick']] = k
+        rec[col['t']] = out.t
+        rec[col['command_sequence']] = self._sequence
+        rec[col['healthy']] = 1.0 if sim.healthy else 0.0
+        rec[col['mass_balance_error']] = sim.mass_balance_error
+        rec[self._outputs] = [getattr(out, name) for name in OUTPUT_FIELDS]
+        values = sim.command_values()
+        rec[self._commands] = [values[name] for name in COMMAND_FIELDS]
+        peaks = sim.take_peak_pressures()
+        rec[self._peaks] = [peaks.get(name, np.nan) for name in MONITORED_PRESSURES]
+        n = 0 if rows is None else len(rows)
+        rec[self._trace_count] = n
+        if n:
+            rec[self._trace][:rows.size] = rows.ravel()
+
+    def _commit(self, k, due, now):
+        shared = self.shared
+        self.record[self._col['due_wall']] = due
+        self.record[self._col['commit_wall']] = now
+        shared.ring[(k - 1) % shared.capacity] = self.record  # the record, then its count
+        shared.set('committed', k)
+        try:
+            os.write(self.notify_fd, b'.')
+        except BlockingIOError:  # the node is far behind; it reads the count anyway
+            pass
+        except BrokenPipeError:  # the node is gone
+            self.stop = True
+
+    # --- the loop ---------------------------------------------------------------------
+    def run(self, parent_pid):
+        shared, spec = self.shared, self.spec
+        tick = spec.tick_s
+        wall = spec.clock_mode == 'wall'
+        origin = time.monotonic()
+        shared.set('wall_origin', origin)
+        shared.set('status', STATUS['running'])
+        k = 0
+        while not (self.stop or shared.get('stop') or os.getppid() != parent_pid):
+            k += 1
+            self._take_commands()
+            self._integrate(k)
+            if gc.get_count()[0] > _GC_YOUNG_LIMIT:
+                gc.collect(0)
+            now = time.monotonic()
+            if wall:
+                due = origin + k * tick
+                if now > due:
+                    shared.set('overruns', shared.get('overruns') + 1)
+                    behind = int((now - due) / tick)
+                    if behind > spec.max_catchup_ticks:  # give up on wall time: count it
+                        shared.set('dropped', shared.get('dropped') + behind)
+                        origin += behind * tick
+                        shared.set('wall_origin', origin)
+                        due += behind * tick
+                else:
+                    time.sleep(due - now)
+                    now = time.monotonic()
+            else:
+                while k - shared.get('read') > shared.capacity and not shared.get('stop'):
+                    time.sleep(_FULL_RING_POLL_S)
+                now = due = time.monotonic()
+            self._commit(k, due, now)
+        shared.set('status', STATUS['stopped'])
+
+
+def main():
+    """Run one plant: handshake on stdin/stdout, then the loop (see the module text)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C reaches the node, which stops us
+    plant = None
+
+    def on_term(signum, frame):
+        if plant is not None:
+            plant.stop = True
+        else:
+            sys.exit(0)
+
+    signal.signal(signal.SIGTERM, on_term)
+    _die_with_parent()
+    parent_pid = os.getppid()
+    notify_fd = int(sys.argv[1])
+    stdin, stdout = sys.stdin.buffer, sys.stdout.buffer
+    spec = pickle.load(stdin)
+    try:
+        plant = _Plant(spec, notify_fd)
+    except (ValueError, OverflowError) as exc:
+        pickle.dump(('error', str(exc)), stdout)
+        stdout.flush()
+        return 2
+    note = _raise_priority(spec.realtime_priority)
+    pickle.dump(('ready', plant.facts(note)), stdout)
+    stdout.flush()
+    if not stdin.read(1):  # the node went away before starting us
+        return 0
+    gc.collect()
+    gc.freeze()  # what set-up made is never scanned again
+    gc.disable()  # and the loop collects only its young objects, between ticks
+    try:
+        plant.run(parent_pid)
+    finally:
+        plant.shared.close()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
