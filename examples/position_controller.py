@@ -31,12 +31,12 @@ controller with ``-p use_direction:=true``)::
 
 import sys
 
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rcl_interfaces.msg import ParameterDescriptor
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, Int8
+
+from hybrid_actuator_sim.nodes import run_node
 
 
 class PositionController(Node):
@@ -58,6 +58,7 @@ class PositionController(Node):
         self.max_amplitude = param('max_amplitude', 1.0, 'drive amplitude limit [0..1]')
         self.frequency = param('frequency', 500.0, 'pumping frequency while extending [Hz]')
         rate = param('rate', 200.0, 'control rate [Hz]')
+        param('executor', 'events', "'events' (rclpy's EventsExecutor) or 'single'")
         self.sequence = list(param('sequence', [0.0], 'setpoints [m] to step through by '
                                    'themselves (demo); [0.0]: none, follow the topic'))
         self.dwell = param('dwell', 2.0, 'seconds per setpoint of the sequence')
@@ -130,17 +131,8 @@ class PositionController(Node):
 
 
 def main(args=None):
-    """Run the controller until Ctrl-C."""
-    try:
-        with rclpy.init(args=args):
-            node = PositionController()
-            try:
-                rclpy.spin(node)
-            except Exception:
-                if rclpy.ok():
-                    raise  # a real error; after Ctrl-C the context is gone and that is fine
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+    """Run the controller until Ctrl-C or SIGTERM (on the EventsExecutor by default)."""
+    run_node(PositionController, args)
     return 0
 
 

@@ -195,7 +195,7 @@ def test_in_process_sim_clock_publishes_clock_every_tick():
             Parameter('preset', value='pmn_pt_300v_calibrated'),
             Parameter('clock_mode', value='sim'), Parameter('drive.frequency', value=500.0),
             Parameter('drive.amplitude', value=1.0)])
-        assert node.simulator.step_s == 5e-6 and node.simulator.steps_per_tick == 200
+        assert node.plant.facts.step_s == 5e-6 and node.plant.facts.steps_per_tick == 200
         probe.executor.add_node(node)
         probe.record('/clock', Clock)
         probe.record('joint_states', JointState)
@@ -207,5 +207,6 @@ def test_in_process_sim_clock_publishes_clock_every_tick():
     finally:
         if node is not None:
             probe.executor.remove_node(node)
+            node.close()
             node.destroy_node()
         probe.close()

@@ -73,7 +73,7 @@ def _record(tmp, seconds, commands=(), recorder_args=(), kill_recorder=False):
     finally:
         probe.close()
     text = node_log.read_text()
-    counts = re.search(r'published (.*); last tick', text).group(1)
+    counts = re.search(r'published (.*); plant lost', text).group(1)
     published = {t: int(n) for t, n in (item.rsplit(' ', 1) for item in counts.split(', '))}
     return published, code, text, rec_log.read_text()
 

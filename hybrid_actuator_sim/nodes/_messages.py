@@ -92,13 +92,14 @@ def diagnostics(time_msg, level, message, values):
 
 
 def diagnostic_level(healthy, error, dropped_in_window, mass_balance_error,
-                     mass_balance_limit, peaks, rating):
+                     mass_balance_limit, peaks, rating, lost_in_window=0):
     """
     Return ``(level, message)`` of the simulator's status, the worst condition first.
 
     ERROR: the integration diverged, or the oil mass balance is past its limit (a defect
     of the method, never physics). WARN: a pressure above the hydraulics' rating (named),
-    or ticks dropped in this window (only while it happens). OK otherwise.
+    ticks dropped by the plant in this window, or tick messages lost in it because the ROS
+    side stalled longer than the ring holds (both only while it happens). OK otherwise.
     """
     if not healthy:
         return ERROR, f'integration diverged: {error}'
@@ -111,6 +112,9 @@ def diagnostic_level(healthy, error, dropped_in_window, mass_balance_error,
     if dropped_in_window:
         return WARN, (f'cannot keep up with the wall clock: {dropped_in_window} ticks '
                       'dropped in the last second')
+    if lost_in_window:
+        return WARN, (f'{lost_in_window} ticks not published in the last second: the ROS '
+                      'side stalled longer than the plant ring holds')
     return OK, 'running'
 
 

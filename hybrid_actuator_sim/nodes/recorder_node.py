@@ -13,14 +13,13 @@ import os
 import sys
 import time
 
-import rclpy
 from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from ..logs.schemas import has_header, message_definition
 from ..logs.writer import COMPRESSIONS, McapLogWriter, header_stamp_ns
 from ._declare import declare
-from ._spin import quiet_interrupts, spin_until_shutdown
+from ._spin import EXECUTORS, run_node
 from ._topics import STATE_QOS, STATE_TOPICS
 
 __all__ = ['ACTUATOR_TOPICS', 'RecorderNode', 'main']
@@ -65,6 +64,9 @@ class RecorderNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__('actuator_recorder', **kwargs)
+        declare(self, 'executor', 'events', "rclpy executor: 'events' (the EventsExecutor, "
+                "less CPU per message) or 'single' (the default one)", read_only=True,
+                constraints=' or '.join(EXECUTORS))
         output = declare(self, 'output', '', '.mcap path; empty: actuator_<date>_<time>.mcap '
                          'in the working directory', read_only=True) or _default_output()
         topics = declare(self, 'topics', list(ACTUATOR_TOPICS), 'topics to record '
@@ -119,25 +121,15 @@ class RecorderNode(Node):
         """Finish the file (summary and index); safe to call twice. Return a summary."""
         self.writer.finish()
         counts = ', '.join(f'{t} {n}' for t, n in sorted(self.writer.counts.items()))
-        return f'wrote {", ".join(self.writer.paths)}: {counts}'
+        self.summary = f'wrote {", ".join(self.writer.paths)}: {counts}'
+        return self.summary
 
 
 def main(args=None):
     """Record until SIGINT or SIGTERM, then finish the file."""
-    node = None
-    quiet_interrupts()  # counts and files stay exact at Ctrl-C
-    try:
-        with rclpy.init(args=args):
-            node = RecorderNode()
-            try:
-                spin_until_shutdown(node)
-            finally:
-                # After SIGINT the context is gone, so the summary goes to stderr.
-                print(node.close(), file=sys.stderr)
-    except KeyboardInterrupt:
-        pass
+    node = run_node(RecorderNode, args)
     if node is not None:
-        print(f'log written to {", ".join(node.writer.paths)}\n'
+        print(f'{node.summary}\nlog written to {", ".join(node.writer.paths)}\n'
               f'review it with: hybrid-actuator-report {node.writer.paths[0]} --plots plots',
               file=sys.stderr)
     return 0

@@ -1,0 +1,136 @@
+"""
+Publishing the plant's tick records: one thread, woken by the plant, messages reused.
+
+The thread blocks on the plant's notify pipe (the GIL is free meanwhile), takes every
+record committed since it last looked, and publishes each tick's messages in order,
+stamped with the tick's simulation time: joint_states, commands (when they changed),
+valves, the four pressures, trace, and in sim clock mode ``/clock`` last, so that every
+tick's messages are out before its clock. A stalled node process delays this thread, never
+the plant: the records wait in the ring, and go out late with their true stamps.
+
+Per record it measures the publish latency, the wall time of its joint_states publish
+minus the tick's due wall time, for ``/diagnostics``.
+"""
+
+import collections
+import threading
+import time
+
+import numpy as np
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import FluidPressure, JointState
+from std_msgs.msg import Float64MultiArray
+
+from ..simulator import COMMAND_FIELDS, MONITORED_PRESSURES, TRACE_SIGNALS, Outputs
+from ..model.dynamics import Commands
+from . import _messages as msgs
+from ._topics import STATE_QOS
+
+__all__ = ['TickPublisher', 'PRESSURE_TOPICS']
+
+#: pressure/<name> topic names and the Outputs field each carries.
+PRESSURE_TOPICS = {'chamber': 'P_ch', 'manifold': 'P_h', 'return': 'P_l',
+                   'accumulator': 'P_acc'}
+WAIT_SLICE_S = 0.1  # wall seconds between looks at the stop flag while the plant is quiet
+
+
+class TickPublisher:
+    """
+    The node's state publishers and the thread that feeds them from a PlantProcess.
+
+    ``on_plant_exit()`` is called (from the thread) if the plant exits while
+    the node did not ask it to.
+    """
+
+    def __init__(self, node, plant, clock_mode, directional_valve, on_plant_exit):
+        self.plant = plant
+        self._directional = directional_valve
+        self._on_plant_exit = on_plant_exit
+        layout = plant.facts.layout
+        self._col = {name: layout.column(name) for name in layout.SCALARS}
+        self._outputs = layout.slice('outputs')
+        self._commands = layout.slice('commands')
+        self._peaks = layout.slice('peaks')
+        self._trace_count = layout.column('trace_count')
+        self._trace = layout.slice('trace')
+        self.published = collections.Counter()  # messages sent, by resolved topic name
+        pub = node.create_publisher
+        self._joints = pub(JointState, 'joint_states', STATE_QOS)
+        self._valves = pub(JointState, 'valves', STATE_QOS)
+        # The commands in effect, stamped with the tick that applied them (on change).
+        self._commands_pub = pub(JointState, 'commands', STATE_QOS)
+        self._pressures = {name: pub(FluidPressure, f'pressure/{name}', STATE_QOS)
+                           for name in PRESSURE_TOPICS}
+        self._trace_pub = pub(Float64MultiArray, 'trace', STATE_QOS) \
+            if plant.facts.trace_every else None
+        self._clock = pub(Clock, '/clock', 10) if clock_mode == 'sim' else None
+        self._applied = None  # the command sequence last published
+        # What the diagnostics read: the latest record, this window's figures, totals.
+        self.latest = None
+        self.latencies = []  # [s], this window
+        self.window_peaks = {}
+        self.lost_reported = 0
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, name='tick_publisher', daemon=True)
+
+    def start(self):
+        """Start the thread (after the plant's clock started)."""
+        self._thread.start()
+
+    def stop(self):
+        """End the thread (before the node stops the plant: that exit is no failure)."""
+        self._stop.set()
+        self._thread.join()
+
+    def flush(self):
+        """Publish every record the plant committed and the thread did not take."""
+        self._publish_all()
+
+    def take_window(self):
+        """Return ``(latencies [s] array, {name: peak [Pa]})`` since the last call."""
+        latencies, self.latencies = self.latencies, []
+        peaks, self.window_peaks = self.window_peaks, {}
+        return np.asarray(latencies), peaks
+
+    # --- the thread -------------------------------------------------------------------
+    def _run(self):
+        while not self._stop.is_set():
+            alive = self.plant.wait(WAIT_SLICE_S)
+            self._publish_all()
+            if not alive:
+                if not self._stop.is_set():
+                    self._on_plant_exit()
+                return
+
+    def _publish_all(self):
+        for record in self.plant.take():
+            self._publish(record)
+
+    def _send(self, publisher, msg):
+        publisher.publish(msg)
+        self.published[publisher.topic_name] += 1  # only what really went out
+
+    def _publish(self, rec):
+        col = self._col
+        out = Outputs(*rec[self._outputs].tolist())
+        t = msgs.stamp(out.t)
+        self._send(self._joints, msgs.joint_states(out, t))
+        self.latencies.append(time.monotonic() - rec[col['due_wall']])
+        if rec[col['command_sequence']] != self._applied:
+            self._applied = rec[col['command_sequence']]
+            values = dict(zip(COMMAND_FIELDS, rec[self._commands].tolist()))
+            self._send(self._commands_pub,
+                       msgs.commands(Commands.make(**values, n_cases=1), t))
+        self._send(self._valves, msgs.valves(out, t, self._directional))
+        for name, field in PRESSURE_TOPICS.items():
+            self._send(self._pressures[name], msgs.pressure(getattr(out, field), t, name))
+        n = int(rec[self._trace_count])
+        if self._trace_pub is not None and n:
+            rows = rec[self._trace][:n * len(TRACE_SIGNALS)].reshape(n, len(TRACE_SIGNALS))
+            self._send(self._trace_pub, msgs.trace(rows))
+        if self._clock is not None:
+            self._send(self._clock, Clock(clock=t))
+        for name, value in zip(MONITORED_PRESSURES, rec[self._peaks].tolist()):
+            if value > self.window_peaks.get(name, -np.inf):
+                self.window_peaks[name] = value
+        self.latest = rec

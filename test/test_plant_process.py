@@ -1,0 +1,312 @@
+"""
+The plant in its own process: commands at tick boundaries, stalls, crashes, sim clock.
+
+The plant-level tests drive a PlantProcess directly (no ROS); the node-level ones run the
+real actuator_node (or test/stalling_node.py) as a subprocess and talk to it over ROS.
+"""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from hybrid_actuator_sim.model import load_preset
+from hybrid_actuator_sim.plant import PlantProcess, PlantSpec
+from hybrid_actuator_sim.simulator import ActuatorSimulator, COMMAND_FIELDS, OUTPUT_FIELDS
+
+TICK_S = 1e-3
+START = dict(frequency_hz=0.0, amplitude=0.0, external_force_n=0.0, load_mass_kg=0.0,
+             return_valve=0.0, direction=1.0)
+SLEEP_OVERSHOOT_S = 2e-3  # how late a sleeping plant may wake on a busy 2-core machine
+
+
+def _collect(plant, seconds, act=None):
+    """Take records for ``seconds`` of wall time; call ``act()`` once, halfway."""
+    chunks, end, half = [], time.monotonic() + seconds, time.monotonic() + seconds / 2
+    acted = None
+    while time.monotonic() < end:
+        plant.wait(0.05)
+        chunks.append(plant.take())
+        if act is not None and acted is None and time.monotonic() > half:
+            acted = act()
+    chunks.append(plant.take())
+    return np.vstack(chunks), acted
+
+
+@pytest.fixture
+def plant():
+    p = PlantProcess(PlantSpec(load_preset('pmn_pt'), tick_s=TICK_S, commands=START))
+    yield p
+    p.close()
+
+
+def test_a_command_applies_at_the_first_tick_boundary_after_it_arrives(plant):
+    """
+    Check the tick that first carries a command against the wall times of the write.
+
+    The plant takes the command block when it starts a tick, which in wall mode is right
+    after it committed the tick before, at that tick's due time. So the first record
+    carrying the new command is tick k with: the boundary before it (tick k-1's due time)
+    is not before the command was written (else tick k-1 would have started after the
+    write, and carried it), and it is no later than one tick plus the wake-up slack after.
+    """
+    plant.start()
+
+    def command():
+        before = time.monotonic()
+        plant.command(frequency_hz=600.0, amplitude=1.0)
+        return before, time.monotonic()
+
+    records, (before, after) = _collect(plant, 1.0, command)
+    col = plant.facts.layout.column
+    assert plant.lost == 0
+    ticks = records[:, col('tick')]
+    assert np.array_equal(ticks, np.arange(ticks[0], ticks[0] + len(ticks)))  # every tick
+    k = np.argmax(records[:, col('command_sequence')] > 0)
+    boundary = records[k - 1, col('due_wall')]  # tick k starts here
+    assert records[k - 1, col('commit_wall')] >= before - SLEEP_OVERSHOOT_S
+    assert before - SLEEP_OVERSHOOT_S <= boundary <= after + TICK_S + SLEEP_OVERSHOOT_S
+    commands = records[k, plant.facts.layout.slice('commands')]
+    assert dict(zip(COMMAND_FIELDS, commands))['frequency_hz'] == 600.0
+    assert records[k - 1, plant.facts.layout.slice('commands')][0] == 0.0
+
+
+def test_a_node_that_does_not_read_loses_no_plant_time(plant):
+    """
+    Check that the plant keeps its deadlines while nobody reads.
+
+    Nobody takes records for 1.5 s (a stalled ROS side): the plant keeps its deadlines,
+    and every record is still in the ring, due one tick apart, with simulation time
+    advancing exactly as the wall clock.
+    """
+    plant.start()
+    time.sleep(1.5)
+    records = plant.take()
+    col = plant.facts.layout.column
+    assert plant.lost == 0 and plant.shared.get('dropped') == 0
+    assert len(records) >= 1400
+    due = records[:, col('due_wall')]
+    t = records[:, col('t')]
+    assert np.allclose(np.diff(due), TICK_S, atol=1e-9)
+    assert np.allclose(due - t, due[0] - t[0], atol=1e-9)  # sim time = wall time - origin
+
+
+def test_a_refused_run_says_why_and_leaves_no_process():
+    with pytest.raises(ValueError, match='must be a whole number of steps'):
+        PlantProcess(PlantSpec(load_preset('pmn_pt'), tick_s=1.0 / 300.0, commands=START))
+
+
+def test_sim_clock_waits_for_the_reader_and_matches_a_direct_run():
+    """
+    Check back-pressure and bit-for-bit ticks in sim mode.
+
+    In sim mode the plant runs only as far ahead as the ring holds, and its ticks are
+    those of a direct ActuatorSimulator with the same commands, to the last bit.
+    """
+    spec = PlantSpec(load_preset('pmn_pt'), tick_s=TICK_S, clock_mode='sim',
+                     ring_duration_s=0.05, commands=dict(START, frequency_hz=600.0,
+                                                         amplitude=1.0))
+    plant = PlantProcess(spec)
+    try:
+        plant.start()
+        time.sleep(0.5)  # far longer than 50 ticks take
+        assert plant.shared.get('committed') == plant.facts.capacity  # waiting for us
+        records = np.vstack([plant.take() for _ in range(40) if plant.wait(1.0)])
+    finally:
+        plant.close()
+    assert plant.lost == 0
+    sim = ActuatorSimulator(spec.params, tick_s=TICK_S)
+    sim.apply_commands(**spec.commands)
+    x = plant.facts.layout.slice('outputs').start + OUTPUT_FIELDS.index('shaft_position')
+    direct = []
+    for _ in range(len(records)):
+        sim.tick()
+        direct.append(sim.outputs().shaft_position)
+    assert np.array_equal(records[:, x], direct)
+    assert records[-1, x] > 1e-3  # it pumped
+
+
+def test_a_plant_whose_parent_is_killed_exits():
+    """The plant dies with its parent even after SIGKILL (no orphan is left)."""
+    code = ('import sys, time; from hybrid_actuator_sim.model import load_preset;'
+            'from hybrid_actuator_sim.plant import PlantProcess, PlantSpec;'
+            'p = PlantProcess(PlantSpec(load_preset("pmn_pt"), commands=%r)); p.start();'
+            'print(p.pid, flush=True); time.sleep(60)' % START)
+    parent = subprocess.Popen([sys.executable, '-c', code], stdout=subprocess.PIPE, text=True)
+    try:
+        plant_pid = int(parent.stdout.readline())
+        assert _running(plant_pid)
+        parent.kill()
+        parent.wait(5)
+        assert _gone_within(plant_pid, 5.0)
+    finally:
+        parent.kill()
+        parent.wait(5)
+
+
+def _running(pid):
+    """Return whether ``pid`` runs (exists and is not a zombie)."""
+    try:
+        with open(f'/proc/{pid}/stat') as f:
+            return f.read().rsplit(')', 1)[1].split()[0] != 'Z'
+    except FileNotFoundError:
+        return False
+
+
+def _gone_within(pid, seconds):
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        if not _running(pid):
+            return True
+        time.sleep(0.05)
+    return False
+
+
+# --- through ROS ------------------------------------------------------------------------
+rclpy = pytest.importorskip('rclpy')
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus  # noqa: E402
+from sensor_msgs.msg import JointState  # noqa: E402
+from std_msgs.msg import Float64  # noqa: E402
+
+from ros_helpers import BIN, REPO, Probe, running, stamp_s  # noqa: E402
+
+NODE = os.path.join(BIN, 'actuator_node')
+CONFIG = os.path.join(REPO, 'config', 'pmn_pt.yaml')
+STALLING_NODE = [sys.executable, os.path.join(REPO, 'test', 'stalling_node.py')]
+
+
+@pytest.fixture
+def probe():
+    p = Probe('plant_probe')
+    p.record('joint_states', JointState)
+    p.record('commands', JointState)
+    p.record('/diagnostics', DiagnosticArray)
+    yield p
+    p.close()
+
+
+def _diagnostics(probe):
+    return [({kv.key: kv.value for kv in m.status[0].values}, m.status[0])
+            for _, m in probe.received['/diagnostics']]
+
+
+def _wait_running(probe):
+    probe.wait_for(lambda: len(_diagnostics(probe)) >= 1 and
+                   'plant_pid' in _diagnostics(probe)[-1][0], 30.0, 'the first /diagnostics')
+    return int(_diagnostics(probe)[-1][0]['plant_pid'])
+
+
+@pytest.mark.ros
+def test_node_command_applies_at_the_first_tick_after_it_is_published(probe, tmp_path):
+    """
+    Check, through ROS, that a command applies at the first tick after its publish.
+
+    The ``commands`` stamp T is the end of the tick that applied the command; the tick
+    started at origin + T - tick (wall), with the origin the node reports. That start is
+    after the publish, and within the transport time plus one tick of it.
+    """
+    with running(NODE, '--params-file', CONFIG, '-p', 'trace.rate:=0.0',
+                 log_path=tmp_path / 'node.log'):
+        _wait_running(probe)
+        probe.wait_for_subscribers('drive/frequency', Float64, timeout=30.0)
+        probe.spin(0.5)
+        published = time.monotonic()
+        probe.publish('drive/frequency', Float64(data=300.0))
+        probe.wait_for(lambda: any(m.position[0] == 300.0 for _, m in
+                                   probe.received['commands']), 10.0, 'the command applied')
+        probe.spin(1.2)  # a /diagnostics after it
+    applied = next(m for _, m in probe.received['commands'] if m.position[0] == 300.0)
+    origin = float(_diagnostics(probe)[-1][0]['wall_clock_origin_s'])
+    tick_start = origin + stamp_s(applied) - TICK_S
+    assert published - SLEEP_OVERSHOOT_S <= tick_start <= published + 0.05
+
+
+@pytest.mark.ros
+@pytest.mark.parametrize('kind', ['sleep', 'gil'])
+def test_a_stalled_node_process_loses_no_plant_tick(probe, tmp_path, kind):
+    """
+    Check that a stalled node process delays messages but loses no tick.
+
+    A callback stalls the node process for 200 ms at 2 s. The plant runs on: every tick
+    from the first to the last arrives, once and in order, none is dropped or lost, and
+    the ticks of the stall arrive late (the GIL case) with the latency reported.
+    """
+    with running(STALLING_NODE, '--params-file', CONFIG, '-p', f'stall.kind:={kind}',
+                 log_path=tmp_path / 'node.log'):
+        _wait_running(probe)
+        probe.wait_for(lambda: stamp_s(probe.received['joint_states'][-1][1]) > 4.0, 30.0,
+                       '4 s of simulation')
+        probe.spin(1.2)
+    stamps = np.array([stamp_s(m) for _, m in probe.received['joint_states']])
+    assert np.allclose(np.diff(stamps), TICK_S, atol=1e-9)  # complete and in order
+    values = [v for v, _ in _diagnostics(probe) if 'dropped_ticks' in v]
+    assert values[-1]['dropped_ticks'] == '0' and values[-1]['lost_messages'] == '0'
+    worst = max(float(v['publish_latency_max_ms']) for v in values)
+    assert 'stalling' in (tmp_path / 'node.log').read_text()
+    if kind == 'gil':
+        assert worst >= 150.0  # the stall's ticks went out late, and it says so
+
+
+@pytest.mark.ros
+def test_kill_9_of_the_node_leaves_no_plant_process(probe, tmp_path):
+    with running(NODE, '--params-file', CONFIG, log_path=tmp_path / 'node.log') as proc:
+        plant_pid = _wait_running(probe)
+        assert _running(plant_pid)
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(5)
+        assert _gone_within(plant_pid, 5.0)
+
+
+@pytest.mark.ros
+def test_a_plant_crash_is_an_error_and_a_nonzero_exit(probe, tmp_path):
+    with running(NODE, '--params-file', CONFIG, log_path=tmp_path / 'node.log') as proc:
+        plant_pid = _wait_running(probe)
+        os.kill(plant_pid, signal.SIGKILL)
+        probe.wait_for(lambda: _diagnostics(probe)[-1][1].level == DiagnosticStatus.ERROR,
+                       10.0, 'an ERROR /diagnostics')
+        assert proc.wait(10) == 1
+    status = _diagnostics(probe)[-1][1]
+    assert 'plant process exited unexpectedly (exit code -9)' in status.message
+
+
+@pytest.mark.ros
+def test_sim_clock_node_matches_a_direct_run_with_its_command_timeline(probe, tmp_path):
+    """
+    Check sim mode against a direct run with the command timeline from ``commands``.
+
+    Sim mode, 600 Hz full drive from the start, and a 30 N load commanded while it runs.
+    ``commands`` says at which tick each command applied; a direct ActuatorSimulator given
+    the same commands at the same ticks gives every received shaft position to the bit.
+    """
+    with running(NODE, '--params-file', CONFIG, '-p', 'clock_mode:=sim', '-p',
+                 'trace.rate:=0.0', '-p', 'drive.frequency:=600.0', '-p',
+                 'drive.amplitude:=1.0', log_path=tmp_path / 'node.log'):
+        probe.wait_for(lambda: probe.received['joint_states'], 30.0, 'joint_states')
+        probe.wait_for_subscribers('load/force', Float64, timeout=30.0)
+        probe.spin(0.3)
+        probe.publish('load/force', Float64(data=30.0))
+        probe.wait_for(lambda: len(probe.received['commands']) >= 2, 10.0, 'the load applied')
+        t_load = stamp_s(probe.received['commands'][-1][1])
+        probe.wait_for(lambda: stamp_s(probe.received['joint_states'][-1][1]) > t_load + 0.3,
+                       30.0, '0.3 s under load')
+    timeline = {round(stamp_s(m) / TICK_S): dict(zip(COMMAND_FIELDS, m.position))
+                for _, m in probe.received['commands']}
+    received = {round(stamp_s(m) / TICK_S): m.position[0]
+                for _, m in probe.received['joint_states']}
+    sim = ActuatorSimulator(load_preset('pmn_pt'), tick_s=TICK_S)
+    direct = {}
+    for k in range(1, max(received) + 1):
+        if k in timeline:
+            sim.apply_commands(**timeline[k])
+        sim.tick()
+        direct[k] = sim.outputs().shaft_position
+    assert len(timeline) == 2 and timeline[min(timeline)]['frequency_hz'] == 600.0
+    # A sim clock outruns the probe, which keeps what it can take: enough on both sides.
+    assert sum(k < round(t_load / TICK_S) for k in received) > 20
+    assert sum(k > round(t_load / TICK_S) for k in received) > 20
+    assert all(direct[k] == x for k, x in received.items())
