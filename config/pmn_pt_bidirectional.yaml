@@ -2,7 +2,8 @@
 # Run: actuator_node --ros-args --params-file config/pmn_pt_bidirectional.yaml
 # The drive starts off: publish drive/frequency [Hz] and drive/amplitude [0..1] to pump,
 # valve/direction (std_msgs/Int8) +1 to extend, -1 to retract.
-hybrid_actuator:
+# Keyed /**/hybrid_actuator so that it applies under any namespace (-r __ns:=/left_blade).
+/**/hybrid_actuator:
   ros__parameters:
     preset: pmn_pt_bidirectional
     clock_mode: wall          # 'wall' (paced to the wall clock) or 'sim' (publishes /clock)

@@ -1,7 +1,8 @@
 # actuator_node parameters for the pmn_pt_calibrated preset (config/presets/pmn_pt_calibrated.yaml).
 # Run: actuator_node --ros-args --params-file config/pmn_pt_calibrated.yaml
 # The drive starts off: publish drive/frequency [Hz] and drive/amplitude [0..1] to pump.
-hybrid_actuator:
+# Keyed /**/hybrid_actuator so that it applies under any namespace (-r __ns:=/left_blade).
+/**/hybrid_actuator:
   ros__parameters:
     preset: pmn_pt_calibrated
     clock_mode: wall          # 'wall' (paced to the wall clock) or 'sim' (publishes /clock)

@@ -1,7 +1,8 @@
 # actuator_node parameters for the terfenol_51mm_lvc5050_calibrated preset (config/presets/terfenol_51mm_lvc5050_calibrated.yaml).
 # Run: actuator_node --ros-args --params-file config/terfenol_51mm_lvc5050_calibrated.yaml
 # The drive starts off: publish drive/frequency [Hz] and drive/amplitude [0..1] to pump.
-hybrid_actuator:
+# Keyed /**/hybrid_actuator so that it applies under any namespace (-r __ns:=/left_blade).
+/**/hybrid_actuator:
   ros__parameters:
     preset: terfenol_51mm_lvc5050_calibrated
     clock_mode: wall          # 'wall' (paced to the wall clock) or 'sim' (publishes /clock)

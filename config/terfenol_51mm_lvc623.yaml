@@ -1,15 +1,12 @@
 # actuator_node parameters for the terfenol_51mm_lvc623 preset (config/presets/terfenol_51mm_lvc623.yaml).
 # Run: actuator_node --ros-args --params-file config/terfenol_51mm_lvc623.yaml
 # The drive starts off: publish drive/frequency [Hz] and drive/amplitude [0..1] to pump.
-hybrid_actuator:
+# Keyed /**/hybrid_actuator so that it applies under any namespace (-r __ns:=/left_blade).
+/**/hybrid_actuator:
   ros__parameters:
     preset: terfenol_51mm_lvc623
     clock_mode: wall          # 'wall' (paced to the wall clock) or 'sim' (publishes /clock)
-    # 500 Hz: at this preset's 5 us step the kernel leaves too little of each 1 ms tick for
-    # the ROS work on 2 cores (1000 Hz measured at RTF 0.95 with 5 % ticks dropped; 500 Hz:
-    # 1.000, none dropped). For 1 kHz state, set integrator.step 1.0e-5 (the benchmark's
-    # velocity error is then up to 3.3 % instead of 1.4 %).
-    publish_rate: 500.0       # Hz, ticks and state messages per simulated second
+    publish_rate: 1000.0      # Hz, ticks and state messages per simulated second
     integrator:
       method: staggered       # 'staggered' (real time) or 'rk4' (reference, ~400x slower)
       step: 0.0               # s; 0: the preset's real-time step (10 us PMN, 5 us Terfenol-D)

@@ -1,13 +1,12 @@
 # actuator_node parameters for the terfenol_51mm_lvc623_calibrated preset (config/presets/terfenol_51mm_lvc623_calibrated.yaml).
 # Run: actuator_node --ros-args --params-file config/terfenol_51mm_lvc623_calibrated.yaml
 # The drive starts off: publish drive/frequency [Hz] and drive/amplitude [0..1] to pump.
-hybrid_actuator:
+# Keyed /**/hybrid_actuator so that it applies under any namespace (-r __ns:=/left_blade).
+/**/hybrid_actuator:
   ros__parameters:
     preset: terfenol_51mm_lvc623_calibrated
     clock_mode: wall          # 'wall' (paced to the wall clock) or 'sim' (publishes /clock)
-    # 500 Hz: this fit runs at a 5 us step (pinned in the preset), which leaves too little
-    # of a 1 ms tick for the ROS work on 2 cores (see the Terfenol-D reference configs).
-    publish_rate: 500.0       # Hz, ticks and state messages per simulated second
+    publish_rate: 1000.0      # Hz, ticks and state messages per simulated second
     integrator:
       method: staggered       # 'staggered' (real time) or 'rk4' (reference, ~400x slower)
       step: 0.0               # s; 0: the preset's real-time step (10 us PMN, 5 us Terfenol-D)
