@@ -23,6 +23,7 @@ from std_msgs.msg import Float64MultiArray
 
 from ..simulator import COMMAND_FIELDS, MONITORED_PRESSURES, TRACE_SIGNALS, Outputs
 from ..model.dynamics import Commands
+from ..plant.priority import raise_priority
 from . import _messages as msgs
 from ._topics import STATE_QOS
 
@@ -65,11 +66,11 @@ class TickPublisher:
             if plant.facts.trace_every else None
         self._clock = pub(Clock, '/clock', 10) if clock_mode == 'sim' else None
         self._applied = None  # the command sequence last published
+        self._reused = {}  # one message per topic, refilled each tick (publish copies it)
         # What the diagnostics read: the latest record, this window's figures, totals.
         self.latest = None
         self.latencies = []  # [s], this window
         self.window_peaks = {}
-        self.lost_reported = 0
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, name='tick_publisher', daemon=True)
 
@@ -94,6 +95,9 @@ class TickPublisher:
 
     # --- the thread -------------------------------------------------------------------
     def _run(self):
+        spec = self.plant.spec
+        if spec.clock_mode == 'wall':  # just below the plant (its note says if refused)
+            raise_priority(max(spec.realtime_priority - 1, 0))
         while not self._stop.is_set():
             alive = self.plant.wait(WAIT_SLICE_S)
             self._publish_all()
@@ -114,20 +118,25 @@ class TickPublisher:
         col = self._col
         out = Outputs(*rec[self._outputs].tolist())
         t = msgs.stamp(out.t)
-        self._send(self._joints, msgs.joint_states(out, t))
+        reuse = self._reused
+        reuse['joints'] = msgs.joint_states(out, t, reuse.get('joints'))
+        self._send(self._joints, reuse['joints'])
         self.latencies.append(time.monotonic() - rec[col['due_wall']])
         if rec[col['command_sequence']] != self._applied:
             self._applied = rec[col['command_sequence']]
             values = dict(zip(COMMAND_FIELDS, rec[self._commands].tolist()))
             self._send(self._commands_pub,
                        msgs.commands(Commands.make(**values, n_cases=1), t))
-        self._send(self._valves, msgs.valves(out, t, self._directional))
+        reuse['valves'] = msgs.valves(out, t, self._directional, reuse.get('valves'))
+        self._send(self._valves, reuse['valves'])
         for name, field in PRESSURE_TOPICS.items():
-            self._send(self._pressures[name], msgs.pressure(getattr(out, field), t, name))
+            reuse[name] = msgs.pressure(getattr(out, field), t, name, reuse.get(name))
+            self._send(self._pressures[name], reuse[name])
         n = int(rec[self._trace_count])
         if self._trace_pub is not None and n:
             rows = rec[self._trace][:n * len(TRACE_SIGNALS)].reshape(n, len(TRACE_SIGNALS))
-            self._send(self._trace_pub, msgs.trace(rows))
+            reuse['trace'] = msgs.trace(rows, reuse.get('trace'))
+            self._send(self._trace_pub, reuse['trace'])
         if self._clock is not None:
             self._send(self._clock, Clock(clock=t))
         for name, value in zip(MONITORED_PRESSURES, rec[self._peaks].tolist()):

@@ -23,6 +23,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from ..integrators import METHODS
 from ..model.parameters import load_preset
 from ..plant import CLOCK_MODES, PlantProcess, PlantSpec
+from ..plant.priority import raise_priority
 from . import _messages as msgs
 from ._declare import declare, declare_physics
 from ._spin import EXECUTORS, run_node
@@ -67,6 +68,12 @@ class ActuatorNode(Node):
         # (commit wall, sim time, dropped, lost) at the last diagnostics
         self._window = None
         self._diag_timer = self.create_timer(DIAGNOSTICS_PERIOD_S, self._on_diagnostics)
+        if facts.priority_note:
+            self.get_logger().warning(facts.priority_note)
+        if self._clock_mode == 'wall':
+            # The publisher thread needs the GIL, so whichever thread holds it must not be
+            # preempted by other processes either: this (executor) thread too.
+            raise_priority(max(self.plant.spec.realtime_priority - 1, 0))
         self.plant.start()
         self._ticks.start()
         self.get_logger().info(

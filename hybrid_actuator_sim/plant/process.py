@@ -33,6 +33,7 @@ import time
 import numpy as np
 
 from ..simulator import ActuatorSimulator, COMMAND_FIELDS, MONITORED_PRESSURES, OUTPUT_FIELDS
+from .priority import raise_priority
 from .ring import STATUS, RecordLayout, SharedTicks
 from .spec import PlantFacts
 
@@ -49,24 +50,6 @@ def _die_with_parent():
         ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
     except (OSError, AttributeError):
         pass
-
-
-def _raise_priority(priority):
-    """Return '' if ``priority`` (1-99: SCHED_FIFO) was granted, else why not."""
-    if priority <= 0:
-        return ''
-    try:
-        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
-        return ''
-    except (PermissionError, OSError, AttributeError) as exc:
-        fifo = exc
-    try:
-        os.setpriority(os.PRIO_PROCESS, 0, -10)
-        return (f'realtime_priority {priority}: SCHED_FIFO not permitted ({fifo}); running '
-                'at nice -10 instead')
-    except (PermissionError, OSError) as exc:
-        return (f'realtime_priority {priority}: neither SCHED_FIFO ({fifo}) nor a raised '
-                f'nice level ({exc}) is permitted; running at normal priority')
 
 
 class _Plant:
@@ -215,7 +198,7 @@ def main():
         pickle.dump(('error', str(exc)), stdout)
         stdout.flush()
         return 2
-    note = _raise_priority(spec.realtime_priority)
+    note = raise_priority(spec.realtime_priority if spec.clock_mode == 'wall' else 0)
     pickle.dump(('ready', plant.facts(note)), stdout)
     stdout.flush()
     if not stdin.read(1):  # the node went away before starting us
