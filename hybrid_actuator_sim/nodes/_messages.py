@@ -1,5 +1,8 @@
 """Mapping the simulator's outputs to standard ROS 2 messages (SI units, REP 103)."""
 
+import array
+
+import numpy as np
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from sensor_msgs.msg import FluidPressure, JointState
@@ -21,30 +24,35 @@ def stamp(t_s):
     return Time(sec=sec, nanosec=int(round((t_s - sec) * 1e9)) % 1_000_000_000)
 
 
-def joint_states(out, time_msg):
-    """Return the output shaft and pump piston as a JointState."""
-    return JointState(header=_header(time_msg), name=['output_shaft', 'pump_piston'],
-                      position=[out.shaft_position, out.piston_position],
-                      velocity=[out.shaft_velocity, out.piston_velocity],
-                      effort=[out.hydraulic_force, out.material_force])
+def joint_states(out, time_msg, msg=None):
+    """Return the output shaft and pump piston as a JointState (filling ``msg`` if given)."""
+    if msg is None:
+        msg = JointState(name=['output_shaft', 'pump_piston'])
+    msg.header.stamp = time_msg
+    msg.position = [out.shaft_position, out.piston_position]
+    msg.velocity = [out.shaft_velocity, out.piston_velocity]
+    msg.effort = [out.hydraulic_force, out.material_force]
+    return msg
 
 
-def valves(out, time_msg, directional=False):
+def valves(out, time_msg, directional=False, msg=None):
     """
-    Return the valve positions and their rates as a JointState.
+    Return the valve positions and their rates as a JointState (filling ``msg`` if given).
 
     Reeds and return valve: opening 0..1. With a directional valve (``directional``) also
     ``directional_valve``: spool position -1 (retract) .. +1 (extend).
     """
-    names = ['discharge_reed', 'intake_reed', 'return_valve']
+    if msg is None:
+        msg = JointState(name=['discharge_reed', 'intake_reed', 'return_valve'] +
+                         (['directional_valve'] if directional else []))
+    msg.header.stamp = time_msg
     position = [out.r_out, out.r_in, out.return_valve]
     velocity = [out.rdot_out, out.rdot_in, out.return_valve_rate]
     if directional:
-        names.append('directional_valve')
         position.append(out.directional_valve)
         velocity.append(out.directional_valve_rate)
-    return JointState(header=_header(time_msg), name=names, position=position,
-                      velocity=velocity, effort=[])
+    msg.position, msg.velocity = position, velocity
+    return msg
 
 
 def commands(c, time_msg):
@@ -60,26 +68,30 @@ def commands(c, time_msg):
                       velocity=[], effort=[])
 
 
-def pressure(value_pa, time_msg, frame_id):
-    """Return a FluidPressure [Pa] (variance 0: a simulated, exact value)."""
-    msg = FluidPressure(fluid_pressure=value_pa, variance=0.0)
+def pressure(value_pa, time_msg, frame_id, msg=None):
+    """Return a FluidPressure [Pa], variance 0: a simulated, exact value (fills ``msg``)."""
+    if msg is None:
+        msg = FluidPressure(variance=0.0)
+        msg.header.frame_id = frame_id
     msg.header.stamp = time_msg
-    msg.header.frame_id = frame_id
+    msg.fluid_pressure = value_pa
     return msg
 
 
-def trace(rows):
+def trace(rows, msg=None):
     """
     Return a tick's sub-samples as Float64MultiArray, shape (samples, signals).
 
     ``layout.dim[1].label`` lists the signal names in column order (SI units):
-    ``t,x_L,v_L,P_ch,P_h,P_l,P_acc,r_out,r_in,V``.
+    ``t,x_L,v_L,P_ch,P_h,P_l,P_acc,r_out,r_in,V``. Fills ``msg`` if given.
     """
     n, m = rows.shape
-    msg = Float64MultiArray()
-    msg.layout.dim = [MultiArrayDimension(label='sample', size=n, stride=n * m),
-                      MultiArrayDimension(label=','.join(TRACE_SIGNALS), size=m, stride=m)]
-    msg.data = rows.ravel().tolist()
+    if msg is None or msg.layout.dim[0].size != n:
+        msg = Float64MultiArray()
+        msg.layout.dim = [MultiArrayDimension(label='sample', size=n, stride=n * m),
+                          MultiArrayDimension(label=','.join(TRACE_SIGNALS), size=m,
+                                              stride=m)]
+    msg.data = array.array('d', np.ascontiguousarray(rows, dtype=np.float64).tobytes())
     return msg
 
 
