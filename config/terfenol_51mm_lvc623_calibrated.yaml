@@ -6,6 +6,7 @@
   ros__parameters:
     preset: terfenol_51mm_lvc623_calibrated
     clock_mode: wall          # 'wall' (paced to the wall clock) or 'sim' (publishes /clock)
+    realtime_priority: 10     # plant process SCHED_FIFO priority (one warning where refused)
     publish_rate: 1000.0      # Hz, ticks and state messages per simulated second
     integrator:
       method: staggered       # 'staggered' (real time) or 'rk4' (reference, ~400x slower)
