@@ -1,0 +1,191 @@
+"""
+The node as people use it: actuator_node, recorder_node and the example controller, 60 s.
+
+For each config (every shipped ``config/*.yaml``, or those given): start the recorder
+(default topics), the node with a 2 kg hung load, and ``examples/position_controller.py``
+stepping through a setpoint sequence; stop all after DURATION seconds of wall time; read
+the recorded MCAP and print:
+
+- the real-time factor over the run (joint_states stamps against their reception times)
+  and the plant's worst 1 s window (its ``/diagnostics``);
+- dropped ticks and overruns (ticks the plant computed past their due time);
+- the longest gap between consecutive joint_states stamps;
+- the node's publish latency (wall publish time minus the tick's due time), p50 / p99 /
+  max, aggregated over its 1 s windows (median of p50s, worst p99, worst max), and the
+  delivery latency to the recorder (reception minus due time) from the log itself;
+- messages published (the node's count at exit) against messages recorded, per topic.
+
+Usage::
+
+    python benchmarks/node_scenario.py [CONFIG.yaml ...] [--duration 60] [--burn]
+
+``--burn`` adds a CPU burner pinned to core 1 for the whole run (figures only);
+``-p NAME:=VALUE`` passes a further parameter to actuator_node.
+"""
+
+import argparse
+import glob
+import os
+import re
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'test'))
+os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+os.environ.setdefault('ROS_DOMAIN_ID', str(150 + os.getpid() % 50))
+
+from ros_helpers import BIN, REPO, ros_env  # noqa: E402
+
+from hybrid_actuator_sim.logs.reader import read_messages  # noqa: E402
+
+SEQUENCE = '[0.02, 0.045, 0.01, 0.03, 0.05, 0.015, 0.04, 0.025, 0.055, 0.01, 0.035, 0.02]'
+DWELL_S = 5.0
+STATE_TOPICS = ('/joint_states', '/valves', '/commands', '/pressure/chamber',
+                '/pressure/manifold', '/pressure/return', '/pressure/accumulator', '/trace')
+
+
+def _start(cmd, log):
+    return subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=ros_env(),
+                            cwd=REPO, start_new_session=True)
+
+
+def _stop(proc):
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+        try:
+            proc.wait(20)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(5)
+    return proc.returncode
+
+
+def run(config, duration, folder, node_args=()):
+    """Run the scenario for one config; return the MCAP path and the node's log text."""
+    name = os.path.splitext(os.path.basename(config))[0]
+    mcap = os.path.join(folder, f'{name}.mcap')
+    logs = {k: open(os.path.join(folder, f'{name}.{k}.log'), 'wb')
+            for k in ('recorder', 'node', 'controller')}
+    procs = []
+    try:
+        procs.append(_start([os.path.join(BIN, 'recorder_node'), '--ros-args', '-p',
+                             f'output:={mcap}'], logs['recorder']))
+        time.sleep(2.0)  # the recorder's subscriptions first, so it holds every command
+        procs.append(_start([os.path.join(BIN, 'actuator_node'), '--ros-args',
+                             '--params-file', config, '-p', 'load.mass:=2.0',
+                             *node_args], logs['node']))
+        time.sleep(2.0)
+        procs.append(_start([sys.executable, os.path.join(REPO, 'examples',
+                                                          'position_controller.py'),
+                             '--ros-args', '-p', f'sequence:={SEQUENCE}', '-p',
+                             f'dwell:={DWELL_S}'], logs['controller']))
+        time.sleep(duration)
+        cpu = _cpu_shares(procs, duration)
+    finally:
+        for proc in reversed(procs):  # controller, node (its counts), recorder last
+            time.sleep(0.5)
+            _stop(proc)
+        for fh in logs.values():
+            fh.close()
+    with open(os.path.join(folder, f'{name}.node.log'), encoding='utf-8') as fh:
+        return mcap, fh.read(), cpu
+
+
+def _cpu_seconds(pid):
+    with open(f'/proc/{pid}/stat') as fh:
+        fields = fh.read().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
+def _cpu_shares(procs, duration):
+    """Return 'name x.xx cores' over the run for the recorder, node, plant, controller."""
+    recorder, node, controller = (p.pid for p in procs)
+    plant = int(subprocess.run(['pgrep', '-P', str(node)], capture_output=True,
+                               text=True).stdout.split()[0])
+    named = (('recorder', recorder), ('node', node), ('plant', plant),
+             ('controller', controller))
+    return ', '.join(f'{n} {_cpu_seconds(pid) / duration:.2f}' for n, pid in named)
+
+
+def _published(node_log):
+    line = re.search(r'actuator_node: published (.*); plant lost (\d+)', node_log)
+    counts = dict((t, int(n)) for t, n in re.findall(r'(/\S+) (\d+)', line.group(1)))
+    return counts, int(line.group(2))
+
+
+def analyse(mcap, node_log, mono_to_real):
+    """Return the figures of the module text, as printable lines."""
+    stamps, received, diags, counts = [], [], [], {}
+    for topic, log_ns, _, msg in read_messages(mcap):
+        counts[topic] = counts.get(topic, 0) + 1
+        if topic == '/joint_states':
+            stamps.append(msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9)
+            received.append(log_ns * 1e-9)
+        elif topic == '/diagnostics':
+            values = {kv.key: kv.value for kv in msg.status[0].values}
+            if 'real_time_factor' in values:
+                diags.append(values)
+    stamps, received = np.array(stamps), np.array(received)
+    rtf = (stamps[-1] - stamps[0]) / (received[-1] - received[0])
+    windows = [float(d['real_time_factor']) for d in diags[1:]]
+    last = diags[-1]
+    p50 = np.median([float(d['publish_latency_p50_ms']) for d in diags])
+    p99 = max(float(d['publish_latency_p99_ms']) for d in diags)
+    top = max(float(d['publish_latency_max_ms']) for d in diags)
+    origin = float(last['wall_clock_origin_s']) + mono_to_real
+    delivery = (received - (origin + stamps)) * 1e3
+    published, lost = _published(node_log)
+    lines = [f'  real-time factor over the run {rtf:.4f}; plant, worst 1 s window '
+             f'{min(windows):.3f} (of {len(windows)})',
+             f'  dropped ticks {last["dropped_ticks"]}, overruns {last["overruns"]}, ring '
+             f'lost {lost}',
+             f'  longest gap between joint_states stamps {np.diff(stamps).max() * 1e3:.3f} ms',
+             f'  publish latency p50 {p50:.3f} ms, p99 {p99:.3f} ms, max {top:.3f} ms',
+             f'  delivery latency to the recorder p50 {np.percentile(delivery, 50):.3f} ms, '
+             f'p99 {np.percentile(delivery, 99):.3f} ms, max {delivery.max():.3f} ms']
+    missing = {t: published.get(t, 0) - counts.get(t, 0) for t in STATE_TOPICS
+               if t in published}
+    lines.append('  published vs recorded: ' + ', '.join(
+        f'{t} {published[t]}/{counts.get(t, 0)}' for t in STATE_TOPICS if t in published))
+    lines.append(f'  messages lost by the recorder: {sum(missing.values())}')
+    return lines
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
+    parser.add_argument('configs', nargs='*')
+    parser.add_argument('--duration', type=float, default=60.0)
+    parser.add_argument('--burn', action='store_true')
+    parser.add_argument('-p', dest='node_params', action='append', default=[],
+                        metavar='NAME:=VALUE', help='a further actuator_node parameter')
+    args = parser.parse_args()
+    configs = args.configs or sorted(glob.glob(os.path.join(REPO, 'config', '*.yaml')))
+    mono_to_real = time.time() - time.monotonic()
+    burner = None
+    if args.burn:
+        burner = subprocess.Popen([sys.executable, '-c', 'import os; os.sched_setaffinity(0, '
+                                   '{1}); exec("while True: pass")'])
+    print(f'node_scenario: actuator_node + recorder_node + position_controller (2 kg, '
+          f'{SEQUENCE.count(",") + 1} setpoints, {DWELL_S:g} s each), {args.duration:g} s '
+          f'wall each, {os.cpu_count()} cores{", CPU burner on core 1" if burner else ""}')
+    try:
+        with tempfile.TemporaryDirectory() as folder:
+            for config in configs:
+                mcap, node_log, cpu = run(config, args.duration, folder,
+                                          [a for p in args.node_params for a in ('-p', p)])
+                print(f'{os.path.basename(config)}: cores used: {cpu}')
+                for line in analyse(mcap, node_log, mono_to_real):
+                    print(line, flush=True)
+    finally:
+        if burner is not None:
+            burner.kill()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
