@@ -29,7 +29,7 @@ NODE = os.path.join(BIN, 'actuator_node')
 RECORDER = os.path.join(BIN, 'recorder_node')
 CONFIG = os.path.join(REPO, 'config', 'pmn_pt.yaml')
 STATE_TOPICS = ('/joint_states', '/valves', '/pressure/chamber', '/pressure/manifold',
-                '/pressure/return', '/pressure/accumulator', '/trace')
+                '/pressure/return', '/pressure/accumulator', '/trace')  # trace: no header
 
 
 def _wait_recording(log_path, timeout=20.0):
@@ -96,6 +96,24 @@ def _stamps(path, topic):
             for t, _, _, m in read_messages(path, topics=[topic]) if t == topic]
 
 
+def _tick_stamps(path, topic):
+    """Return a state topic's tick stamps [ns]; trace's from its first sample's time."""
+    if topic != '/trace':
+        return _stamps(path, topic)
+    return [(int(m.data[0] // 1e-3) + 1) * 1_000_000
+            for t, _, _, m in read_messages(path, topics=[topic]) if t == topic]
+
+
+def _expected(published, first_stamp_ns):
+    """
+    Return how many of ``published`` ticks a recorder that matched at its first one holds.
+
+    State topics are volatile (nodes/_topics.py): a recorder gets every tick from its
+    match on, 1-2 s after the node started. The node counts ticks from t = 1 ms.
+    """
+    return published - (round(first_stamp_ns / 1_000_000) - 1)
+
+
 def test_split_files_each_read_alone_and_lose_nothing(split_run):
     published, files, commands = split_run
     assert len(files) >= 3
@@ -105,7 +123,7 @@ def test_split_files_each_read_alone_and_lose_nothing(split_run):
         stamps += _stamps(f, '/joint_states')
     steps = set(np.diff(stamps))
     assert steps == {1_000_000}  # ns: every 1 kHz tick, none missing, none twice
-    assert len(stamps) == published['/joint_states']  # the node's own count
+    assert len(stamps) == _expected(published['/joint_states'], stamps[0])  # the node's count
     inputs = sum(1 for f in files for t, *_ in read_messages(f) if t.startswith('/drive/'))
     assert inputs == len(commands)
 
@@ -207,7 +225,8 @@ def test_killed_recorder_leaves_every_complete_chunk_recoverable(tmp_path):
     stamps = [m.header.stamp.sec * 10 ** 9 + m.header.stamp.nanosec
               for t, _, _, m in recovered if t == '/joint_states']
     assert set(np.diff(stamps)) == {1_000_000}  # a gap-free prefix of the run
-    assert len(stamps) > published['/joint_states'] - 200  # at most the last 32 KiB chunk
+    # At most the last 32 KiB chunk is missing.
+    assert len(stamps) > _expected(published['/joint_states'], stamps[0]) - 200
     s = summarize(load_log(path))  # the report reads it too
     assert not s['complete'] and s['counts']['/joint_states'] == len(stamps)
 
@@ -251,6 +270,9 @@ def test_sixty_seconds_at_1khz_loses_no_message(tmp_path):
     # says so in /diagnostics); what is tested here is that the recorder drops none.
     assert published['/joint_states'] > 40_000
     for topic in STATE_TOPICS:
-        assert counts[topic] == published[topic], topic
-    assert set(np.diff(_stamps(path, '/joint_states'))) == {1_000_000}
+        stamps = _tick_stamps(path, topic)
+        assert set(np.diff(stamps)) == {1_000_000}, topic
+        assert counts[topic] == _expected(published[topic], stamps[0]), topic
+    # commands are transient-local: every change from the first tick on.
+    assert _stamps(path, '/commands')[0] == 1_000_000
     assert counts['/drive/amplitude'] == 1 and counts['/drive/frequency'] == 1

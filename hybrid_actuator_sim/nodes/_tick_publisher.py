@@ -17,6 +17,7 @@ import threading
 import time
 
 import numpy as np
+from rclpy.duration import Duration
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, JointState
 from std_msgs.msg import Float64MultiArray
@@ -25,7 +26,7 @@ from ..simulator import COMMAND_FIELDS, MONITORED_PRESSURES, TRACE_SIGNALS, Outp
 from ..model.dynamics import Commands
 from ..plant.priority import raise_priority
 from . import _messages as msgs
-from ._topics import STATE_QOS
+from ._topics import COMMANDS_QOS, STATE_QOS
 
 __all__ = ['TickPublisher', 'PRESSURE_TOPICS']
 
@@ -33,6 +34,7 @@ __all__ = ['TickPublisher', 'PRESSURE_TOPICS']
 PRESSURE_TOPICS = {'chamber': 'P_ch', 'manifold': 'P_h', 'return': 'P_l',
                    'accumulator': 'P_acc'}
 WAIT_SLICE_S = 0.1  # wall seconds between looks at the stop flag while the plant is quiet
+FLUSH_ACK_S = 1.0  # wall seconds the last messages may take to be acknowledged at exit
 
 
 class TickPublisher:
@@ -59,7 +61,7 @@ class TickPublisher:
         self._joints = pub(JointState, 'joint_states', STATE_QOS)
         self._valves = pub(JointState, 'valves', STATE_QOS)
         # The commands in effect, stamped with the tick that applied them (on change).
-        self._commands_pub = pub(JointState, 'commands', STATE_QOS)
+        self._commands_pub = pub(JointState, 'commands', COMMANDS_QOS)
         self._pressures = {name: pub(FluidPressure, f'pressure/{name}', STATE_QOS)
                            for name in PRESSURE_TOPICS}
         self._trace_pub = pub(Float64MultiArray, 'trace', STATE_QOS) \
@@ -84,8 +86,18 @@ class TickPublisher:
         self._thread.join()
 
     def flush(self):
-        """Publish every record the plant committed and the thread did not take."""
+        """
+        Publish every record the plant committed and the thread did not take.
+
+        Then wait (up to FLUSH_ACK_S in all) until the reliable subscribers acknowledged
+        them, so the last ticks reach a recorder before the node's participant is gone.
+        """
         self._publish_all()
+        end = time.monotonic() + FLUSH_ACK_S
+        for pub in (self._joints, self._valves, self._commands_pub, self._trace_pub,
+                    *self._pressures.values()):
+            if pub is not None:
+                pub.wait_for_all_acked(Duration(seconds=max(end - time.monotonic(), 0.0)))
 
     def take_window(self):
         """Return ``(latencies [s] array, {name: peak [Pa]})`` since the last call."""

@@ -1,19 +1,28 @@
 """
-The QoS of actuator_node's state topics, shared by the node and the recorder.
+The QoS of actuator_node's output topics, chosen per topic, shared by node and recorder.
 
-Reliable, and transient-local with 5 s of history at 1 kHz: a subscriber whose discovery
-takes a while (1-2 s with several participants here) still gets every sample from the
-first tick on, if it asks for transient-local too, as the recorder does. Volatile
-subscribers (controllers, plotters) match as usual.
+- **State topics** (joint_states, valves, pressure/*, trace): reliable and volatile, with
+  1000 samples (1 s at 1 kHz) of send history for a reader that lags. A subscriber gets
+  current samples from its match on: ``ros2 topic echo`` (which copies the publisher's
+  QoS), PlotJuggler and a controller see now, not seconds ago, and nothing old floods in.
+  A recorder gets every sample from its match on (1-2 s after the node starts, here).
+- **commands**: reliable and transient-local, the last 100 changes. It is the complete
+  record of what the device ran, on change and stamped with the tick that applied each, so
+  a recorder started with the node holds every command from the first tick although it
+  matched later. A late subscriber gets at most 100 old ones (``echo --once`` prints the
+  oldest of them; ``--qos-durability volatile`` waits for the next).
 """
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-__all__ = ['STATE_TOPICS', 'STATE_QOS']
+__all__ = ['STATE_TOPICS', 'STATE_QOS', 'COMMANDS_QOS']
 
 #: The actuator's state topics (relative names), all published with STATE_QOS.
-STATE_TOPICS = ('joint_states', 'valves', 'commands', 'pressure/chamber', 'pressure/manifold',
+STATE_TOPICS = ('joint_states', 'valves', 'pressure/chamber', 'pressure/manifold',
                 'pressure/return', 'pressure/accumulator', 'trace')
-STATE_QOS = QoSProfile(depth=5000, history=HistoryPolicy.KEEP_LAST,
+STATE_QOS = QoSProfile(depth=1000, history=HistoryPolicy.KEEP_LAST,
                        reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
+                       durability=DurabilityPolicy.VOLATILE)
+COMMANDS_QOS = QoSProfile(depth=100, history=HistoryPolicy.KEEP_LAST,
+                          reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.TRANSIENT_LOCAL)

@@ -14,13 +14,12 @@ import sys
 import time
 
 from rclpy.node import Node
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from ..logs.schemas import has_header, message_definition
 from ..logs.writer import COMPRESSIONS, McapLogWriter, header_stamp_ns
 from ._declare import declare
 from ._spin import EXECUTORS, run_node
-from ._topics import STATE_QOS, STATE_TOPICS
+from ._topics import COMMANDS_QOS, STATE_QOS
 
 __all__ = ['ACTUATOR_TOPICS', 'RecorderNode', 'main']
 
@@ -41,10 +40,9 @@ ACTUATOR_TOPICS = {
     '/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray',
     '/clock': 'rosgraph_msgs/msg/Clock',
 }
-#: Every topic but the actuator's state topics (STATE_QOS: their history from before
-#: discovery completed) is recorded volatile, which matches anyone's publisher.
-QOS = QoSProfile(depth=1000, history=HistoryPolicy.KEEP_LAST,
-                 reliability=ReliabilityPolicy.RELIABLE)
+#: Every topic but ``commands`` (COMMANDS_QOS: its history from before discovery
+#: completed) is recorded reliable and volatile, which matches anyone's publisher.
+QOS = STATE_QOS
 DISCOVERY_PERIOD_S = 0.5  # how often to look for configured topics not yet subscribed
 
 
@@ -90,7 +88,7 @@ class RecorderNode(Node):
         for resolved, name in self._wanted.items():
             if name in ACTUATOR_TOPICS:
                 self._subscribe(resolved, ACTUATOR_TOPICS[name],
-                                STATE_QOS if name in STATE_TOPICS else QOS)
+                                COMMANDS_QOS if name == 'commands' else QOS)
         self.create_timer(DISCOVERY_PERIOD_S, self._on_discovery)
         self.get_logger().info(f'recording {len(self._wanted)} topics to {self.output}')
 
