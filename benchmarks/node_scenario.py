@@ -13,7 +13,9 @@ the recorded MCAP and print:
 - the node's publish latency (wall publish time minus the tick's due time), p50 / p99 /
   max, aggregated over its 1 s windows (median of p50s, worst p99, worst max), and the
   delivery latency to the recorder (reception minus due time) from the log itself;
-- messages published (the node's count at exit) against messages recorded, per topic.
+- messages recorded against those published (the node's count at exit) from the
+  recorder's first tick on: state topics are volatile, so ticks before the recorder
+  matched are not its loss; ``commands`` is transient-local and complete.
 
 Usage::
 
@@ -45,6 +47,7 @@ from hybrid_actuator_sim.logs.reader import read_messages  # noqa: E402
 
 SEQUENCE = '[0.02, 0.045, 0.01, 0.03, 0.05, 0.015, 0.04, 0.025, 0.055, 0.01, 0.035, 0.02]'
 DWELL_S = 5.0
+TICK_S = 1e-3  # every shipped config publishes at 1 kHz
 STATE_TOPICS = ('/joint_states', '/valves', '/commands', '/pressure/chamber',
                 '/pressure/manifold', '/pressure/return', '/pressure/accumulator', '/trace')
 
@@ -120,9 +123,13 @@ def _published(node_log):
 
 def analyse(mcap, node_log, mono_to_real):
     """Return the figures of the module text, as printable lines."""
-    stamps, received, diags, counts = [], [], [], {}
+    stamps, received, diags, counts, first_tick = [], [], [], {}, {}
     for topic, log_ns, _, msg in read_messages(mcap):
         counts[topic] = counts.get(topic, 0) + 1
+        if topic in STATE_TOPICS and topic not in first_tick:
+            t = msg.data[0] if topic == '/trace' else \
+                msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+            first_tick[topic] = int(t / TICK_S + 1e-6) + (topic == '/trace')
         if topic == '/joint_states':
             stamps.append(msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9)
             received.append(log_ns * 1e-9)
@@ -148,11 +155,14 @@ def analyse(mcap, node_log, mono_to_real):
              f'  publish latency p50 {p50:.3f} ms, p99 {p99:.3f} ms, max {top:.3f} ms',
              f'  delivery latency to the recorder p50 {np.percentile(delivery, 50):.3f} ms, '
              f'p99 {np.percentile(delivery, 99):.3f} ms, max {delivery.max():.3f} ms']
-    missing = {t: published.get(t, 0) - counts.get(t, 0) for t in STATE_TOPICS
-               if t in published}
-    lines.append('  published vs recorded: ' + ', '.join(
-        f'{t} {published[t]}/{counts.get(t, 0)}' for t in STATE_TOPICS if t in published))
-    lines.append(f'  messages lost by the recorder: {sum(missing.values())}')
+    # State topics are volatile: the recorder holds every tick from its first (its match).
+    # commands is transient-local: all of it.
+    expected = {t: published[t] - (first_tick[t] - 1 if t != '/commands' else 0)
+                for t in STATE_TOPICS if t in published and t in first_tick}
+    lines.append('  recorded / expected from the recorder\'s first tick (published): ' + ', '.join(
+        f'{t} {counts.get(t, 0)}/{n} ({published[t]})' for t, n in expected.items()))
+    lines.append(f'  messages lost by the recorder: '
+                 f'{sum(n - counts.get(t, 0) for t, n in expected.items())}')
     return lines
 
 
