@@ -26,7 +26,7 @@ from ..plant import CLOCK_MODES, PlantProcess, PlantSpec
 from ..plant.priority import raise_priority
 from . import _messages as msgs
 from ._declare import declare, declare_physics
-from ._spin import EXECUTORS, run_node
+from ._spin import EXECUTORS, exit_process, run_node
 from ._tick_publisher import TickPublisher
 
 __all__ = ['ActuatorNode', 'main']
@@ -49,10 +49,12 @@ class ActuatorNode(Node):
         self.plant = self._start_plant()
         facts = self.plant.facts
         self.limits = facts.limits
+        self._start_commands = dict(self.plant.spec.commands)
         try:  # the start frequency, against the highest the step resolves
-            self.limits.frequency(self.plant.spec.commands['frequency_hz'])
+            self.limits.frequency(self._start_commands['frequency_hz'])
         except ValueError as exc:
             self.get_logger().error(f'parameter drive.frequency: {exc}; starting at 0 Hz')
+            self._start_commands['frequency_hz'] = 0.0
             self.plant.command(frequency_hz=0.0)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self._last_refusal = {}
@@ -203,13 +205,20 @@ class ActuatorNode(Node):
         self._command('valve/direction', 'direction', self.limits.direction, msg)
 
     def _on_reset(self, request, response):
+        note = ''
+        rec = self._ticks.latest
+        if rec is not None and rec[self.plant.facts.layout.column('healthy')] != 1.0:
+            # It diverged under the commands in effect: they would diverge it again.
+            self.plant.command(**self._start_commands)
+            note = '; commands back to their start values (the last ones diverged)'
         request_number = self.plant.request_reset()
         end = time.monotonic() + RESET_WAIT_S
         while (t := self.plant.reset_time(request_number)) is None and time.monotonic() < end:
             time.sleep(self.plant.facts.tick_s / 4)
         response.success = t is not None
-        response.message = (f'reset to the rest state at t = {t:.6f} s' if t is not None else
-                            f'the plant did not confirm the reset within {RESET_WAIT_S:g} s')
+        response.message = (f'reset to the rest state at t = {t:.6f} s{note}' if t is not None
+                            else f'the plant did not confirm the reset within '
+                            f'{RESET_WAIT_S:g} s')
         return response
 
     def _on_plant_exit(self):
@@ -250,6 +259,10 @@ class ActuatorNode(Node):
                   'publish_latency_p50_ms': f'{p50:.3f}',
                   'publish_latency_p99_ms': f'{p99:.3f}',
                   'publish_latency_max_ms': f'{top:.3f}',
+                  # the same over the whole run (quantiles to 0.1 ms)
+                  'publish_latency_run_p50_ms': f'{self._ticks.run_latency_ms(0.5):.1f}',
+                  'publish_latency_run_p99_ms': f'{self._ticks.run_latency_ms(0.99):.1f}',
+                  'publish_latency_run_max_ms': f'{self._ticks.latency_max * 1e3:.3f}',
                   'mass_balance_error': f'{balance:.3e}',
                   'pressure_rating_pa': f'{facts.pressure_rating_pa:.6g}',
                   **{f'peak_{name}_pa': f'{value:.6g}' for name, value in peaks.items()},
@@ -276,12 +289,10 @@ class ActuatorNode(Node):
 def main(args=None):
     """Run the actuator node until Ctrl-C or SIGTERM; exit 1 if its plant process died."""
     node = run_node(ActuatorNode, args)
-    if node is not None:
-        counts = ', '.join(f'{t} {n}' for t, n in sorted(node.published.items()))
-        print(f'actuator_node: published {counts}; plant lost {node.plant.lost} records',
-              file=sys.stderr)
-        return node.exit_code
-    return 0
+    counts = ', '.join(f'{t} {n}' for t, n in sorted(node.published.items()))
+    print(f'actuator_node: published {counts}; plant lost {node.plant.lost} records',
+          file=sys.stderr)
+    exit_process(node.exit_code)
 
 
 if __name__ == '__main__':  # pragma: no cover

@@ -18,7 +18,7 @@ from rclpy.node import Node
 from ..logs.schemas import has_header, message_definition
 from ..logs.writer import COMPRESSIONS, McapLogWriter, header_stamp_ns
 from ._declare import declare
-from ._spin import EXECUTORS, run_node
+from ._spin import EXECUTORS, StartupError, exit_process, run_node
 from ._topics import COMMANDS_QOS, STATE_QOS
 
 __all__ = ['ACTUATOR_TOPICS', 'RecorderNode', 'main']
@@ -77,11 +77,23 @@ class RecorderNode(Node):
                              '(0: never)', 0, 1 << 40, read_only=True)
         split_duration = declare(self, 'split.duration', 0.0, 'start a new file after this '
                                  'many seconds (0: never)', 0.0, 1e7, read_only=True)
+        overwrite = declare(self, 'overwrite', False, 'replace an existing output file; '
+                            'false: write <name>_<n>.mcap beside it instead', read_only=True)
         try:
-            self.writer = McapLogWriter(output, compression, chunk, split_size, split_duration)
-        except ValueError as exc:
-            self.get_logger().error(f'{exc}; using zstd, 1 MiB chunks, no split')
-            self.writer = McapLogWriter(output)
+            try:
+                self.writer = McapLogWriter(output, compression, chunk, split_size,
+                                            split_duration, overwrite)
+            except ValueError as exc:
+                self.get_logger().error(f'{exc}; using zstd, 1 MiB chunks, no split')
+                self.writer = McapLogWriter(output, overwrite=overwrite)
+        except OSError as exc:
+            raise StartupError(f'output {output}: cannot write it ({exc.strerror or exc}); '
+                               'give a writable .mcap path') from None
+        if os.path.abspath(self.writer.paths[0]) != os.path.abspath(output):
+            self.get_logger().warning(f'output {output} exists: writing '
+                                      f'{self.writer.paths[0]} instead (overwrite:=true '
+                                      'replaces it)')
+        output = self.writer.paths[0]
         self.output = os.path.abspath(output)
         self._wanted = {self.resolve_topic_name(t): t for t in topics}
         self._subs = {}
@@ -126,11 +138,10 @@ class RecorderNode(Node):
 def main(args=None):
     """Record until SIGINT or SIGTERM, then finish the file."""
     node = run_node(RecorderNode, args)
-    if node is not None:
-        print(f'{node.summary}\nlog written to {", ".join(node.writer.paths)}\n'
-              f'review it with: hybrid-actuator-report {node.writer.paths[0]} --plots plots',
-              file=sys.stderr)
-    return 0
+    print(f'{node.summary}\nlog written to {", ".join(node.writer.paths)}\n'
+          f'review it with: hybrid-actuator-report {node.writer.paths[0]} --plots plots',
+          file=sys.stderr)
+    exit_process(0)
 
 
 if __name__ == '__main__':  # pragma: no cover
