@@ -3,13 +3,15 @@ Declaring ROS parameters with descriptors, and refusing bad values with a clear 
 
 A value from the YAML or the command line that is out of range or of the wrong type is
 refused with one ERROR line naming the parameter, the value and the allowed range; the
-parameter then keeps its default, so the node still starts.
+parameter then keeps its default, so the node still starts. An integer given for a float
+parameter is taken as that float.
 """
 
 import math
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+from rclpy.parameter import Parameter
 
 from ..model.parameters import parameter_info
 
@@ -33,6 +35,8 @@ def declare(node, name, default, description, low=None, high=None, read_only=Fal
     """Declare ``name`` with a descriptor; on a bad override log it and keep the default."""
     kind = type(default)
     d = _descriptor(description, low, high, kind, read_only, constraints)
+    if kind is float:
+        _accept_integer(node, name)
     try:
         return node.declare_parameter(name, default, d).value
     except (InvalidParameterValueException, InvalidParameterTypeException) as exc:
@@ -41,6 +45,19 @@ def declare(node, name, default, description, low=None, high=None, read_only=Fal
         node.get_logger().error(f'parameter {name}: refused ({exc}); allowed {allowed}; '
                                 f'using the default {default!r}')
         return node.declare_parameter(name, default, d, ignore_override=True).value
+
+
+def _accept_integer(node, name):
+    """
+    Turn an integer override of a float parameter into the float (``publish_rate: 500``).
+
+    rclpy types a YAML ``500`` or ``-p publish_rate:=500`` as an integer and refuses it for
+    a double parameter; a user means 500.0. The overrides are rclpy's own table.
+    """
+    overrides = getattr(node, '_parameter_overrides', {})
+    given = overrides.get(name)
+    if given is not None and type(given.value) is int:
+        overrides[name] = Parameter(name, value=float(given.value))
 
 
 def declare_physics(node, params):
