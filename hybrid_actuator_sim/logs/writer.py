@@ -39,7 +39,7 @@ class McapLogWriter:
     """
 
     def __init__(self, path, compression='zstd', chunk_size=1 << 20, split_size_bytes=0,
-                 split_duration_s=0.0):
+                 split_duration_s=0.0, overwrite=False):
         from mcap.writer import CompressionType
 
         if compression not in COMPRESSIONS:
@@ -54,6 +54,8 @@ class McapLogWriter:
         self.chunk_size = int(chunk_size)
         self.split_size = int(split_size_bytes)
         self.split_ns = int(split_duration_s * 1e9)
+        self.overwrite = bool(overwrite)
+        path = self._free(path)  # the first file names the series
         self.base, self.ext = os.path.splitext(path)
         self.ext = self.ext or '.mcap'
         self.paths = []
@@ -103,9 +105,19 @@ class McapLogWriter:
                                else publish_time_ns)
         self.counts[topic] += 1
 
+    def _free(self, path):
+        """Return ``path``, or unless overwriting, ``<stem>_<n><ext>``: the first not taken."""
+        if self.overwrite or not os.path.exists(path):
+            return path
+        stem, ext = os.path.splitext(path)
+        n = 1
+        while os.path.exists(f'{stem}_{n}{ext}'):
+            n += 1
+        return f'{stem}_{n}{ext}'
+
     def _roll(self):
         self._close_file()
-        self._open(f'{self.base}_{len(self.paths):04d}{self.ext}')
+        self._open(self._free(f'{self.base}_{len(self.paths):04d}{self.ext}'))
 
     def _close_file(self):
         if self._file is not None:
