@@ -50,13 +50,21 @@ class CommandLimits:
     step_s: float  # the integrator step [s], named in the frequency refusal
     has_return_valve: bool
     has_directional_valve: bool
+    max_force_n: float = math.inf  # |external force| allowed [N]
 
     @classmethod
     def of(cls, params, derived, step_s):
-        """Return the limits of a run of ``params`` at integrator step ``step_s`` [s]."""
+        """
+        Return the limits of a run of ``params`` at integrator step ``step_s`` [s].
+
+        The external force may reach twice the one that holds the cylinder at its rated
+        pressure, 2 P_rated A_o (``physics.pressure_rating``): an overload stays testable
+        (/diagnostics warns past the rating), a force of no hardware (1e12 N) is refused.
+        """
         return cls(max_frequency_hz=1.0 / (MIN_STEPS_PER_CYCLE * step_s), step_s=step_s,
                    has_return_valve=params.return_valve_diameter > 0.0,
-                   has_directional_valve=derived.layout.has_directional_valve)
+                   has_directional_valve=derived.layout.has_directional_valve,
+                   max_force_n=2.0 * derived.P_rated * derived.A_o)
 
     def frequency(self, frequency_hz):
         """Check a pumping frequency f [Hz]; 0 stops the drive."""
@@ -77,8 +85,10 @@ class CommandLimits:
     def force(self, force_n):
         """Check an external force on the shaft [N], positive opposes extension."""
         F = float(force_n)
-        if not math.isfinite(F):
-            raise ValueError(f'load/force = {force_n!r} N: must be a finite number')
+        if not (math.isfinite(F) and abs(F) <= self.max_force_n):
+            raise ValueError(f'load/force = {force_n!r} N: allowed range '
+                             f'[{-self.max_force_n:.6g}, {self.max_force_n:.6g}] (the force '
+                             'that holds the cylinder at twice physics.pressure_rating)')
         return F
 
     def load_mass(self, mass_kg):

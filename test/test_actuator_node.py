@@ -126,7 +126,7 @@ def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
     assert 'drive/frequency = -5.0 Hz: allowed range [0, 5000]' in log
     assert 'drive/frequency = nan Hz: allowed range' in log
     assert 'drive/amplitude = 2.0: allowed range [0, 1]' in log
-    assert 'load/force = inf N: must be a finite number' in log
+    assert 'load/force = inf N: allowed range [-1774.17, 1774.17]' in log
     assert 'valve/direction = -1: the preset has no directional valve' in log
 
 
