@@ -11,8 +11,9 @@ the recorded MCAP and print:
 - dropped ticks and overruns (ticks the plant computed past their due time);
 - the longest gap between consecutive joint_states stamps;
 - the node's publish latency (wall publish time minus the tick's due time), p50 / p99 /
-  max, aggregated over its 1 s windows (median of p50s, worst p99, worst max), and the
-  delivery latency to the recorder (reception minus due time) from the log itself;
+  max over the run (its last ``/diagnostics``) and the worst 1 s window's p99, and the
+  delivery latency to the recorder (reception minus due time) from the log itself (only
+  meaningful without dropped ticks, which move the clock origin);
 - messages recorded against those published (the node's count at exit) from the
   recorder's first tick on: state topics are volatile, so ticks before the recorder
   matched are not its loss; ``commands`` is transient-local and complete.
@@ -141,9 +142,8 @@ def analyse(mcap, node_log, mono_to_real):
     rtf = (stamps[-1] - stamps[0]) / (received[-1] - received[0])
     windows = [float(d['real_time_factor']) for d in diags[1:]]
     last = diags[-1]
-    p50 = np.median([float(d['publish_latency_p50_ms']) for d in diags])
-    p99 = max(float(d['publish_latency_p99_ms']) for d in diags)
-    top = max(float(d['publish_latency_max_ms']) for d in diags)
+    p50, p99, top = (float(last[f'publish_latency_run_{k}_ms']) for k in ('p50', 'p99', 'max'))
+    worst_p99 = max(float(d['publish_latency_p99_ms']) for d in diags)
     origin = float(last['wall_clock_origin_s']) + mono_to_real
     delivery = (received - (origin + stamps)) * 1e3
     published, lost = _published(node_log)
@@ -152,7 +152,8 @@ def analyse(mcap, node_log, mono_to_real):
              f'  dropped ticks {last["dropped_ticks"]}, overruns {last["overruns"]}, ring '
              f'lost {lost}',
              f'  longest gap between joint_states stamps {np.diff(stamps).max() * 1e3:.3f} ms',
-             f'  publish latency p50 {p50:.3f} ms, p99 {p99:.3f} ms, max {top:.3f} ms',
+             f'  publish latency over the run p50 {p50:.1f} ms, p99 {p99:.1f} ms, max '
+             f'{top:.3f} ms; worst 1 s window p99 {worst_p99:.3f} ms',
              f'  delivery latency to the recorder p50 {np.percentile(delivery, 50):.3f} ms, '
              f'p99 {np.percentile(delivery, 99):.3f} ms, max {delivery.max():.3f} ms']
     # State topics are volatile: the recorder holds every tick from its first (its match).

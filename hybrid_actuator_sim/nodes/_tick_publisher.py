@@ -34,6 +34,8 @@ __all__ = ['TickPublisher', 'PRESSURE_TOPICS']
 PRESSURE_TOPICS = {'chamber': 'P_ch', 'manifold': 'P_h', 'return': 'P_l',
                    'accumulator': 'P_acc'}
 WAIT_SLICE_S = 0.1  # wall seconds between looks at the stop flag while the plant is quiet
+LATENCY_BIN_S = 1e-4  # resolution of the whole run's latency quantiles [s]
+LATENCY_BINS = 10_000  # up to 1 s; anything longer counts in the last bin
 FLUSH_ACK_S = 1.0  # wall seconds the last messages may take to be acknowledged at exit
 
 
@@ -72,6 +74,8 @@ class TickPublisher:
         # What the diagnostics read: the latest record, this window's figures, totals.
         self.latest = None
         self.latencies = []  # [s], this window
+        self._histogram = np.zeros(LATENCY_BINS, dtype=np.int64)  # of the whole run
+        self.latency_max = 0.0  # [s], of the whole run
         self.window_peaks = {}
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, name='tick_publisher', daemon=True)
@@ -101,9 +105,20 @@ class TickPublisher:
 
     def take_window(self):
         """Return ``(latencies [s] array, {name: peak [Pa]})`` since the last call."""
-        latencies, self.latencies = self.latencies, []
+        latencies, self.latencies = np.asarray(self.latencies), []
         peaks, self.window_peaks = self.window_peaks, {}
-        return np.asarray(latencies), peaks
+        self._histogram += np.bincount(
+            np.minimum(latencies / LATENCY_BIN_S, LATENCY_BINS - 1).astype(int),
+            minlength=LATENCY_BINS)[:LATENCY_BINS] if len(latencies) else 0
+        self.latency_max = max(self.latency_max, latencies.max(initial=0.0))
+        return latencies, peaks
+
+    def run_latency_ms(self, q):
+        """Return the ``q``-quantile of the publish latency since the start [ms] (bin top)."""
+        cumulative = np.cumsum(self._histogram)
+        if not cumulative[-1]:
+            return float('nan')
+        return (np.searchsorted(cumulative, q * cumulative[-1]) + 1) * LATENCY_BIN_S * 1e3
 
     # --- the thread -------------------------------------------------------------------
     def _run(self):
