@@ -1,0 +1,169 @@
+"""
+The defects found by running the nodes as a user would (issue 14), each as it was hit.
+
+Every test starts the real executables and talks to them over ROS or reads their output.
+"""
+
+import os
+import signal
+import subprocess
+import time
+
+import pytest
+
+rclpy = pytest.importorskip('rclpy')
+
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
+from rcl_interfaces.srv import GetParameters  # noqa: E402
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
+from sensor_msgs.msg import JointState  # noqa: E402
+from std_msgs.msg import Float64  # noqa: E402
+
+from ros_helpers import BIN, REPO, Probe, ros_env, running, stamp_s  # noqa: E402
+
+pytestmark = pytest.mark.ros
+NODE = os.path.join(BIN, 'actuator_node')
+RECORDER = os.path.join(BIN, 'recorder_node')
+CONFIG = os.path.join(REPO, 'config', 'pmn_pt.yaml')
+TRANSIENT_LOCAL = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+@pytest.fixture
+def probe():
+    p = Probe('defects_probe')
+    yield p
+    p.close()
+
+
+def _run_to_end(cmd, timeout=30.0):
+    """Run an executable that should refuse to start; return (exit code, its output)."""
+    done = subprocess.run(cmd, capture_output=True, text=True, env=ros_env(), cwd=REPO,
+                          timeout=timeout)
+    return done.returncode, done.stdout + done.stderr
+
+
+def test_a_namespaced_node_reads_its_params_file(probe, tmp_path):
+    config = os.path.join(REPO, 'config', 'terfenol_51mm_lvc623.yaml')
+    probe.record('/left_blade/joint_states', JointState)
+    with running(NODE, '-r', '__ns:=/left_blade', '--params-file', config,
+                 log_path=tmp_path / 'node.log'):
+        probe.wait_for(lambda: len(probe.received['/left_blade/joint_states']) > 10, 30.0,
+                       '/left_blade/joint_states')
+    log = (tmp_path / 'node.log').read_text()
+    assert 'terfenol_51mm_lvc623: staggered at 5e-06 s' in log
+
+
+def test_integer_values_for_float_parameters_are_taken(probe, tmp_path):
+    probe.record('joint_states', JointState)
+    with running(NODE, '--params-file', CONFIG, '-p', 'publish_rate:=500',
+                 log_path=tmp_path / 'node.log'):
+        probe.wait_for(lambda: len(probe.received['joint_states']) > 50, 30.0, 'joint_states')
+    stamps = [stamp_s(m) for _, m in probe.received['joint_states']]
+    assert stamps[-1] - stamps[-2] == pytest.approx(2e-3)  # 500 Hz, as asked
+    assert 'refused' not in (tmp_path / 'node.log').read_text()
+
+
+@pytest.mark.parametrize('kind', ['syntax', 'directory', 'missing'])
+def test_a_bad_params_file_is_one_line_and_exit_2(tmp_path, kind):
+    path = tmp_path / 'bad.yaml'
+    if kind == 'syntax':
+        path.write_text('/**/hybrid_actuator:\n  ros__parameters:\n    preset: [pmn_pt\n')
+    elif kind == 'directory':
+        path.mkdir()
+    code, out = _run_to_end([NODE, '--ros-args', '--params-file', str(path)])
+    assert code == 2
+    expected = {'syntax': 'not valid YAML (line 4, column 1)', 'directory': 'is a directory',
+                'missing': 'No such file or directory'}[kind]
+    assert f'actuator_node: params file {path}: {expected}' in out
+    assert 'Traceback' not in out
+
+
+def test_the_recorder_never_overwrites_unless_asked(tmp_path):
+    existing = tmp_path / 'run.mcap'
+    existing.write_bytes(b'a log of yesterday')
+    for overwrite in ('false', 'true'):
+        with running(RECORDER, '-p', f'output:={existing}', '-p', f'overwrite:={overwrite}',
+                     log_path=tmp_path / f'rec_{overwrite}.log') as rec:
+            end = time.monotonic() + 20.0
+            while 'recording' not in (tmp_path / f'rec_{overwrite}.log').read_text():
+                assert time.monotonic() < end, 'the recorder did not start'
+                time.sleep(0.1)
+        assert rec.returncode == 0
+        if overwrite == 'false':
+            assert existing.read_bytes() == b'a log of yesterday'
+            assert (tmp_path / 'run_1.mcap').stat().st_size > 0
+            assert f'writing {tmp_path / "run_1.mcap"} instead' in \
+                (tmp_path / 'rec_false.log').read_text()
+    assert existing.read_bytes().startswith(b'\x89MCAP')  # overwrite:=true replaced it
+
+
+@pytest.mark.parametrize('output', ['/proc/x.mcap', 'a_file/x.mcap'])
+def test_an_unwritable_output_is_one_line_and_exit_2(tmp_path, output):
+    (tmp_path / 'a_file').write_text('not a directory')
+    path = output if output.startswith('/') else str(tmp_path / output)
+    code, out = _run_to_end([RECORDER, '--ros-args', '-p', f'output:={path}'])
+    assert code == 2
+    assert f'recorder_node: output {path}: cannot write it' in out
+    assert 'Traceback' not in out
+
+
+def test_state_is_current_for_a_late_subscriber_and_commands_complete(probe, tmp_path):
+    """
+    Check the QoS per topic with subscribers that join 3 s after the node started.
+
+    A volatile subscriber's first joint_states is within 0.3 s of the newest; a transient-
+    local one on ``commands`` gets the start-up record (stamped at the first tick) and no
+    state history exists to flood it.
+    """
+    with running(NODE, '--params-file', CONFIG, log_path=tmp_path / 'node.log'):
+        probe.record('/diagnostics', DiagnosticArray)
+        probe.wait_for(lambda: probe.received['/diagnostics'], 30.0, '/diagnostics')
+        probe.spin(2.0)
+        probe.record('joint_states', JointState)
+        probe.record('commands', JointState, TRANSIENT_LOCAL)
+        probe.wait_for(lambda: probe.received['joint_states'] and
+                       probe.received['commands'], 10.0, 'late samples')
+        probe.spin(0.5)
+    stamps = [stamp_s(m) for _, m in probe.received['joint_states']]
+    assert stamps[0] > 2.0 and stamps[-1] - stamps[0] < 1.0  # no seconds-old history
+    assert stamp_s(probe.received['commands'][0][1]) == pytest.approx(1e-3)
+
+
+def test_drive_parameters_are_start_values_and_commands_say_what_runs(probe, tmp_path):
+    probe.record('commands', JointState, TRANSIENT_LOCAL)
+    with running(NODE, '--params-file', CONFIG, log_path=tmp_path / 'node.log'):
+        probe.wait_for_subscribers('drive/amplitude', Float64, timeout=30.0)
+        probe.publish('drive/amplitude', Float64(data=1.0))
+        probe.wait_for(lambda: any(m.position[1] == 1.0 for _, m in
+                                   probe.received['commands']), 10.0, 'the amplitude applied')
+        request = GetParameters.Request(names=['drive.amplitude'])
+        got = probe.call(GetParameters, '/hybrid_actuator/get_parameters', request)
+    assert got.values[0].double_value == 0.0  # the start value, as documented
+
+
+def test_load_force_has_a_physical_range(probe, tmp_path):
+    probe.record('commands', JointState, TRANSIENT_LOCAL)
+    with running(NODE, '--params-file', CONFIG, log_path=tmp_path / 'node.log'):
+        probe.wait_for_subscribers('load/force', Float64, timeout=30.0)
+        probe.publish('load/force', Float64(data=1e12))
+        probe.publish('load/force', Float64(data=-1500.0))  # an overload, inside the range
+        probe.wait_for(lambda: any(m.position[2] == -1500.0 for _, m in
+                                   probe.received['commands']), 10.0, 'the good force')
+    assert all(m.position[2] != 1e12 for _, m in probe.received['commands'])
+    assert 'load/force = 1000000000000.0 N: allowed range [-1774.17, 1774.17]' in \
+        (tmp_path / 'node.log').read_text()
+
+
+def test_a_double_ctrl_c_is_a_clean_exit(probe, tmp_path):
+    probe.record('/diagnostics', DiagnosticArray)
+    with running(NODE, '--params-file', CONFIG, log_path=tmp_path / 'node.log') as proc:
+        probe.wait_for(lambda: probe.received['/diagnostics'], 30.0, '/diagnostics')
+        plant = int({kv.key: kv.value for kv in
+                     probe.received['/diagnostics'][-1][1].status[0].values}['plant_pid'])
+        proc.send_signal(signal.SIGINT)
+        time.sleep(0.05)
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(15) == 0
+    assert not os.path.exists(f'/proc/{plant}') or \
+        open(f'/proc/{plant}/stat').read().rsplit(')', 1)[1].split()[0] == 'Z'
