@@ -123,8 +123,8 @@ class TickPublisher:
     # --- the thread -------------------------------------------------------------------
     def _run(self):
         spec = self.plant.spec
-        if spec.clock_mode == 'wall':  # just below the plant (its note says if refused)
-            raise_priority(max(spec.realtime_priority - 1, 0))
+        if spec.clock_mode == 'wall':  # above the other processes, below the plant
+            raise_priority(spec.realtime_priority, fifo=False)
         while not self._stop.is_set():
             alive = self.plant.wait(WAIT_SLICE_S)
             self._publish_all()

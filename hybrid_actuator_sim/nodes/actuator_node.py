@@ -73,9 +73,9 @@ class ActuatorNode(Node):
         if facts.priority_note:
             self.get_logger().warning(facts.priority_note)
         if self._clock_mode == 'wall':
-            # The publisher thread needs the GIL, so whichever thread holds it must not be
-            # preempted by other processes either: this (executor) thread too.
-            raise_priority(max(self.plant.spec.realtime_priority - 1, 0))
+            # The publisher thread needs the GIL, so whichever thread holds it must not wait
+            # behind other processes either: this (executor) thread too.
+            raise_priority(self.plant.spec.realtime_priority, fifo=False)
         self.plant.start()
         self._ticks.start()
         self.get_logger().info(
