@@ -125,6 +125,8 @@ def run_node(make_node, args=None):
                                  node.get_logger())
         executor.add_node(node)
         arm()
+        gc.collect()
+        gc.freeze()  # what set-up made is never scanned again by a collection mid-run
         finished = getattr(node, 'finished', None)
         try:
             while not stop and rclpy.ok() and not (finished and finished.is_set()):
