@@ -24,7 +24,6 @@ from std_msgs.msg import Float64MultiArray
 
 from ..simulator import COMMAND_FIELDS, MONITORED_PRESSURES, TRACE_SIGNALS, Outputs
 from ..model.dynamics import Commands
-from ..plant.priority import raise_priority
 from . import _messages as msgs
 from ._topics import COMMANDS_QOS, STATE_QOS
 
@@ -122,9 +121,6 @@ class TickPublisher:
 
     # --- the thread -------------------------------------------------------------------
     def _run(self):
-        spec = self.plant.spec
-        if spec.clock_mode == 'wall':  # above the other processes, below the plant
-            raise_priority(spec.realtime_priority, fifo=False)
         while not self._stop.is_set():
             alive = self.plant.wait(WAIT_SLICE_S)
             self._publish_all()

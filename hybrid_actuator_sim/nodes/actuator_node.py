@@ -23,7 +23,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from ..integrators import METHODS
 from ..model.parameters import load_preset
 from ..plant import CLOCK_MODES, PlantProcess, PlantSpec
-from ..plant.priority import raise_priority
+from ..plant.priority import raise_process_priority
 from . import _messages as msgs
 from ._declare import declare, declare_physics
 from ._spin import EXECUTORS, exit_process, run_node
@@ -72,12 +72,12 @@ class ActuatorNode(Node):
         self._diag_timer = self.create_timer(DIAGNOSTICS_PERIOD_S, self._on_diagnostics)
         if facts.priority_note:
             self.get_logger().warning(facts.priority_note)
-        if self._clock_mode == 'wall':
-            # The publisher thread needs the GIL, so whichever thread holds it must not wait
-            # behind other processes either: this (executor) thread too.
-            raise_priority(self.plant.spec.realtime_priority, fifo=False)
         self.plant.start()
         self._ticks.start()
+        if self._clock_mode == 'wall':  # every thread of ours (DDS too), one below the plant
+            note = raise_process_priority(max(self.plant.spec.realtime_priority - 1, 0))
+            if note:
+                self.get_logger().warning(note)
         self.get_logger().info(
             f'{self._preset}: {facts.method} at {facts.step_s:g} s, lumps {facts.lumps}, '
             f'{1.0 / facts.tick_s:g} Hz, clock {self._clock_mode}, plant process '

@@ -2,7 +2,26 @@
 
 import os
 
-__all__ = ['raise_priority']
+__all__ = ['raise_priority', 'raise_process_priority']
+
+
+def raise_process_priority(priority):
+    """
+    Ask for SCHED_FIFO at ``priority`` for every thread this process has now.
+
+    The node's threads must all share one priority: a real-time Python thread that waits
+    on a lock of a normal DDS thread of its own process starves that thread (measured: a
+    37 s stall with the plant overrunning), and a normal GIL holder stalls the real-time
+    publisher. Return '' if granted for all, else why not (the threads stay as they were).
+    """
+    if priority <= 0:
+        return ''
+    try:
+        for tid in os.listdir('/proc/self/task'):
+            os.sched_setscheduler(int(tid), os.SCHED_FIFO, os.sched_param(priority))
+        return ''
+    except (PermissionError, OSError, AttributeError) as exc:
+        return f'realtime_priority {priority}: not permitted for the node threads ({exc})'
 
 
 def raise_priority(priority, fifo=True):
@@ -12,9 +31,6 @@ def raise_priority(priority, fifo=True):
     Where SCHED_FIFO is not permitted, or ``fifo`` is false, ask for nice -10 instead.
     Return '' if what was asked was granted (or nothing was asked), else one line saying
     what runs instead. On Linux both calls act on the calling thread only.
-
-    The node's threads take ``fifo=False``: a real-time thread that waits on a lock of a
-    normal DDS thread of its own process starves it (measured: a 37 s stall).
     """
     if priority <= 0:
         return ''
