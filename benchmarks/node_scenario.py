@@ -109,11 +109,13 @@ def _cpu_seconds(pid):
 def _cpu_shares(procs, duration):
     """Return 'name x.xx cores' over the run for the recorder, node, plant, controller."""
     recorder, node, controller = (p.pid for p in procs)
-    plant = int(subprocess.run(['pgrep', '-P', str(node)], capture_output=True,
-                               text=True).stdout.split()[0])
-    named = (('recorder', recorder), ('node', node), ('plant', plant),
-             ('controller', controller))
-    return ', '.join(f'{n} {_cpu_seconds(pid) / duration:.2f}' for n, pid in named)
+    children = subprocess.run(['pgrep', '-P', str(node)], capture_output=True,
+                              text=True).stdout.split()
+    named = (('recorder', recorder), ('node', node),
+             ('plant', int(children[0]) if children else None), ('controller', controller))
+    return ', '.join(f'{n} {_cpu_seconds(pid) / duration:.2f}' if pid and
+                     os.path.exists(f'/proc/{pid}') else f'{n} (not running)'
+                     for n, pid in named)
 
 
 def _published(node_log):
@@ -190,7 +192,12 @@ def main():
                 mcap, node_log, cpu = run(config, args.duration, folder,
                                           [a for p in args.node_params for a in ('-p', p)])
                 print(f'{os.path.basename(config)}: cores used: {cpu}')
-                for line in analyse(mcap, node_log, mono_to_real):
+                try:
+                    lines = analyse(mcap, node_log, mono_to_real)
+                except (AttributeError, IndexError, KeyError, ValueError) as exc:
+                    lines = [f'  cannot analyse the run ({exc!r}); the node log ends:',
+                             *('    ' + line for line in node_log.splitlines()[-8:])]
+                for line in lines:
                     print(line, flush=True)
     finally:
         if burner is not None:
