@@ -167,3 +167,12 @@ def test_a_double_ctrl_c_is_a_clean_exit(probe, tmp_path):
         assert proc.wait(15) == 0
     assert not os.path.exists(f'/proc/{plant}') or \
         open(f'/proc/{plant}/stat').read().rsplit(')', 1)[1].split()[0] == 'Z'
+
+
+@pytest.mark.parametrize('value', ['inf', '-inf', 'nan'])
+def test_the_command_tool_refuses_a_force_that_is_not_finite(value, capsys):
+    from hybrid_actuator_sim.nodes.command_cli import build_parser
+
+    with pytest.raises(SystemExit):
+        build_parser().parse_args([f'--force={value}'])
+    assert f"argument --force: '{value}': must be finite" in capsys.readouterr().err

@@ -11,7 +11,8 @@ import sys
 
 import numpy as np
 
-__all__ = ['positive_float', 'non_negative_float', 'unit_float', 'float_list', 'Progress']
+__all__ = ['finite_float', 'positive_float', 'non_negative_float', 'unit_float', 'float_list',
+           'Progress']
 
 
 def _number(text):
@@ -22,6 +23,11 @@ def _number(text):
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f'{text!r}: must be finite')
     return value
+
+
+def finite_float(text):
+    """Parse a finite number (``inf`` and ``nan`` are refused like any non-number)."""
+    return _number(text)
 
 
 def positive_float(text):

@@ -13,7 +13,7 @@ import rclpy
 from rclpy.node import Node
 from std_msgs.msg import Float64, Int8
 
-from ..cli.common import non_negative_float, unit_float
+from ..cli.common import finite_float, non_negative_float, unit_float
 
 __all__ = ['build_parser', 'main']
 
@@ -30,7 +30,7 @@ def build_parser():
     p.add_argument('--frequency', type=non_negative_float, metavar='HZ',
                    help='pumping frequency [Hz], 0 stops the drive')
     p.add_argument('--amplitude', type=unit_float, help='drive amplitude, 0..1')
-    p.add_argument('--force', type=float, metavar='N',
+    p.add_argument('--force', type=finite_float, metavar='N',
                    help='external force on the shaft [N], positive opposes extension')
     p.add_argument('--return-valve', type=unit_float, metavar='OPENING',
                    help='return valve opening 0..1 (retracts the shaft under a load)')
