@@ -90,6 +90,11 @@ def test_bad_yaml_is_refused_naming_the_file_and_key(tmp_path, text, match):
     assert 'bad.yaml' in str(info.value)
 
 
+def test_a_directory_as_preset_says_so(tmp_path):
+    with pytest.raises(ValueError, match=r"is a directory: give a preset name \(pmn_pt"):
+        load_preset(str(tmp_path))
+
+
 def test_unknown_preset_lists_the_allowed_ones():
     with pytest.raises(ValueError, match="unknown preset 'pmn'.*pmn_pt_300v"):
         load_preset('pmn')

@@ -315,7 +315,11 @@ def preset_names():
 
 def preset_path(name_or_path):
     """Return the YAML path of a preset given by name or by path."""
-    if os.path.sep in name_or_path or name_or_path.endswith(('.yaml', '.yml')):
+    if os.path.sep in name_or_path or name_or_path.endswith(('.yaml', '.yml')) or \
+            os.path.isdir(name_or_path):
+        if os.path.isdir(name_or_path):
+            raise ValueError(f'preset {name_or_path!r} is a directory: give a preset name '
+                             f'({", ".join(preset_names())}) or a YAML file')
         if not os.path.isfile(name_or_path):
             raise ValueError(f'preset file {name_or_path!r} does not exist')
         return name_or_path
