@@ -91,13 +91,18 @@ def _number(row, key, line, path):
     return value
 
 
+#: The highest pumping frequency a measured point may have [Hz]: ten times the prototypes'
+#: range, and what a 10 us step still resolves (MIN_STEPS_PER_CYCLE steps per cycle).
+MAX_MEASURED_FREQUENCY_HZ = 5000.0
+
+
 def read_measurements(path):
     """
     Read measured points from CSV; raise ``ValueError`` naming the file, line and column.
 
-    Columns: ``frequency_hz`` (> 0), ``amplitude`` ([0, 1]), ``mean_velocity_m_s`` and at
-    least one of ``load_kg`` (hung mass) and ``force_n`` (external force); optional
-    ``peak_manifold_pressure_pa`` (empty: not measured) and ``is_peak`` (0/1).
+    Columns: ``frequency_hz`` ((0, 5000] Hz), ``amplitude`` ([0, 1]), ``mean_velocity_m_s``
+    (> 0) and at least one of ``load_kg`` (hung mass) and ``force_n`` (external force);
+    optional ``peak_manifold_pressure_pa`` (empty: not measured) and ``is_peak`` (0/1).
     """
     with open(path, newline='', encoding='utf-8') as fh:
         reader = csv.DictReader(fh)
@@ -116,17 +121,22 @@ def read_measurements(path):
         for line, row in enumerate(reader, start=2):
             f = _number(row, 'frequency_hz', line, path)
             a = _number(row, 'amplitude', line, path)
-            if not f > 0:
-                raise ValueError(f'{path} line {line}: frequency_hz = {f:g}: must be > 0')
+            if not 0 < f <= MAX_MEASURED_FREQUENCY_HZ:
+                raise ValueError(f'{path} line {line}: frequency_hz = {f:g}: allowed range '
+                                 f'(0, {MAX_MEASURED_FREQUENCY_HZ:g}] Hz (the prototypes pump '
+                                 'at 100-1000 Hz)')
             if not 0.0 <= a <= 1.0:
                 raise ValueError(f'{path} line {line}: amplitude = {a:g}: allowed [0, 1]')
             load = _number(row, 'load_kg', line, path) if row.get('load_kg') else 0.0
             if load < 0:
                 raise ValueError(f'{path} line {line}: load_kg = {load:g}: must be >= 0')
+            v = _number(row, 'mean_velocity_m_s', line, path)
+            if not v > 0:
+                raise ValueError(f'{path} line {line}: mean_velocity_m_s = {v:g}: must be > 0 '
+                                 '(the pump only extends; a stalled point has no speed to fit)')
             p = row.get('peak_manifold_pressure_pa') or ''
             points.append(MeasuredPoint(
-                frequency_hz=f, amplitude=a,
-                mean_velocity_m_s=_number(row, 'mean_velocity_m_s', line, path),
+                frequency_hz=f, amplitude=a, mean_velocity_m_s=v,
                 load_kg=load,
                 force_n=_number(row, 'force_n', line, path) if row.get('force_n') else 0.0,
                 peak_manifold_pressure_pa=float(p) if p.strip() else math.nan,
