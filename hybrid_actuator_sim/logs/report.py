@@ -17,7 +17,8 @@ from .reader import is_complete, read_messages, recover_messages
 
 __all__ = ['Log', 'load_log', 'summarize', 'format_summary', 'export_csv', 'plot_log']
 
-_INPUTS = ('drive/frequency', 'drive/amplitude', 'load/force', 'valve/return')
+_INPUTS = ('drive/frequency', 'drive/amplitude', 'load/force', 'valve/return',
+           'valve/direction')
 _PRESSURES = ('chamber', 'manifold', 'return', 'accumulator')
 
 

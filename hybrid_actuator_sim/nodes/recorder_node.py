@@ -37,6 +37,7 @@ ACTUATOR_TOPICS = {
     'drive/amplitude': 'std_msgs/msg/Float64',
     'load/force': 'std_msgs/msg/Float64',
     'valve/return': 'std_msgs/msg/Float64',
+    'valve/direction': 'std_msgs/msg/Int8',
     '/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray',
     '/clock': 'rosgraph_msgs/msg/Clock',
 }
