@@ -60,6 +60,25 @@ def _accept_integer(node, name):
         overrides[name] = Parameter(name, value=float(given.value))
 
 
+def _refuse_invalid(node, name, check):
+    """
+    Drop an override of ``name`` that ``check(value)`` refuses, with one ERROR line.
+
+    A physical parameter out of its range would otherwise make the whole set invalid, and
+    the node would drop every good override with it; this refuses just the bad one.
+    """
+    overrides = getattr(node, '_parameter_overrides', {})
+    given = overrides.get(name)
+    if given is None:
+        return
+    try:
+        check(given.value)
+    except (ValueError, TypeError) as exc:
+        node.get_logger().error(f'parameter {name}: refused ({exc}); using the preset\'s '
+                                'value')
+        del overrides[name]
+
+
 def declare_physics(node, params):
     """
     Declare ``physics.<field>`` for every physical parameter; return the overrides.
@@ -75,6 +94,8 @@ def declare_physics(node, params):
                if kind in (int, float) else '')
         text = f"{meta['description']} [{meta['unit']}] (MODEL.md {meta['symbol']})"
         default = list(value) if kind is tuple else value
+        _refuse_invalid(node, f'physics.{name}', lambda v, name=name: params.with_overrides(
+            **{name: tuple(v) if kind is tuple else v}))
         low = meta['low'] if kind is int else None
         got = declare(node, f'physics.{name}', default, text, low,
                       meta['high'] if kind is int else None, read_only=True,
