@@ -10,7 +10,7 @@ import numpy as np
 
 from ..model.derived import G
 
-__all__ = ['mean_velocity', 'steady_velocity', 'flow_rate', 'load_line', 'blocked_force',
+__all__ = ['mean_velocity', 'steady_velocity', 'load_line', 'blocked_force',
            'max_power', 'SlopeAccumulator']
 
 
@@ -29,11 +29,6 @@ def steady_velocity(t, x):
     t = np.asarray(t, dtype=float)
     half = t >= t[0] + 0.5 * (t[-1] - t[0])
     return mean_velocity(t[half], np.asarray(x)[half])
-
-
-def flow_rate(velocity_m_s, derived):
-    """Return the output volume flow A_o v [m^3/s] for a shaft velocity [m/s]."""
-    return derived.A_o * np.asarray(velocity_m_s)
 
 
 def load_line(load_kg, velocity_m_s):

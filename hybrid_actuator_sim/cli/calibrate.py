@@ -17,6 +17,7 @@ import numpy as np
 from .. import __version__
 from ..analysis.calibration import calibrate, parse_fit, read_measurements
 from ..integrators.staggered import realtime_step_s
+from ..model.derived import G
 from ..model.parameters import load_preset, parse_override, preset_path
 from .common import Progress, positive_float
 
@@ -113,7 +114,7 @@ def _plot(points, result, path):
     ax.plot(f, [1e3 * s[0] for s in result.simulated], 'rx', ms=9, label='calibrated model')
     for p, s in zip(points, result.simulated):
         if p.force_n or p.load_kg:
-            ax.annotate(f'{p.force_n + 9.81 * p.load_kg:.0f} N', (p.frequency_hz, 1e3 * s[0]))
+            ax.annotate(f'{p.force_n + G * p.load_kg:.0f} N', (p.frequency_hz, 1e3 * s[0]))
     ax.set_xlabel('pumping frequency [Hz]')
     ax.set_ylabel('mean velocity [mm/s]')
     ax.grid(True, alpha=0.3)
@@ -158,7 +159,7 @@ def main(argv=None):
           f'({result.evaluations} model evaluations)')
     print(f'{"f [Hz]":>7} {"load":>8} {"measured [mm/s]":>16} {"model [mm/s]":>13}')
     for p, s in zip(points, result.simulated):
-        load = f'{p.force_n + 9.81 * p.load_kg:.1f} N'
+        load = f'{p.force_n + G * p.load_kg:.1f} N'
         v = 1e3 * s[0] if math.isfinite(s[0]) else float('nan')
         print(f'{p.frequency_hz:7g} {load:>8} {1e3 * p.mean_velocity_m_s:16.2f} {v:13.2f}')
     for w in result.warnings:

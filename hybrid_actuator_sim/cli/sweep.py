@@ -13,6 +13,7 @@ import sys
 from ..analysis.metrics import load_line, max_power
 from ..analysis.sweep import CSV_COLUMNS, run_sweep
 from ..integrators import METHODS
+from ..model.derived import G
 from ..model.parameters import load_preset, parse_override, preset_names
 from .common import Progress, float_list, positive_float, unit_float
 
@@ -106,7 +107,7 @@ def plot_sweep(rows, path, title=''):
         ax = axes[0, 1]
         for f in freqs:
             sel = sorted((r for r in rows if r['frequency_hz'] == f), key=lambda r: r['load_kg'])
-            F = [9.81 * r['load_kg'] for r in sel]
+            F = [G * r['load_kg'] for r in sel]
             v = [1e3 * r['mean_velocity_m_s'] for r in sel]
             try:
                 F_block, v0 = load_line([r['load_kg'] for r in sel],
