@@ -176,3 +176,35 @@ def test_the_command_tool_refuses_a_force_that_is_not_finite(value, capsys):
     with pytest.raises(SystemExit):
         build_parser().parse_args([f'--force={value}'])
     assert f"argument --force: '{value}': must be finite" in capsys.readouterr().err
+
+
+def test_a_bad_physics_override_is_refused_alone(probe, tmp_path):
+    with running(NODE, '--params-file', CONFIG, '-p', 'physics.bulk_modulus:=-1.0', '-p',
+                 'physics.reed_damping:=0.71', log_path=tmp_path / 'node.log'):
+        request = GetParameters.Request(names=['physics.reed_damping',
+                                               'physics.bulk_modulus'])
+        got = probe.call(GetParameters, '/hybrid_actuator/get_parameters', request, 30.0)
+    log = (tmp_path / 'node.log').read_text()
+    assert 'parameter physics.bulk_modulus: refused' in log
+    assert 'as is' not in log  # the good override was kept
+    assert got.values[0].double_value == 0.71
+    assert got.values[1].double_value > 0.0  # the preset's
+
+
+def test_the_recorder_defaults_cover_every_topic_of_the_node(probe, tmp_path):
+    from hybrid_actuator_sim.nodes.recorder_node import ACTUATOR_TOPICS
+
+    def graph():
+        node = probe.node
+        if ('hybrid_actuator', '/') not in node.get_node_names_and_namespaces():
+            return []
+        return (node.get_subscriber_names_and_types_by_node('hybrid_actuator', '/') +
+                node.get_publisher_names_and_types_by_node('hybrid_actuator', '/'))
+
+    with running(NODE, '--params-file', CONFIG, log_path=tmp_path / 'node.log'):
+        probe.wait_for(lambda: ('/valve/direction', ['std_msgs/msg/Int8']) in graph(), 30.0,
+                       'the node in the graph')
+        topics = dict((name, types[0]) for name, types in graph())
+    recorded = {'/' + name.lstrip('/'): kind for name, kind in ACTUATOR_TOPICS.items()}
+    ours = {t: k for t, k in topics.items() if t not in ('/parameter_events', '/rosout')}
+    assert ours.items() <= recorded.items()  # valve/direction included
