@@ -132,9 +132,14 @@ def test_diverging_state_is_a_status_not_a_crash():
     d = derive(realtime('pmn_pt'))
     integ = make_integrator('staggered', d, Commands.make(600.0, 1.0), STEP)
     integ._s[d.layout.P_ch] = 1e308  # a state no physics reaches
+    before = list(integ._s)
     integ.advance(1e-3)
     assert integ.status == 'failed'
     assert 'non-finite state' in integ.message and 'staggered' in integ.message
+    # It names what went wrong, not always the last scalar (rdot_in), and keeps the last
+    # good state (the call's start) instead of a half-updated one.
+    assert 'rdot_in' not in integ.message
+    assert list(integ._s) == before and integ.t == 0.0
 
 
 @pytest.mark.parametrize('name', ['pmn_pt', 'pmn_pt_bidirectional'])

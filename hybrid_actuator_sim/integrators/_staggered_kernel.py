@@ -142,13 +142,13 @@ def kernel(s, n_steps, record_every, k0, phase, u_dc, u_ac, dphase, F_ext, inv_m
                                r_out, rdot_out, r_in, rdot_in, {lump_names}])
                 else:  # only the TRACE_SIGNALS, flat: what the node publishes every tick
                     trace.extend(({trace_values}))
-    except (OverflowError, ZeroDivisionError):
-        overflow = True  # a diverging state; the caller reports it as non-finite
+    except (OverflowError, ZeroDivisionError) as exc:
+        overflow = str(exc) or 'a value beyond float range'  # the caller reports it
     else:
         try:
 {from_content_exit}
         except ZeroDivisionError:
-            overflow = True
+            overflow = 'a pressure beyond float range'
     return ([V, x_p, v_p, x_L, v_L, P_acc, P_ch, P_h, m_out, m_in,
              r_out, rdot_out, r_in, rdot_in, {lump_names}], phase, c_v, spool, k, ts, ys,
             overflow)

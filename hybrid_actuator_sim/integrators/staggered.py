@@ -33,7 +33,7 @@ import numpy as np
 from scipy.linalg import expm
 
 from ..model.derived import input_gains
-from ..model.state import SCALAR_STATES, TRACE_SIGNALS, initial_state
+from ..model.state import TRACE_SIGNALS, initial_state
 from ._staggered_kernel import generate_kernel
 from .base import _as_samples, check_step, resolved_commands
 
@@ -41,7 +41,6 @@ __all__ = ['Staggered', 'check_lump_stability', 'realtime_lumps', 'realtime_step
            'with_lumps']
 
 _TWO_PI = 2.0 * math.pi
-_N_SCALAR = len(SCALAR_STATES)
 #: h omega the real-time lump rule allows on the fixed segments (stable below 2).
 _H_OMEGA = 1.6
 #: Fixed line segments (MODEL.md §3.8): lump-count field and its segment-length field.
@@ -289,6 +288,13 @@ class Staggered:
             self._s, n_steps, record_every, self.nstep, float(self.phase[0]), u_dc, u_ac,
             dphase, F_ext, self.h / mass, float(self.valve_opening[0]), self._valve_command,
             float(self.spool[0]), self._direction, trace)
+        if overflow or not all(map(math.isfinite, state)):
+            # Keep the last good state (this call's start), and say what went wrong: the
+            # exception's reason, or the first non-finite component.
+            at = (self.nstep + k) * self.h
+            self._fail(f'({overflow})' if overflow else self.d.layout.names()[
+                next(i for i, v in enumerate(state) if not math.isfinite(v))], at)
+            return ts, ys
         self.valve_opening = np.array([c_v])
         self.spool = np.array([spool])
         self._s = state
@@ -296,15 +302,10 @@ class Staggered:
         self.nfev += k
         self.t = self.nstep * self.h
         self.phase = np.array([math.fmod(phase, _TWO_PI)])
-        if overflow:
-            state[_N_SCALAR - 1] = math.nan
-        if not all(map(math.isfinite, state)):
-            self._fail(state)
         return ts, ys
 
-    def _fail(self, state):
-        comp = next(i for i, v in enumerate(state) if not math.isfinite(v))
+    def _fail(self, what, at):
         self.failed[:] = True
         self.status = 'failed'
-        self.message = (f'non-finite state {self.d.layout.names()[comp]} at t = {self.t:.6g} s '
-                        f'(step {self.h:g} s, method {self.name})')
+        self.message = (f'non-finite state {what} at t = {at:.6g} s (step {self.h:g} s, '
+                        f'method {self.name})')
