@@ -119,6 +119,7 @@ def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
         values = {kv.key: kv.value for kv in diag.values}
         assert float(values['real_time_factor']) > 0.0  # measured in benchmarks/, not here
         assert values['substeps_per_tick'] == '100'
+        assert values['integrator_status'] == 'running'  # INTERFACE.md: integrator health
     finally:
         ctx.__exit__(None, None, None)
     assert proc.returncode == 0

@@ -266,6 +266,7 @@ class ActuatorNode(Node):
                   'mass_balance_error': f'{balance:.3e}',
                   'pressure_rating_pa': f'{facts.pressure_rating_pa:.6g}',
                   **{f'peak_{name}_pa': f'{value:.6g}' for name, value in peaks.items()},
+                  'integrator_status': 'running' if rec[col('healthy')] == 1.0 else 'failed',
                   'plant_pid': self.plant.pid, 'plant_status': self.plant.status,
                   # CLOCK_MONOTONIC [s] at which simulation time 0 is due (wall mode)
                   'wall_clock_origin_s': f'{shared.get("wall_origin"):.6f}',
