@@ -50,13 +50,7 @@ class TickPublisher:
         self.plant = plant
         self._directional = directional_valve
         self._on_plant_exit = on_plant_exit
-        layout = plant.facts.layout
-        self._col = {name: layout.column(name) for name in layout.SCALARS}
-        self._outputs = layout.slice('outputs')
-        self._commands = layout.slice('commands')
-        self._peaks = layout.slice('peaks')
-        self._trace_count = layout.column('trace_count')
-        self._trace = layout.slice('trace')
+        self._layout = plant.facts.layout
         self.published = collections.Counter()  # messages sent, by resolved topic name
         pub = node.create_publisher
         self._joints = pub(JointState, 'joint_states', STATE_QOS)
@@ -138,8 +132,9 @@ class TickPublisher:
         self.published[publisher.topic_name] += 1  # only what really went out
 
     def _publish(self, rec):
-        col = self._col
-        out = Outputs(*rec[self._outputs].tolist())
+        lay = self._layout
+        col = lay.col
+        out = Outputs(*rec[lay.outputs].tolist())
         t = msgs.stamp(out.t)
         reuse = self._reused
         reuse['joints'] = msgs.joint_states(out, t, reuse.get('joints'))
@@ -147,7 +142,7 @@ class TickPublisher:
         self.latencies.append(time.monotonic() - rec[col['due_wall']])
         if rec[col['command_sequence']] != self._applied:
             self._applied = rec[col['command_sequence']]
-            values = dict(zip(COMMAND_FIELDS, rec[self._commands].tolist()))
+            values = dict(zip(COMMAND_FIELDS, rec[lay.commands].tolist()))
             self._send(self._commands_pub,
                        msgs.commands(Commands.make(**values, n_cases=1), t))
         reuse['valves'] = msgs.valves(out, t, self._directional, reuse.get('valves'))
@@ -155,14 +150,14 @@ class TickPublisher:
         for name, field in PRESSURE_TOPICS.items():
             reuse[name] = msgs.pressure(getattr(out, field), t, name, reuse.get(name))
             self._send(self._pressures[name], reuse[name])
-        n = int(rec[self._trace_count])
+        n = int(rec[lay.trace_count])
         if self._trace_pub is not None and n:
-            rows = rec[self._trace][:n * len(TRACE_SIGNALS)].reshape(n, len(TRACE_SIGNALS))
+            rows = rec[lay.trace][:n * len(TRACE_SIGNALS)].reshape(n, len(TRACE_SIGNALS))
             reuse['trace'] = msgs.trace(rows, reuse.get('trace'))
             self._send(self._trace_pub, reuse['trace'])
         if self._clock is not None:
             self._send(self._clock, Clock(clock=t))
-        for name, value in zip(MONITORED_PRESSURES, rec[self._peaks].tolist()):
+        for name, value in zip(MONITORED_PRESSURES, rec[lay.peaks].tolist()):
             if value > self.window_peaks.get(name, -np.inf):
                 self.window_peaks[name] = value
         self.latest = rec

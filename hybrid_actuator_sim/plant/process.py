@@ -68,12 +68,6 @@ class _Plant:
         self.notify_fd = notify_fd
         os.set_blocking(notify_fd, False)
         self.record = np.zeros(self.layout.width)
-        self._col = {name: self.layout.column(name) for name in RecordLayout.SCALARS}
-        self._outputs = self.layout.slice('outputs')
-        self._commands = self.layout.slice('commands')
-        self._peaks = self.layout.slice('peaks')
-        self._trace_count = self.layout.column('trace_count')
-        self._trace = self.layout.slice('trace')
         self._sequence = 0.0
         self._resets = 0.0
         self.stop = False
@@ -108,27 +102,28 @@ class _Plant:
         if healthy and not sim.healthy:
             print(f'hybrid_actuator plant: integration diverged: {sim.last_error}; drive '
                   'stopped, call ~/reset', file=sys.stderr, flush=True)
-        rec, col = self.record, self._col
+        rec, lay = self.record, self.layout
+        col = lay.col
         out = sim.outputs()
         rec[col['tick']] = k
         rec[col['t']] = out.t
         rec[col['command_sequence']] = self._sequence
         rec[col['healthy']] = 1.0 if sim.healthy else 0.0
         rec[col['mass_balance_error']] = sim.mass_balance_error
-        rec[self._outputs] = [getattr(out, name) for name in OUTPUT_FIELDS]
+        rec[lay.outputs] = [getattr(out, name) for name in OUTPUT_FIELDS]
         values = sim.command_values()
-        rec[self._commands] = [values[name] for name in COMMAND_FIELDS]
+        rec[lay.commands] = [values[name] for name in COMMAND_FIELDS]
         peaks = sim.take_peak_pressures()
-        rec[self._peaks] = [peaks.get(name, np.nan) for name in MONITORED_PRESSURES]
+        rec[lay.peaks] = [peaks.get(name, np.nan) for name in MONITORED_PRESSURES]
         n = 0 if rows is None else len(rows)
-        rec[self._trace_count] = n
+        rec[lay.trace_count] = n
         if n:
-            rec[self._trace][:rows.size] = rows.ravel()
+            rec[lay.trace][:rows.size] = rows.ravel()
 
     def _commit(self, k, due, now):
         shared = self.shared
-        self.record[self._col['due_wall']] = due
-        self.record[self._col['commit_wall']] = now
+        self.record[self.layout.col['due_wall']] = due
+        self.record[self.layout.col['commit_wall']] = now
         shared.ring[(k - 1) % shared.capacity] = self.record  # the record, then its count
         shared.set('committed', k)
         try:

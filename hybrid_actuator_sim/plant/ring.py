@@ -22,6 +22,7 @@ import mmap
 import os
 import tempfile
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -71,6 +72,38 @@ class RecordLayout:
     def width(self):
         """Return the floats in one record."""
         return self.slice('trace').stop
+
+    # The positions both ends read per tick, worked out once (cached_property writes the
+    # instance dict directly, which a frozen dataclass allows).
+    @cached_property
+    def col(self):
+        """Return ``{scalar name: column}`` for :data:`SCALARS`."""
+        return {name: i for i, name in enumerate(self.SCALARS)}
+
+    @cached_property
+    def outputs(self):
+        """Return the slice of the OUTPUT_FIELDS."""
+        return self.slice('outputs')
+
+    @cached_property
+    def commands(self):
+        """Return the slice of the COMMAND_FIELDS in effect."""
+        return self.slice('commands')
+
+    @cached_property
+    def peaks(self):
+        """Return the slice of the tick's peak MONITORED_PRESSURES."""
+        return self.slice('peaks')
+
+    @cached_property
+    def trace(self):
+        """Return the slice of the trace rows (``trace_count`` of them are valid)."""
+        return self.slice('trace')
+
+    @cached_property
+    def trace_count(self):
+        """Return the column of the number of trace rows in the record."""
+        return self.slice('trace_count').start
 
     def column(self, name):
         """Return the index of the scalar column ``name`` (in SCALARS, or trace_count)."""
