@@ -58,7 +58,6 @@ class PositionController(Node):
         self.max_amplitude = param('max_amplitude', 1.0, 'drive amplitude limit [0..1]')
         self.frequency = param('frequency', 500.0, 'pumping frequency while extending [Hz]')
         rate = param('rate', 200.0, 'control rate [Hz]')
-        param('executor', 'events', "'events' (rclpy's EventsExecutor) or 'single'")
         self.sequence = list(param('sequence', [0.0], 'setpoints [m] to step through by '
                                    'themselves (demo); [0.0]: none, follow the topic'))
         self.dwell = param('dwell', 2.0, 'seconds per setpoint of the sequence')

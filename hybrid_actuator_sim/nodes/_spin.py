@@ -20,6 +20,8 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
 from rclpy.task import Future
 
+from ._declare import declare
+
 __all__ = ['EXECUTORS', 'StartupError', 'check_params_files', 'run_node', 'exit_process']
 
 EXECUTORS = ('events', 'single')
@@ -101,8 +103,9 @@ def run_node(make_node, args=None):
     """
     Build a node with ``make_node()`` and spin it until a signal or ``node.finished``.
 
-    The node declares the parameter ``executor``; it may define ``finished`` (a
-    ``threading.Event``) to end the run itself and ``close()`` to finish its work. Return
+    The parameter ``executor`` is declared here, for every node alike. The node may define
+    ``finished`` (a ``threading.Event``) to end the run itself and ``close()`` to finish
+    its work. Return
     the node. A bad params file, or a node that raises StartupError, ends the process with
     one line on stderr and exit code 2.
     """
@@ -121,6 +124,10 @@ def run_node(make_node, args=None):
             node = make_node()
         except StartupError as exc:
             _refuse(exc)
+        if not node.has_parameter('executor'):
+            declare(node, 'executor', 'events', "rclpy executor: 'events' (the "
+                    "EventsExecutor, less CPU per message) or 'single' (the default one)",
+                    read_only=True, constraints=' or '.join(EXECUTORS))
         executor = make_executor(node.get_parameter('executor').value, node.context,
                                  node.get_logger())
         executor.add_node(node)

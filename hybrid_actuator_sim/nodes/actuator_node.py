@@ -26,7 +26,7 @@ from ..plant import CLOCK_MODES, PlantProcess, PlantSpec
 from ..plant.priority import raise_process_priority
 from . import _messages as msgs
 from ._declare import declare, declare_physics
-from ._spin import EXECUTORS, exit_process, run_node
+from ._spin import exit_process, run_node
 from ._tick_publisher import TickPublisher
 
 __all__ = ['ActuatorNode', 'main']
@@ -41,9 +41,6 @@ class ActuatorNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__('hybrid_actuator', **kwargs)
-        declare(self, 'executor', 'events', "rclpy executor: 'events' (the EventsExecutor, "
-                "less CPU per message) or 'single' (the default one)", read_only=True,
-                constraints=' or '.join(EXECUTORS))
         self.finished = threading.Event()  # set when the plant dies: the run ends
         self.exit_code = 0
         self.plant = self._start_plant()

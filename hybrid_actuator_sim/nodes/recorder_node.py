@@ -18,7 +18,7 @@ from rclpy.node import Node
 from ..logs.schemas import has_header, message_definition
 from ..logs.writer import COMPRESSIONS, McapLogWriter, header_stamp_ns
 from ._declare import declare
-from ._spin import EXECUTORS, StartupError, exit_process, run_node
+from ._spin import StartupError, exit_process, run_node
 from ._topics import COMMANDS_QOS, STATE_QOS
 
 __all__ = ['ACTUATOR_TOPICS', 'RecorderNode', 'main']
@@ -63,9 +63,6 @@ class RecorderNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__('actuator_recorder', **kwargs)
-        declare(self, 'executor', 'events', "rclpy executor: 'events' (the EventsExecutor, "
-                "less CPU per message) or 'single' (the default one)", read_only=True,
-                constraints=' or '.join(EXECUTORS))
         output = declare(self, 'output', '', '.mcap path; empty: actuator_<date>_<time>.mcap '
                          'in the working directory', read_only=True) or _default_output()
         topics = declare(self, 'topics', list(ACTUATOR_TOPICS), 'topics to record '
