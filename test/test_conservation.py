@@ -89,3 +89,32 @@ def test_the_monitor_sees_oil_that_is_made():
     assert oil_content(y, d) - before == pytest.approx(1e-11, rel=1e-3)
     assert math.isfinite(sim.mass_balance_error)
     assert np.isclose(sim.mass_balance_error, 0.0, atol=1e-15)
+
+
+@pytest.mark.parametrize('preset', ['terfenol_51mm_lvc623', 'terfenol_102mm_lvc623'])
+def test_a_pull_the_floor_cannot_hold_yanks_the_shaft_out_without_making_oil(preset):
+    """
+    A pull at the rating, P_rated A_o (873 N), far past what the floor holds on the shaft.
+
+    The floor holds at most (P_l - P_cav) A_o, about 0.55 kN, so the shaft is yanked from
+    the retracted stop to the far stop in milliseconds: the driving side and the tube
+    cavitate, and the tube's column, still flowing, empties the lumps behind it. Before
+    the column-separation step (``_fixed_lump_effective``) a lump's content went below
+    zero and the run ended within 5 ms ("a volume ran out of oil"). Now the stop holds the
+    shaft, every content stays at or above zero (a lump of vapour at worst), and the oil
+    balance closes to round-off (1e-9 here; the method reaches about 1e-14).
+    """
+    sim = ActuatorSimulator(load_preset(preset))
+    d = sim.derived
+    sim.set_frequency(600.0)
+    sim.set_amplitude(1.0)
+    sim.set_force(-d.P_rated * d.A_o)
+    lowest = math.inf
+    for _ in range(500):
+        sim.tick()
+        y = sim.integrator.y[0]
+        lowest = min(lowest, float(y[d.layout.P_lines].min()))
+    assert sim.healthy, sim.integrator.message
+    assert sim.outputs().shaft_position == pytest.approx(d.stroke)
+    assert lowest >= -2.0 * d.beta + d.P_b  # the pressure of content 0: D = 0, no less
+    assert abs(sim.mass_balance_error) < 1e-9

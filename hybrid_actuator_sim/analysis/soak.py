@@ -22,7 +22,7 @@ __all__ = ['CASES', 'run_case', 'sealed_chamber_pressure', 'blocked_force']
 FAR_STOP = 'far_stop'
 #: The soak cases, each a command timeline (see :func:`_timeline`).
 CASES = ('far_stop', 'retracted_stop_pushed', 'push_above_blocked', 'pull_above_blocked',
-         'random_commands')
+         'pull_runaway', 'random_commands')
 #: Pumping frequency of the held cases [Hz].
 DRIVE_HZ = 600.0
 #: The largest pushing load of each case that pushes, as a fraction of the blocked force.
@@ -72,6 +72,11 @@ def _timeline(case, d, duration_s, seed):
     if case == 'pull_above_blocked':
         # Parked at the far stop, then pulled with twice the blocked force: the stop holds.
         return [(0.0, drive), (FAR_STOP, dict(force=-2.0 * F_block))]
+    if case == 'pull_runaway':
+        # From the retracted stop, a pull at the hydraulics' rating (P_rated A_o, far past
+        # what the vapour floor holds) yanks the shaft out to the far stop: the driving
+        # side and the tube cavitate, the column separates, and the stop then holds.
+        return [(0.0, dict(drive, force=-d.P_rated * d.A_o))]
     if case == 'random_commands':
         rng = np.random.default_rng(seed)
         events, t = [], 0.0

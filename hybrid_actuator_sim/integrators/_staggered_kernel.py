@@ -174,16 +174,74 @@ def _oil_volumes(d):
     return [name for name in _pressures(d) if name != 'P_acc']
 
 
-def _contents_to_pressures(d):
+def _contents_to_pressures(d, h):
     """Start a step: pressures from the contents, and the acting pressures E* (§5b)."""
+    fixed = [f'P{j}' for j in range(d.segment_first[3])]
     return fragment(
         '''
         # Pressures from the contents. Below the cavitation floor a content is short of
         # filling its volume (a vapour cavity): the floor acts, E* (conservation.py).
         {from_content}
         {effective}
+        {fixed_lumps}
         ''', from_content=_from_content(_oil_volumes(d), d),
-        effective=_effective(_pressures(d), d.P_floor))
+        effective=_effective([n for n in _pressures(d) if n not in fixed], d.P_floor),
+        fixed_lumps=_lines(_fixed_lump_effective(d, h, j) for j in range(len(fixed))))
+
+
+def _fixed_lump_effective(d, h, j):
+    """
+    Return lump j's acting pressure E*, and its column separation when it has run dry.
+
+    A fixed lump's flows carry momentum, so a column pulled on from both ends at the floor
+    (a shaft yanked out by a pull the vapour floor cannot hold) keeps flowing out of a lump
+    that has nothing left: its content goes below zero. The last step then lent oil that
+    was not there. It is taken back from where the lump's outflows put it, pro rata, and
+    those flows are cut by as much: the column has separated, and the lump holds vapour
+    only (D = 0). Contents move between volumes, so no oil is made; only the separated
+    column's momentum is lost. The common path is the comparison it always was.
+    """
+    up = f'Q{j - 1}' if j > 0 else None  # lump 0's upstream end is the discharge reed
+    if j == d.segment_last[2]:
+        down_p = _exit_end(d)[0]
+        down_volume = f'{_lit(d.V_port)}' if down_p == 'P_vp' else f'({_lit(d.A_o)} * x_L)'
+    else:
+        down_p, down_volume = f'P{j + 1}', _lit(d.lump_area[j + 1] * d.lump_length[j + 1])
+    volume = d.lump_area[j] * d.lump_length[j]
+    floor = _lit(d.P_floor)
+    take_up = Code('') if up is None else fragment(
+        '''
+        D{u} -= cut * out_up * {h_over_V_up}
+        {up} += cut * out_up
+        {from_up}
+        E{u} = {floored_up}
+        ''', u=j - 1, up=up, h_over_V_up=h / (d.lump_area[j - 1] * d.lump_length[j - 1]),
+        from_up=_from_content([f'P{j - 1}'], d), floored_up=Code(_floored(f'P{j - 1}', floor)))
+    return fragment(
+        '''
+        if P{j} > {floor}:
+            E{j} = P{j}
+        else:
+            E{j} = {floor}
+            if D{j} <= 0.0:
+                # Column separation: lump {j} has run dry (see _fixed_lump_effective).
+                out_up = {out_up}
+                out_down = Q{j} if Q{j} > 0.0 else 0.0
+                if out_up + out_down <= 0.0:
+                    _ran_dry()
+                cut = -D{j} * {volume_over_h} / (out_up + out_down)
+                D{dn} -= cut * out_down * {h} / {down_volume}
+                Q{j} -= cut * out_down
+                {from_down}
+                E{dn} = {floored_down}
+                {take_up}
+                D{j} = 0.0
+                {from_j}
+        ''', j=j, floor=Code(floor), h=h, volume_over_h=volume / h,
+        out_up=Code('0.0' if up is None else f'-{up} if {up} < 0.0 else 0.0'),
+        dn=down_p[1:], down_volume=Code(down_volume), take_up=take_up,
+        from_down=_from_content([down_p], d), floored_down=Code(_floored(down_p, floor)),
+        from_j=_from_content([f'P{j}'], d))
 
 
 # --- §5 held commands, §3.1 drive and input lag -----------------------------------------
@@ -838,7 +896,7 @@ def generate_kernel(d, h, reed_transition, faults=Faults()):
     state = Code(', '.join([f'P{j}' for j in range(n)] + [f'Q{j}' for j in range(n)]
                            + (['P_vp', 'P_vb'] if d.layout.has_directional_valve else [])))
     sections = [
-        _contents_to_pressures(d), _held_commands(d, faults), _input_lag(d, h),
+        _contents_to_pressures(d, h), _held_commands(d, faults), _input_lag(d, h),
         _reeds(reed_transition, faults),
         _pump_piston(d, h), _discharge_port(d, h), _intake_path(d, h),
         _fixed_lump_flows(d, h), _leaks(d, h, faults), _shaft(d, h), _driven_side(d, h),
