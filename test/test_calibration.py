@@ -45,6 +45,27 @@ def test_reports_a_fit_pinned_at_its_bound():
     assert any('pinned at its bound' in w for w in result.warnings)
 
 
+def test_the_evaluation_budget_is_never_exceeded():
+    """
+    ``max_evaluations`` is the whole local fit, finite-difference Jacobians included.
+
+    Two parameters: one Jacobian alone costs 2 evaluations, so a budget of 3 ends inside
+    the first iteration. scipy's ``max_nfev`` counts neither, and gave 32 for a budget of
+    5 before. The fit stops, keeps the best point it saw, and says why.
+    """
+    start = load_preset('pmn_pt')
+    points = _synthetic(start.with_overrides(reed_damping=1.5), [(400.0, 0.0)])
+    seen = []
+    result = calibrate(start, points, [FitParameter('reed_damping', 0.5, 6.0),
+                                       FitParameter('free_strain', 3e-4, 2e-3)],
+                       cycles=6, max_evaluations=3,
+                       progress=lambda n, rms: seen.append(n))
+    assert result.evaluations == 3
+    assert seen == [1, 2, 3]
+    assert any('budget of 3 evaluations ran out' in w for w in result.warnings)
+    assert result.rms_final <= result.rms_start
+
+
 def test_cli_writes_a_preset_with_provenance_that_loads(tmp_path, capsys):
     data = tmp_path / 'm.csv'
     start = load_preset('pmn_pt')

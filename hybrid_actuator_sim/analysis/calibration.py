@@ -324,6 +324,10 @@ def _evaluate(engine, trials, points, cycles, peak_delta_hz, v_scale):
             for plan in plans]
 
 
+class _BudgetSpent(Exception):
+    """The local fit has used its ``max_evaluations``."""
+
+
 def calibrate(params, points, fit, cycles=30, peak_delta_hz=50.0, max_evaluations=60,
               global_samples=0, seed=0, progress=None, engine=None):
     """
@@ -342,7 +346,8 @@ def calibrate(params, points, fit, cycles=30, peak_delta_hz=50.0, max_evaluation
     peak_delta_hz : float
         Unit offset [Hz] of the peak condition for points marked ``is_peak``.
     max_evaluations : int
-        Budget of residual evaluations for ``least_squares``.
+        Budget of residual evaluations of the local fit, its finite-difference Jacobians
+        included (the global samples come on top); it is never exceeded.
     global_samples : int
         Random starts (uniform in log coordinates, reproducible with ``seed``) evaluated
         before the local fit, which then starts from the best of them and the preset: the
@@ -383,8 +388,19 @@ def calibrate(params, points, fit, cycles=30, peak_delta_hz=50.0, max_evaluation
                 progress(count[0], float(np.sqrt(np.mean(r ** 2))))
         return [r for r, _ in out]
 
+    local = {'count': 0, 'best': None, 'cost': math.inf}
+
     def fun(x):
-        return evaluate([x])[0]
+        # scipy's max_nfev does not count the finite-difference Jacobian's evaluations,
+        # so the budget is kept here: past it the fit stops at the best point it saw.
+        if local['count'] >= max_evaluations:
+            raise _BudgetSpent
+        local['count'] += 1
+        r = evaluate([x])[0]
+        cost = float(np.sum(r ** 2))
+        if cost < local['cost']:
+            local.update(best=np.array(x, dtype=float), cost=cost)
+        return r
 
     (r0, _), = _evaluate(engine, [(params, '')], points, cycles, peak_delta_hz, v_scale)
     rng = np.random.default_rng(seed)
@@ -394,14 +410,19 @@ def calibrate(params, points, fit, cycles=30, peak_delta_hz=50.0, max_evaluation
         cost = float(np.sum(r ** 2))
         if cost < best_cost:
             best, best_cost = x, cost
-    sol = least_squares(fun, best, bounds=(lo, hi), diff_step=0.05, max_nfev=max_evaluations,
-                        x_scale=np.maximum(hi - lo, 1e-3))
-    fitted_params, label = trial(sol.x)
+    warnings = []
+    try:
+        x_fit = least_squares(fun, best, bounds=(lo, hi), diff_step=0.05,
+                              max_nfev=max_evaluations, x_scale=np.maximum(hi - lo, 1e-3)).x
+    except _BudgetSpent:
+        x_fit = local['best'] if local['cost'] < best_cost else best
+        warnings.append(f'the budget of {max_evaluations} evaluations ran out before the fit '
+                        'converged: the best point it saw is kept (raise --max-evaluations)')
+    fitted_params, label = trial(x_fit)
     (r1, sims), = _evaluate(engine, [(fitted_params, label)], points, cycles, peak_delta_hz,
                             v_scale)
-    fitted = {f.name: float(np.exp(v)) for f, v in zip(fit, sol.x)}
-    warnings = []
-    for f, v in zip(fit, sol.x):
+    fitted = {f.name: float(np.exp(v)) for f, v in zip(fit, x_fit)}
+    for f, v in zip(fit, x_fit):
         span = np.log(f.high) - np.log(f.low)
         if min(v - np.log(f.low), np.log(f.high) - v) < 0.01 * span:
             warnings.append(f'{f.name} = {fitted[f.name]:g} is pinned at its bound '
