@@ -9,7 +9,7 @@ mass-balance error, the lowest acting pressure against the cavitation floor, the
 settled driving-side pressure against the sealed-chamber bound and the rating, the pump
 piston's drift and whether everything stayed finite. Usage::
 
-    python benchmarks/soak.py [SECONDS] [PRESET ...] [--jobs N]
+    python benchmarks/soak.py [SECONDS] [PRESET ...] [--jobs N] [--cases a,b]
 
 Default: 600 s per case, every shipped preset, one process per core. Targets: mass balance
 within 1e-6; nothing below the floor; P_h settled at or below the sealed-chamber bound and
@@ -36,9 +36,15 @@ def main(argv=None):
     ap.add_argument('seconds', nargs='?', type=float, default=600.0)
     ap.add_argument('presets', nargs='*')
     ap.add_argument('--jobs', type=int, default=os.cpu_count() or 1)
+    ap.add_argument('--cases', default=','.join(CASES),
+                    help=f'comma-separated subset of {",".join(CASES)}')
     args = ap.parse_args(argv)
     presets = args.presets or preset_names()
-    jobs = [(p, c, args.seconds) for p in presets for c in CASES]
+    cases = args.cases.split(',')
+    unknown = sorted(set(cases) - set(CASES))
+    if unknown:
+        ap.error(f'--cases {",".join(unknown)}: allowed {",".join(CASES)}')
+    jobs = [(p, c, args.seconds) for p in presets for c in cases]
     print(f'soak: {args.seconds:g} s simulated per case, staggered at each preset\'s '
           f'real-time step, {args.jobs} process(es)')
     print(f'{"preset":34} {"case":22} {"mass bal.":>10} {"min P":>8} {"floor":>8} '
