@@ -13,7 +13,9 @@ piston's drift and whether everything stayed finite. Usage::
 
 Default: 600 s per case, every shipped preset, one process per core. Targets: mass balance
 within 1e-6; nothing below the floor; P_h settled at or below the sealed-chamber bound and
-its drift within 1 % of it; the piston drift under 1 um; everything finite.
+its drift within 1 % of it; a case that ends at rest back at the rest pressure
+(``rest_equilibrium``) within 1 % of that bound; the piston drift under 1 um; everything
+finite.
 """
 
 import argparse
@@ -48,7 +50,8 @@ def main(argv=None):
     print(f'soak: {args.seconds:g} s simulated per case, staggered at each preset\'s '
           f'real-time step, {args.jobs} process(es)')
     print(f'{"preset":34} {"case":22} {"mass bal.":>10} {"min P":>8} {"floor":>8} '
-          f'{"peak P_h":>8} {"settled":>8} {"bound":>8} {"rating":>7} {"drift P_h":>9} '
+          f'{"peak P_h":>8} {"settled":>8} {"equil.":>8} {"bound":>8} {"rating":>7} '
+          f'{"drift P_h":>9} '
           f'{"x_p drift":>9} {"ok":>3} {"RTF":>5}   [pressures MPa]')
     worst = 0.0
     with ProcessPoolExecutor(args.jobs) as pool:
@@ -57,6 +60,7 @@ def main(argv=None):
             print(f'{preset:34} {r["case"]:22} {r["mass_balance_error"]:10.2e} '
                   f'{r["min_pressure"] / 1e6:8.3f} {r["floor"] / 1e6:8.3f} '
                   f'{r["peak_P_h"] / 1e6:8.3f} {r["P_h_settled"] / 1e6:8.3f} '
+                  f'{r["equilibrium"] / 1e6:8.3f} '
                   f'{r["sealed_pressure"] / 1e6:8.3f} {r["rating"] / 1e6:7.2f} '
                   f'{r["P_h_drift"] / 1e6:9.5f} {r["piston_drift"] * 1e6:8.3f}u '
                   f'{"yes" if r["finite"] else "NO":>3} '

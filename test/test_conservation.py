@@ -40,7 +40,10 @@ def test_a_long_run_makes_no_oil_and_settles(preset, case):
       column overshoots to twice the static value).
     - Settled: over the last quarter the mean driving-side pressure moves by less than 1 %
       of the sealed-chamber pressure, and the pump piston does not drift (its mean moves
-      less than 1 um).
+      less than 1 um). A case that ends at rest (drive off, valve open) is back at the rest
+      pressure P_b, driving side and accumulator, within 10 Pa (``rest_equilibrium``: the
+      oil is what it was at rest; 10 Pa is 0.05 mm^3 of oil in pmn_pt's accumulator, and
+      both presets reach 0.01 Pa).
     """
     r = run_case(load_preset(preset), case, SOAK_S)
     assert r['finite']
@@ -50,6 +53,9 @@ def test_a_long_run_makes_no_oil_and_settles(preset, case):
     if case != 'random_commands':  # a held state: it settles
         assert abs(r['P_h_drift']) < 0.01 * r['sealed_pressure']
         assert abs(r['piston_drift']) < 1e-6
+    if not math.isnan(r['equilibrium']):  # ends at rest: back at the rest pressure
+        for settled in (r['P_h_settled'], r['P_acc_settled']):
+            assert abs(settled - r['equilibrium']) < 10.0
 
 
 def test_the_far_stop_settles_below_the_sealed_chamber_pressure():

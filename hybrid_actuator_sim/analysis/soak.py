@@ -16,7 +16,7 @@ import numpy as np
 from ..model.derived import input_gains
 from ..simulator import ActuatorSimulator
 
-__all__ = ['CASES', 'run_case', 'sealed_chamber_pressure', 'blocked_force']
+__all__ = ['CASES', 'run_case', 'rest_equilibrium', 'sealed_chamber_pressure', 'blocked_force']
 
 #: An event time meaning: as soon as the shaft reaches the far stop.
 FAR_STOP = 'far_stop'
@@ -65,8 +65,10 @@ def _timeline(case, d, duration_s, seed):
     if case == 'far_stop':
         return [(0.0, drive)]
     if case == 'retracted_stop_pushed':
-        # Pump out, then let a pushing load drive it back through the return valve.
-        return [(0.0, drive), (0.3, dict(frequency=0.0, force=push, return_valve=1.0))]
+        # Pump out, then switch the drive off and let a pushing load drive the shaft back
+        # through the return valve: it ends at rest (rest_equilibrium).
+        return [(0.0, drive), (0.3, dict(frequency=0.0, amplitude=0.0, force=push,
+                                         return_valve=1.0))]
     if case == 'push_above_blocked':
         return [(0.0, dict(drive, force=push))]
     if case == 'pull_above_blocked':
@@ -113,7 +115,9 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
 
     Keys: ``mass_balance_error`` [1], ``min_pressure`` and ``peak_P_h`` [Pa] (acting
     pressures from the 20 kHz trace), ``floor``, ``rating`` and ``sealed_pressure`` [Pa],
-    ``P_h_settled`` [Pa] (mean over the last quarter), ``P_h_drift`` [Pa] (last quarter's
+    ``equilibrium`` [Pa] (:func:`rest_equilibrium`, NaN where the pump holds the state),
+    ``P_h_settled`` and ``P_acc_settled`` [Pa] (means over the last quarter),
+    ``P_h_drift`` [Pa] (last quarter's
     mean less the third quarter's), ``piston_drift`` [m] (the same for x_p), ``finite``,
     ``healthy`` and ``wall_s``.
     """
@@ -121,7 +125,7 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
     events = _timeline(case, sim.derived, duration_s, seed)
     n_ticks = int(round(duration_s / sim.tick_s))
     quarter = n_ticks // 4
-    sums = {'P_h': [0.0, 0.0], 'x_p': [0.0, 0.0]}  # third and last quarter
+    sums = {'P_h': [0.0, 0.0], 'P_acc': [0.0, 0.0], 'x_p': [0.0, 0.0]}  # 3rd, last quarter
     min_p, peak_h, finite = math.inf, -math.inf, True
     tic = time.perf_counter()
     k_event = 0
@@ -140,6 +144,7 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
         if window in (0, 1):
             out = sim.outputs()
             sums['P_h'][window] += out.P_h
+            sums['P_acc'][window] += out.P_acc
             sums['x_p'][window] += out.piston_position
     wall = time.perf_counter() - tic
     mean = {key: [v / max(quarter, 1) for v in pair] for key, pair in sums.items()}
@@ -149,9 +154,30 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
         min_pressure=min_p, peak_P_h=peak_h, floor=d.P_floor, rating=d.P_rated,
         sealed_pressure=max(sealed_chamber_pressure(d, DRIVE_HZ, 1.0),
                             _held_pressure(case, d)),
-        P_h_settled=mean['P_h'][1], P_h_drift=mean['P_h'][1] - mean['P_h'][0],
+        equilibrium=rest_equilibrium(case, d), P_h_settled=mean['P_h'][1],
+        P_acc_settled=mean['P_acc'][1], P_h_drift=mean['P_h'][1] - mean['P_h'][0],
         piston_drift=mean['x_p'][1] - mean['x_p'][0], finite=finite and sim.healthy,
         healthy=sim.healthy, wall_s=wall)
+
+
+def rest_equilibrium(case, d):
+    """
+    Return the pressure [Pa] every volume settles at in a case that ends at rest (else NaN).
+
+    ``retracted_stop_pushed`` ends with the drive off (no voltage: the stack is back at its
+    rest length), the return valve open and the shaft on the retracted stop. That is the
+    geometry of the rest state (MODEL.md §3.10), with one pressure P everywhere (the valve
+    joins the driving side to the accumulator, the reeds open for any pressure difference,
+    the piston sits at its static balance). The oil is what it was at rest, so
+    sum V_i D(P) + A_acc^2 P / K_acc = sum V_i D(P_b): with D rising in P and the
+    accumulator's term in P - P_b, P = P_b is the one root. Oil made or lost would move it
+    by K_acc dV / A_acc^2 (the soft accumulator takes it): 214 Pa per mm^3 of oil on pmn_pt.
+
+    The pumped stops (the far stop, a pushing load on the retracted stop) settle at the
+    reed balance instead, where the discharge reed passes no net oil over a cycle: the
+    drift criterion, bounded by :func:`sealed_chamber_pressure`.
+    """
+    return d.P_b if case == 'retracted_stop_pushed' else math.nan
 
 
 def _held_pressure(case, d):
