@@ -73,6 +73,11 @@ def test_a_command_applies_at_the_first_tick_boundary_after_it_arrives(plant):
     commands = records[k, plant.facts.layout.slice('commands')]
     assert dict(zip(COMMAND_FIELDS, commands))['frequency_hz'] == 600.0
     assert records[k - 1, plant.facts.layout.slice('commands')][0] == 0.0
+    # The plant's compute time per tick (its load, in /diagnostics) is measured inside the
+    # tick: after the commit before it and before its own, on another clock call.
+    compute = records[1:, col('compute_s')]
+    assert np.all(compute > 0.0)
+    assert np.all(compute <= np.diff(records[:, col('commit_wall')]) + 1e-6)
 
 
 def test_a_node_that_does_not_read_loses_no_plant_time():
@@ -231,6 +236,11 @@ def test_node_command_applies_at_the_first_tick_after_it_is_published(probe, tmp
     origin = float(_diagnostics(probe)[-1][0]['wall_clock_origin_s'])
     tick_start = origin + stamp_s(applied) - TICK_S
     assert published - SLEEP_OVERSHOOT_S <= tick_start <= published + 0.05
+    # The plant's load: pmn_pt at 10 us keeps real time here, so its median tick costs
+    # less than the tick, and the quantiles are in order.
+    values = _diagnostics(probe)[-1][0]
+    p50, p99, top = (float(values[f'plant_load_{q}']) for q in ('p50', 'p99', 'max'))
+    assert 0.0 < p50 < 1.0 and p50 <= p99 <= top
 
 
 @pytest.mark.ros
@@ -317,3 +327,20 @@ def test_sim_clock_node_matches_a_direct_run_with_its_command_timeline(probe, tm
     assert sum(k < round(t_load / TICK_S) for k in received) > 20
     assert sum(k > round(t_load / TICK_S) for k in received) > 20
     assert all(direct[k] == x for k, x in received.items())
+
+
+def test_dropped_ticks_say_whether_the_plant_or_its_host_is_slow():
+    """
+    A WARN for dropped ticks names the cause a user can act on.
+
+    A plant whose own tick costs 95 % of the tick cannot keep real time on this host at
+    this step (the step is the remedy); one at 40 % was held up by other load.
+    """
+    from hybrid_actuator_sim.nodes._messages import WARN, diagnostic_level
+    common = dict(healthy=True, error='', dropped_in_window=12, mass_balance_error=0.0,
+                  mass_balance_limit=1e-6, peaks={}, rating=1e7)
+    level, text = diagnostic_level(plant_load=0.95, **common)
+    assert level == WARN and '12 ticks dropped' in text and '95%' in text
+    assert 'integrator.step' in text
+    level, text = diagnostic_level(plant_load=0.4, **common)
+    assert level == WARN and 'other load' in text

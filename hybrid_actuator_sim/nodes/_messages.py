@@ -1,6 +1,7 @@
 """Mapping the simulator's outputs to standard ROS 2 messages (SI units, REP 103)."""
 
 import array
+import math
 
 import numpy as np
 from builtin_interfaces.msg import Time
@@ -106,7 +107,8 @@ def diagnostics(time_msg, level, message, values):
 
 
 def diagnostic_level(healthy, error, dropped_in_window, mass_balance_error,
-                     mass_balance_limit, peaks, rating, lost_in_window=0, faults=''):
+                     mass_balance_limit, peaks, rating, lost_in_window=0, faults='',
+                     plant_load=math.nan):
     """
     Return ``(level, message)`` of the simulator's status, the worst condition first.
 
@@ -114,7 +116,9 @@ def diagnostic_level(healthy, error, dropped_in_window, mass_balance_error,
     of the method, never physics). WARN: a pressure above the hydraulics' rating (named),
     ticks dropped by the plant in this window, or tick messages lost in it because the ROS
     side stalled longer than the ring holds (both only while it happens), or an injected
-    fault active (``faults``, their list). OK otherwise.
+    fault active (``faults``, their list). OK otherwise. ``plant_load`` (the median of the
+    plant's compute time per tick over the tick) says whether dropped ticks are the plant's
+    own cost or the host's.
     """
     if not healthy:
         return ERROR, f'integration diverged: {error}'
@@ -125,8 +129,11 @@ def diagnostic_level(healthy, error, dropped_in_window, mass_balance_error,
     if over:
         return WARN, f'pressure above the {rating / 1e6:.3g} MPa rating: {", ".join(over)}'
     if dropped_in_window:
+        why = (f'; the plant needs {plant_load:.0%} of each tick to compute it: too slow on '
+               'this host for this step (integrator.step)' if plant_load > 0.8 else
+               '; the host held the plant up (other load)')
         return WARN, (f'cannot keep up with the wall clock: {dropped_in_window} ticks '
-                      'dropped in the last second')
+                      f'dropped in the last second{why}')
     if lost_in_window:
         return WARN, (f'{lost_in_window} ticks not published in the last second: the ROS '
                       'side stalled longer than the plant ring holds')

@@ -73,6 +73,7 @@ class TickPublisher:
         # What the diagnostics read: the latest record, this window's figures, totals.
         self.latest = None
         self.latencies = []  # [s], this window
+        self.compute = []  # [s], the plant's compute time per tick, this window
         self._histogram = np.zeros(LATENCY_BINS, dtype=np.int64)  # of the whole run
         self.latency_max = 0.0  # [s], of the whole run
         self.window_peaks = {}
@@ -103,14 +104,15 @@ class TickPublisher:
                 pub.wait_for_all_acked(Duration(seconds=max(end - time.monotonic(), 0.0)))
 
     def take_window(self):
-        """Return ``(latencies [s] array, {name: peak [Pa]})`` since the last call."""
+        """Return ``(latencies [s], compute times [s], {name: peak [Pa]})`` since the last call."""
         latencies, self.latencies = np.asarray(self.latencies), []
+        compute, self.compute = np.asarray(self.compute), []
         peaks, self.window_peaks = self.window_peaks, {}
         self._histogram += np.bincount(
             np.minimum(latencies / LATENCY_BIN_S, LATENCY_BINS - 1).astype(int),
             minlength=LATENCY_BINS)[:LATENCY_BINS] if len(latencies) else 0
         self.latency_max = max(self.latency_max, latencies.max(initial=0.0))
-        return latencies, peaks
+        return latencies, compute, peaks
 
     def run_latency_ms(self, q):
         """Return the ``q``-quantile of the publish latency since the start [ms] (bin top)."""
@@ -149,6 +151,7 @@ class TickPublisher:
         reuse['joints'] = msgs.joint_states(out, t, reuse.get('joints'))
         self._send(self._joints, reuse['joints'])
         self.latencies.append(time.monotonic() - rec[col['due_wall']])
+        self.compute.append(rec[col['compute_s']])
         if rec[col['command_sequence']] != self._applied:
             self._applied = rec[col['command_sequence']]
             # A new sequence may carry faults only (parameter_events logs those): publish

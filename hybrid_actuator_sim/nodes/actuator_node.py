@@ -262,11 +262,16 @@ class ActuatorNode(Node):
         dropped, lost = int(shared.get('dropped')), self.plant.lost
         last = self._window or (shared.get('wall_origin'), 0.0, 0, 0)
         self._window = (wall, sim_t, dropped, lost)
-        latencies, peaks = self._ticks.take_window()
+        latencies, compute, peaks = self._ticks.take_window()
+        # The plant's own cost per tick, as a fraction of the tick: near 1 it cannot keep
+        # real time whatever ROS does.
+        load = (np.percentile(compute, [50, 99, 100]) / facts.tick_s if len(compute)
+                else (math.nan,) * 3)
         balance = rec[col('mass_balance_error')]
         level, text = msgs.diagnostic_level(
             healthy=rec[col('healthy')] == 1.0, error='drive stopped, call ~/reset',
             dropped_in_window=dropped - last[2], lost_in_window=lost - last[3],
+            plant_load=load[0],
             mass_balance_error=balance, mass_balance_limit=facts.mass_balance_limit,
             peaks=peaks, rating=facts.pressure_rating_pa, faults=self._faults_text())
         p50, p99, top = (np.percentile(latencies, [50, 99, 100]) * 1e3 if len(latencies)
@@ -284,6 +289,8 @@ class ActuatorNode(Node):
                   'publish_latency_run_p50_ms': f'{self._ticks.run_latency_ms(0.5):.1f}',
                   'publish_latency_run_p99_ms': f'{self._ticks.run_latency_ms(0.99):.1f}',
                   'publish_latency_run_max_ms': f'{self._ticks.latency_max * 1e3:.3f}',
+                  **{f'plant_load_{q}': f'{v:.3f}'
+                     for q, v in zip(('p50', 'p99', 'max'), load)},
                   'mass_balance_error': f'{balance:.3e}',
                   'pressure_rating_pa': f'{facts.pressure_rating_pa:.6g}',
                   'stroke_m': f'{facts.stroke_m:.9g}',  # where the end stops are, for logs

@@ -153,8 +153,10 @@ class _Plant:
         k = 0
         while not (self.stop or shared.get('stop') or os.getppid() != parent_pid):
             k += 1
+            started = time.perf_counter()
             self._take_commands()
             self._integrate(k)
+            self.record[self.layout.col['compute_s']] = time.perf_counter() - started
             if gc.get_count()[0] > _GC_YOUNG_LIMIT:
                 gc.collect(0)
             now = time.monotonic()

@@ -48,15 +48,16 @@ class RecordLayout:
     The columns of one tick record, for ``trace_rows`` trace rows at most.
 
     ``tick, t, due_wall, commit_wall, command_sequence, resets, healthy, mass_balance_error,
-    <OUTPUT_FIELDS>, <COMMAND_FIELDS>, peak_<MONITORED_PRESSURES>, trace_count,
+    compute_s, <OUTPUT_FIELDS>, <COMMAND_FIELDS>, peak_<MONITORED_PRESSURES>, trace_count,
     <trace_rows x TRACE_SIGNALS>``: SI units; wall times in seconds of CLOCK_MONOTONIC.
-    ``due_wall`` is when the tick's outputs are due (its end, in wall mode).
+    ``due_wall`` is when the tick's outputs are due (its end, in wall mode); ``compute_s``
+    is how long the plant took to compute the tick (commands, integration, record).
     """
 
     trace_rows: int
 
     SCALARS = ('tick', 't', 'due_wall', 'commit_wall', 'command_sequence', 'resets',
-               'healthy', 'mass_balance_error')
+               'healthy', 'mass_balance_error', 'compute_s')
 
     def slice(self, block):
         """Return the column slice of ``'outputs'``, ``'commands'``, ``'peaks'`` or ``'trace'``."""
