@@ -13,10 +13,17 @@ import time
 
 import numpy as np
 
+from ..integrators import RunSpec
+from ..model.commands import Commands
 from ..model.derived import input_gains
+from ..model.state import initial_state
 from ..simulator import ActuatorSimulator
 
-__all__ = ['CASES', 'run_case', 'rest_equilibrium', 'sealed_chamber_pressure', 'blocked_force']
+__all__ = ['CASES', 'run_case', 'rest_equilibrium', 'sealed_chamber_pressure', 'blocked_force',
+           'STOPS', 'stop_equilibrium']
+#: The stops a pump can be held against: the far stop, or the retracted stop under a load
+#: twice the blocked force (a small driving-side volume).
+STOPS = ('far', 'retracted')
 
 #: An event time meaning: as soon as the shaft reaches the far stop.
 FAR_STOP = 'far_stop'
@@ -178,6 +185,38 @@ def rest_equilibrium(case, d):
     drift criterion, bounded by :func:`sealed_chamber_pressure`.
     """
     return d.P_b if case == 'retracted_stop_pushed' else math.nan
+
+
+def stop_equilibrium(params, stop, step_s=None, lumps='realtime', duration_s=1.0,
+                     frequency_hz=DRIVE_HZ):
+    """
+    Return the reed-balance pressure [Pa] of the driving side with the shaft on ``stop``.
+
+    The shaft starts on the stop with everything at the rest pressure P_b, under full
+    drive (and, on the retracted stop, a pushing load of twice the blocked force, so it
+    never leaves it); the mean P_h over the last sixth of ``duration_s`` is returned. The
+    pump raises the trapped driving side until its discharge reed passes no net oil over a
+    cycle; from below that balance is unique (above the pump's reach oil stays trapped).
+    With ``step_s`` 1e-6 and ``lumps='preset'`` the staggered method is converged in its
+    step, on MODEL.md's own lump layout: the reference the real-time method
+    (``step_s=None``, its real-time lumps) is held to. The shaft never moves, so no other
+    state differs between the two.
+    """
+    if stop not in STOPS:
+        raise ValueError(f'stop = {stop!r}: allowed {", ".join(STOPS)}')
+    run = RunSpec.of(params, 'staggered', step_s, lumps)
+    d = run.derived
+    lay = d.layout
+    force = 2.0 * blocked_force(d) if stop == 'retracted' else 0.0
+    y0 = initial_state(d)
+    if stop == 'far':
+        y0[lay.x_L] = d.x_L0 + d.stroke
+    integ = run.integrator(Commands.make(frequency_hz, 1.0, external_force_n=force),
+                           y0=y0[None, :])
+    every = max(1, int(round(1e-5 / run.step_s)))
+    _, y = integ.advance(duration_s, record_every=every)
+    P_h = y[:, 0, lay.P_h]
+    return float(P_h[-max(1, len(P_h) // 6):].mean())
 
 
 def _held_pressure(case, d):
