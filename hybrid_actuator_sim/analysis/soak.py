@@ -124,9 +124,8 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
     pressures from the 20 kHz trace), ``floor``, ``rating`` and ``sealed_pressure`` [Pa],
     ``equilibrium`` [Pa] (:func:`rest_equilibrium`, NaN where the pump holds the state),
     ``P_h_settled`` and ``P_acc_settled`` [Pa] (means over the last quarter),
-    ``P_h_drift`` [Pa] (last quarter's
-    mean less the third quarter's), ``piston_drift`` [m] (the same for x_p), ``finite``,
-    ``healthy`` and ``wall_s``.
+    ``P_h_drift`` [Pa] (last quarter's mean less the third quarter's), ``piston_drift`` [m]
+    (the same for x_p), ``finite``, ``healthy`` and ``wall_s``.
     """
     sim = ActuatorSimulator(params, trace_rate_hz=trace_rate_hz)
     events = _timeline(case, sim.derived, duration_s, seed)
@@ -196,11 +195,11 @@ def stop_equilibrium(params, stop, step_s=None, lumps='realtime', duration_s=1.0
     drive (and, on the retracted stop, a pushing load of twice the blocked force, so it
     never leaves it); the mean P_h over the last sixth of ``duration_s`` is returned. The
     pump raises the trapped driving side until its discharge reed passes no net oil over a
-    cycle; from below that balance is unique (above the pump's reach oil stays trapped).
-    With ``step_s`` 1e-6 and ``lumps='preset'`` the staggered method is converged in its
-    step, on MODEL.md's own lump layout: the reference the real-time method
-    (``step_s=None``, its real-time lumps) is held to. The shaft never moves, so no other
-    state differs between the two.
+    cycle: the balance reached from below, as from rest (docs/CONSERVATION.md: it need not
+    be the only one). With ``step_s`` 1e-6 and ``lumps='preset'`` the staggered method is
+    converged in its step, on MODEL.md's own lump layout: the reference the real-time
+    method (``step_s=None``, its real-time lumps) is held to. The shaft never moves, so no
+    other state differs between the two.
     """
     if stop not in STOPS:
         raise ValueError(f'stop = {stop!r}: allowed {", ".join(STOPS)}')
