@@ -12,6 +12,8 @@ pressures, reed openings) from the state.
 from dataclasses import dataclass, fields
 import math
 
+import numpy as np
+
 from .integrators import RunSpec
 from .model.commands import COMMAND_FIELDS, CommandLimits, Commands
 from .model.conservation import acting_state, oil_content
@@ -162,8 +164,11 @@ class ActuatorSimulator:
         """
         values = self.command_values()
         values.update(changes)
-        self._commands = Commands.make(**values, n_cases=1)
-        self.integrator.set_commands(self._commands)
+        # The integrator's limits are the one check (its step's frequency limit included);
+        # a plant applies commands up to every tick, so they are not checked twice.
+        self.integrator.set_commands(Commands(**{k: np.array([float(v)])
+                                                 for k, v in values.items()}))
+        self._commands = self.integrator.commands
 
     def set_faults(self, faults):
         """

@@ -120,14 +120,19 @@ class CommandLimits:
 
     def _range(self, field, value, ok, allowed, unit='', why=''):
         """Raise naming ``field`` and its first value not ``ok``, with what is allowed."""
-        if not np.all(ok):
-            raise ValueError(f'{self._name(field)} = {_shown(value, ~ok)}{unit}: allowed '
-                             f'{allowed}{why}')
+        if ok is True or (ok is not False and np.all(ok)):
+            return
+        raise ValueError(f'{self._name(field)} = {_shown(value, ~np.asarray(ok))}{unit}: '
+                         f'allowed {allowed}{why}')
 
     def check(self, field, value):
         """Return the command ``field`` (a COMMAND_FIELDS name) checked, as float array."""
         a = np.asarray(value, dtype=float)
-        getattr(self, f'_check_{field}')(value, a, np.isfinite(a))
+        if a.size == 1:  # one value (a node's command, one case): the same test, in floats
+            x = float(a.reshape(-1)[0])
+            getattr(self, f'_check_{field}')(value, x, math.isfinite(x))
+        else:
+            getattr(self, f'_check_{field}')(value, a, np.isfinite(a))
         return a
 
     def _check_frequency_hz(self, value, f, finite):
@@ -141,7 +146,7 @@ class CommandLimits:
 
     def _check_external_force_n(self, value, F, finite):
         top = self.max_force_n
-        self._range('external_force_n', value, finite & (np.abs(F) <= top),
+        self._range('external_force_n', value, finite & (abs(F) <= top),
                     f'range [{-top:.6g}, {top:.6g}]', ' N',
                     ' (the force that holds the cylinder at twice physics.pressure_rating)'
                     if math.isfinite(top) else ' (any finite force)')
@@ -167,7 +172,9 @@ class CommandLimits:
         values = [self.check(name, getattr(c, name)) for name in COMMAND_FIELDS]
         shape = np.broadcast_shapes(*(v.shape for v in values),
                                     () if n_cases is None else (n_cases,))
-        f, a, F, m, cv, s = (np.broadcast_to(v, shape).astype(float) for v in values)
+        size = math.prod(shape)  # the same values reshaped where they fit (one case: cheap)
+        f, a, F, m, cv, s = ((v.reshape(shape) if v.size == size else
+                              np.broadcast_to(v, shape)).astype(float) for v in values)
         return Commands(f, a, m, F, cv, s)
 
     def frequency(self, frequency_hz):
