@@ -1,7 +1,9 @@
 """
 The node as people use it: actuator_node, recorder_node and the example controller, 60 s.
 
-For each config (every shipped ``config/*.yaml``, or those given): start the recorder
+For each config (``config/actuator.yaml``, or those given) and each preset (every shipped
+preset through ``-p preset:=NAME``, or those of ``--presets``; ``--presets ''`` runs each
+config as it is): start the recorder
 (default topics), the node with a 2 kg hung load, and ``examples/position_controller.py``
 stepping through a setpoint sequence; stop all after DURATION seconds of wall time; read
 the recorded MCAP and print:
@@ -10,6 +12,8 @@ the recorded MCAP and print:
   and the plant's worst 1 s window (its ``/diagnostics``);
 - dropped ticks and overruns (ticks the plant computed past their due time);
 - the longest gap between consecutive joint_states stamps;
+- the plant's load, its compute time per tick over the tick (``plant_load_*`` of
+  ``/diagnostics``): the median over the 1 s windows of their p50 and p99, and the max;
 - the node's publish latency (wall publish time minus the tick's due time), p50 / p99 /
   max over the run (its last ``/diagnostics``) and the worst 1 s window's p99, and the
   delivery latency to the recorder (reception minus due time) from the log itself (only
@@ -20,14 +24,14 @@ the recorded MCAP and print:
 
 Usage::
 
-    python benchmarks/node_scenario.py [CONFIG.yaml ...] [--duration 60] [--burn]
+    python benchmarks/node_scenario.py [CONFIG.yaml ...] [--presets a,b] [--duration 60]
+                                       [--burn]
 
 ``--burn`` adds a CPU burner pinned to core 1 for the whole run (figures only);
 ``-p NAME:=VALUE`` passes a further parameter to actuator_node.
 """
 
 import argparse
-import glob
 import os
 import re
 import signal
@@ -45,6 +49,7 @@ os.environ.setdefault('ROS_DOMAIN_ID', str(150 + os.getpid() % 50))
 from ros_helpers import BIN, REPO, ros_env  # noqa: E402
 
 from hybrid_actuator_sim.logs.reader import read_messages  # noqa: E402
+from hybrid_actuator_sim.model.parameters import preset_names  # noqa: E402
 
 SEQUENCE = '[0.02, 0.045, 0.01, 0.03, 0.05, 0.015, 0.04, 0.025, 0.055, 0.01, 0.035, 0.02]'
 DWELL_S = 5.0
@@ -69,9 +74,9 @@ def _stop(proc):
     return proc.returncode
 
 
-def run(config, duration, folder, node_args=()):
+def run(config, duration, folder, node_args=(), name=None):
     """Run the scenario for one config; return the MCAP path and the node's log text."""
-    name = os.path.splitext(os.path.basename(config))[0]
+    name = name or os.path.splitext(os.path.basename(config))[0]
     mcap = os.path.join(folder, f'{name}.mcap')
     logs = {k: open(os.path.join(folder, f'{name}.{k}.log'), 'wb')
             for k in ('recorder', 'node', 'controller')}
@@ -143,6 +148,7 @@ def analyse(mcap, node_log, mono_to_real):
     stamps, received = np.array(stamps), np.array(received)
     rtf = (stamps[-1] - stamps[0]) / (received[-1] - received[0])
     windows = [float(d['real_time_factor']) for d in diags[1:]]
+    load = {q: [float(d[f'plant_load_{q}']) for d in diags[1:]] for q in ('p50', 'p99', 'max')}
     last = diags[-1]
     p50, p99, top = (float(last[f'publish_latency_run_{k}_ms']) for k in ('p50', 'p99', 'max'))
     worst_p99 = max(float(d['publish_latency_p99_ms']) for d in diags)
@@ -154,6 +160,9 @@ def analyse(mcap, node_log, mono_to_real):
              f'  dropped ticks {last["dropped_ticks"]}, overruns {last["overruns"]}, ring '
              f'lost {lost}',
              f'  longest gap between joint_states stamps {np.diff(stamps).max() * 1e3:.3f} ms',
+             f'  plant load (compute per tick / tick), median of 1 s windows: p50 '
+             f'{np.median(load["p50"]):.3f}, p99 {np.median(load["p99"]):.3f}; max '
+             f'{max(load["max"]):.3f}',
              f'  publish latency over the run p50 {p50:.1f} ms, p99 {p99:.1f} ms, max '
              f'{top:.3f} ms; worst 1 s window p99 {worst_p99:.3f} ms',
              f'  delivery latency to the recorder p50 {np.percentile(delivery, 50):.3f} ms, '
@@ -172,12 +181,17 @@ def analyse(mcap, node_log, mono_to_real):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
     parser.add_argument('configs', nargs='*')
+    parser.add_argument('--presets', default=None,
+                        help="comma-separated presets (default: every shipped preset; '' for "
+                        'the configs as they are)')
     parser.add_argument('--duration', type=float, default=60.0)
     parser.add_argument('--burn', action='store_true')
     parser.add_argument('-p', dest='node_params', action='append', default=[],
                         metavar='NAME:=VALUE', help='a further actuator_node parameter')
     args = parser.parse_args()
-    configs = args.configs or sorted(glob.glob(os.path.join(REPO, 'config', '*.yaml')))
+    configs = args.configs or [os.path.join(REPO, 'config', 'actuator.yaml')]
+    presets = preset_names() if args.presets is None else \
+        [p for p in args.presets.split(',') if p]
     mono_to_real = time.time() - time.monotonic()
     burner = None
     if args.burn:
@@ -188,10 +202,15 @@ def main():
           f'wall each, {os.cpu_count()} cores{", CPU burner on core 1" if burner else ""}')
     try:
         with tempfile.TemporaryDirectory() as folder:
-            for config in configs:
-                mcap, node_log, cpu = run(config, args.duration, folder,
-                                          [a for p in args.node_params for a in ('-p', p)])
-                print(f'{os.path.basename(config)}: cores used: {cpu}')
+            runs = [(config, preset) for config in configs for preset in presets or [None]]
+            for config, preset in runs:
+                label = os.path.basename(config) + (f' preset:={preset}' if preset else '')
+                extra = [f'preset:={preset}'] if preset else []
+                mcap, node_log, cpu = run(
+                    config, args.duration, folder,
+                    [a for p in extra + args.node_params for a in ('-p', p)],
+                    name=preset)
+                print(f'{label}: cores used: {cpu}')
                 try:
                     lines = analyse(mcap, node_log, mono_to_real)
                 except (AttributeError, IndexError, KeyError, ValueError) as exc:
