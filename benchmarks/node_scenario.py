@@ -96,11 +96,16 @@ def run(config, duration, folder, node_args=(), name=None):
         time.sleep(duration)
         cpu = _cpu_shares(procs, duration)
     finally:
+        codes = []
         for proc in reversed(procs):  # controller, node (its counts), recorder last
             time.sleep(0.5)
-            _stop(proc)
+            codes.append(_stop(proc))
         for fh in logs.values():
             fh.close()
+    if any(codes):
+        with open(os.path.join(folder, f'{name}.recorder.log'), encoding='utf-8') as fh:
+            tail = fh.read()[-600:]
+        cpu += f'; exit codes controller/node/recorder {codes}; recorder log ends: {tail!r}'
     with open(os.path.join(folder, f'{name}.node.log'), encoding='utf-8') as fh:
         return mcap, fh.read(), cpu
 
@@ -213,7 +218,7 @@ def main():
                 print(f'{label}: cores used: {cpu}')
                 try:
                     lines = analyse(mcap, node_log, mono_to_real)
-                except (AttributeError, IndexError, KeyError, ValueError) as exc:
+                except Exception as exc:  # one unreadable run must not end the others
                     lines = [f'  cannot analyse the run ({exc!r}); the node log ends:',
                              *('    ' + line for line in node_log.splitlines()[-8:])]
                 for line in lines:
