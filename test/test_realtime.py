@@ -2,6 +2,7 @@
 
 import importlib.util
 import os
+import re
 
 import numpy as np
 import pytest
@@ -11,6 +12,7 @@ from hybrid_actuator_sim.integrators import RunSpec, make_integrator, realtime_s
 from hybrid_actuator_sim.integrators.realtime import check_lump_stability
 from hybrid_actuator_sim.model import Commands, derive, input_gains, load_preset
 from hybrid_actuator_sim.model.state import TRACE_SIGNALS, trace_rows
+from hybrid_actuator_sim.simulator import ActuatorSimulator
 
 from conftest import simulate
 
@@ -126,6 +128,27 @@ def test_sudden_frequency_change_keeps_the_drive_phase_and_stays_finite():
     assert jump <= typical  # no step in the drive at the switch
     _physical(d, y2[:, 0, :])
     assert integ.status == 'running'
+
+
+def test_a_refused_command_leaves_the_commands_in_effect():
+    """
+    One check, the integrator's: a refused value changes nothing and says what is allowed.
+
+    The simulator hands the integrator its commands unchecked, and the integrator's limits
+    (its step's frequency limit included) refuse before anything is taken: the commands in
+    effect stay the last good ones, as a node keeps running on its last good command.
+    """
+    sim = ActuatorSimulator(load_preset('pmn_pt'))
+    sim.apply_commands(frequency_hz=600.0, amplitude=0.5)
+    before = sim.command_values()
+    for bad, says in ((dict(amplitude=2.0), 'amplitude = 2.0: allowed range [0, 1]'),
+                      (dict(frequency_hz=1e6), 'a step of 1e-05 s resolves at most'),
+                      (dict(external_force_n=float('nan')), 'external_force_n = nan N')):
+        with pytest.raises(ValueError, match=re.escape(says)):
+            sim.apply_commands(**bad)
+        assert sim.command_values() == before
+    sim.tick()
+    assert sim.healthy and sim.command_values() == before
 
 
 def test_unstable_lump_counts_are_refused():
