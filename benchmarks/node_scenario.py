@@ -64,8 +64,10 @@ def _start(cmd, log):
 
 
 def _stop(proc):
+    # SIGTERM, not SIGINT: a benchmark started as a background job inherits SIGINT ignored,
+    # and the nodes keep an ignored SIGINT ignored, as any Unix program does.
     if proc.poll() is None:
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(signal.SIGTERM)
         try:
             proc.wait(20)
         except subprocess.TimeoutExpired:
