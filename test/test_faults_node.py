@@ -67,9 +67,7 @@ def test_noise_is_seeded_and_exact_and_a_sensor_fault_applies_at_run_time(tmp_pa
             probe.wait_for(lambda: (_faults(probe) or (0, ''))[1] ==
                            'fault.sensor.chamber_pressure=off', 10.0, 'the fault in diagnostics')
             level = _faults(probe)[0]
-            n_chamber = len(probe.received['pressure/chamber'])
             probe.spin(0.5)
-            off_chamber = len(probe.received['pressure/chamber']) - n_chamber
             assert _set(probe, 'fault.sensor.chamber_pressure', 'ok').successful
             probe.spin(0.5)
     finally:
@@ -88,10 +86,14 @@ def test_noise_is_seeded_and_exact_and_a_sensor_fault_applies_at_run_time(tmp_pa
     assert abs(readings.std() - SIGMA) < 0.1 * SIGMA
     # The fault: WARN while on, no chamber readings (the manifold's go on), back after.
     assert level == DiagnosticStatus.WARN
-    assert off_chamber <= 2  # at most what was in flight when the service answered
-    chamber_after = [stamp_s(m) for _, m in probe.received['pressure/chamber']]
-    manifold = [stamp_s(m) for _, m in probe.received['pressure/manifold']]
-    assert max(manifold) > t_set + 0.4 and max(chamber_after) > t_set + 0.5
+    # By stamps, not by arrivals: on a loaded host messages published before the fault
+    # still arrive in the window (16 did once). The chamber's readings stop for the 0.5 s
+    # the fault was on (at least the half second spun before it was set back), while the
+    # manifold's go on, with at most the gaps of ticks the plant dropped under load.
+    chamber = np.array([stamp_s(m) for _, m in probe.received['pressure/chamber']])
+    manifold = np.array([stamp_s(m) for _, m in probe.received['pressure/manifold']])
+    assert np.diff(chamber).max() > np.diff(manifold).max() + 0.4
+    assert manifold.max() > t_set + 0.4 and chamber.max() > t_set + 0.5
 
 
 def test_a_physical_fault_set_at_run_time_acts_at_once_and_is_in_the_log(tmp_path):
