@@ -186,8 +186,9 @@ def test_bad_parameters_are_refused_and_the_node_runs(probe, tmp_path):
     ctx, proc = _start(probe, tmp_path, '-p', 'publish_rate:=0.0', '-p', 'preset:=nope',
                        '-p', 'physics.lumps_tube:=0', '-p', 'clock_mode:=fast')
     try:
-        probe.spin(0.5)
-        assert len(probe.received['joint_states']) > 100
+        # It runs: ticks keep coming (a wait, not a 0.5 s window: a loaded host lags).
+        probe.wait_for(lambda: len(probe.received['joint_states']) > 100, 10.0,
+                       '100 joint_states')
     finally:
         ctx.__exit__(None, None, None)
     assert proc.returncode == 0
@@ -201,9 +202,9 @@ def test_bad_parameters_are_refused_and_the_node_runs(probe, tmp_path):
 def test_a_rate_the_step_cannot_tick_falls_back_and_runs(probe, tmp_path):
     ctx, proc = _start(probe, tmp_path, '-p', 'publish_rate:=300.0')  # 3.33 ms / 10 us
     try:
-        probe.spin(0.5)
+        probe.wait_for(lambda: len(probe.received['joint_states']) > 100, 10.0,
+                       '100 joint_states')
         js = probe.received['joint_states']
-        assert len(js) > 100
         assert stamp_s(js[-1][1]) - stamp_s(js[-2][1]) == pytest.approx(1e-3)  # 1 kHz
     finally:
         ctx.__exit__(None, None, None)
