@@ -160,10 +160,13 @@ class ActuatorSimulator:
         Take the given commands (COMMAND_FIELDS names, already validated) from the next tick.
 
         The setters validate one input each; this is what they, and a plant process taking
-        a whole validated command record, call.
+        a whole validated command record, call. Values already in effect change nothing (a
+        controller re-sends its commands at its rate), so they are not taken again.
         """
-        values = self.command_values()
-        values.update(changes)
+        current = self.command_values()
+        values = {**current, **changes}
+        if values == current:
+            return
         # The integrator's limits are the one check (its step's frequency limit included);
         # a plant applies commands up to every tick, so they are not checked twice.
         self.integrator.set_commands(Commands(**{k: np.array([float(v)])

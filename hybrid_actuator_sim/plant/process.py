@@ -90,9 +90,7 @@ class _Plant:
         if got is None or got[0] == self._sequence:
             return
         self._sequence, values, faults, resets = got
-        values = dict(zip(COMMAND_FIELDS, values.tolist()))
-        if values != self.sim.command_values():  # a controller re-sends the same at its rate
-            self.sim.apply_commands(**values)
+        self.sim.apply_commands(**dict(zip(COMMAND_FIELDS, values.tolist())))
         if faults != self.sim.faults:  # a new loop is compiled: one tick late at most
             try:
                 self.sim.set_faults(faults)
