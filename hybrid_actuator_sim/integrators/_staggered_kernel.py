@@ -204,7 +204,7 @@ def _fixed_lump_effective(d, h, j):
     up = f'Q{j - 1}' if j > 0 else None  # lump 0's upstream end is the discharge reed
     if j == d.segment_last[2]:
         down_p = _exit_end(d)[0]
-        down_volume = f'{_lit(d.V_port)}' if down_p == 'P_vp' else f'({_lit(d.A_o)} * x_L)'
+        down_volume = _lit(d.V_port) if down_p == 'P_vp' else f'({_lit(d.A_o)} * x_L)'
     else:
         down_p, down_volume = f'P{j + 1}', _lit(d.lump_area[j + 1] * d.lump_length[j + 1])
     volume = d.lump_area[j] * d.lump_length[j]
