@@ -1,11 +1,13 @@
 """
-Real-time factor and accuracy of the real-time method against RK4 at 1 us.
+Real-time factor and accuracy of the real-time method against RK4 at 1 us (0.5 us with air).
 
 For every preset at 100, 200, ... 1000 Hz (no load, full amplitude, 20 cycles from rest):
 the real-time factor (simulated seconds per wall second, one core) of the ``staggered``
 method at the preset's real-time step (``realtime_step_s``: 10 us PMN, 5 us Terfenol-D)
 with its real-time lump counts, its mean-velocity error and its peak chamber-pressure
-error against the reference RK4 at 1 us with the preset's own lumps.
+error against the reference RK4 at 1 us with the preset's own lumps. With entrained air
+(MODEL.md §7.3: the hardware presets) the oil is up to 5x stiffer at pressure, and RK4 at
+1 us diverges on the short lumps: the reference runs at 0.5 us there (``rk4_step_s``).
 
 The RK4 reference is slow (about 10 minutes for all presets, as a batch per preset); it is
 cached in ``benchmarks/rk4_reference.json`` under a key that hashes the parameter set, the
@@ -48,12 +50,18 @@ REFERENCE_CODE = ['model/*.py', 'integrators/base.py', 'integrators/rk4.py',
                   'analysis/sweep.py', 'analysis/metrics.py']
 
 
+def rk4_step_s(params):
+    """Return the RK4 reference's step [s]: 1 us (MODEL.md §5), 0.5 us with entrained air."""
+    return 0.5e-6 if params.air_fraction > 0.0 else 1e-6
+
+
 def reference_key(params):
     """Return the cache key of a preset's RK4 reference: a hash of what sets its numbers."""
     package = os.path.dirname(hybrid_actuator_sim.__file__)
     digest = hashlib.sha256(json.dumps(
         {'params': params.as_dict(), 'cycles': CYCLES, 'frequencies': FREQUENCIES,
-         'method': 'rk4', 'step_s': 1e-6}, sort_keys=True, default=repr).encode())
+         'method': 'rk4', 'step_s': rk4_step_s(params)}, sort_keys=True,
+        default=repr).encode())
     for pattern in REFERENCE_CODE:
         for path in sorted(glob.glob(os.path.join(package, pattern))):
             with open(path, 'rb') as fh:
@@ -62,7 +70,7 @@ def reference_key(params):
 
 
 def reference(presets, refresh):
-    """Return {preset: {f: (mean velocity, peak P_ch)}} from RK4 at 1 us (cached by key)."""
+    """Return {preset: {f: (mean velocity, peak P_ch)}} from RK4 (cached by key)."""
     cache = {}
     if os.path.exists(CACHE) and not refresh:
         with open(CACHE, encoding='utf-8') as fh:
@@ -75,9 +83,11 @@ def reference(presets, refresh):
         if key in cached:
             results[name] = cached[key]['figures']
             continue
-        print(f'computing RK4 1 us reference for {name} (key {key}) ...', file=sys.stderr)
-        rows = run_sweep(load_preset(name), FREQUENCIES, cycles=CYCLES, method='rk4',
-                         step_s=1e-6, preset=name)
+        params = load_preset(name)
+        print(f'computing RK4 {1e6 * rk4_step_s(params):g} us reference for {name} '
+              f'(key {key}) ...', file=sys.stderr)
+        rows = run_sweep(params, FREQUENCIES, cycles=CYCLES, method='rk4',
+                         step_s=rk4_step_s(params), preset=name)
         results[name] = {str(r['frequency_hz']): [r['mean_velocity_m_s'],
                                                   r['peak_chamber_pressure_pa']] for r in rows}
         # A preset's entries under older keys are stale: replaced by this one.
@@ -127,7 +137,8 @@ def main(argv=None):
     args = ap.parse_args(argv)
     presets = args.presets.split(',')
     ref = reference(presets, args.refresh)
-    print(f'staggered, {CYCLES} cycles from rest, against RK4 1 us. RTF rec: the accuracy run, '
+    print(f'staggered, {CYCLES} cycles from rest, against RK4 (1 us; 0.5 us with air). '
+          'RTF rec: the accuracy run, '
           'recording every step; RTF bare: best of 3 runs without recording (what the node '
           'pays)')
     print(f'{"preset":24} {"h [us]":>6} {"lumps":>9} {"f [Hz]":>6} {"RTF rec":>7} {"RTF bare":>8} '

@@ -43,7 +43,8 @@ def sealed_chamber_pressure(d, frequency_hz, amplitude, P_start=0.0):
 
     Both reeds shut, the stack at its peak free displacement x_free = d_A u_max L_a
     (u_max = V_rated a (G_dc + G_ac)/2, MODEL.md §3.1) compresses the chamber oil, whose
-    stiffness K_c = beta A_ch^2 / V_ch acts in series with the stack K_a and beside the
+    stiffness K_c = beta A_ch^2 / V_ch (with air, beta_eff's largest value: still a bound)
+    acts in series with the stack K_a and beside the
     preload spring K_s (§3.2-3.3, quasi-static: the pump mode is far above the drive):
 
         P = P_start + (K_a x_free / A_ch) K_c / (K_a + K_s + K_c)
@@ -158,7 +159,7 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
     return dict(
         case=case, duration_s=duration_s, mass_balance_error=sim.mass_balance_error,
         min_pressure=min_p, peak_P_h=peak_h, floor=d.P_floor, rating=d.P_rated,
-        sealed_pressure=max(sealed_chamber_pressure(d, DRIVE_HZ, 1.0),
+        sealed_pressure=max(sealed_chamber_pressure(d, DRIVE_HZ, 1.0, d.P_b),
                             _held_pressure(case, d)),
         equilibrium=rest_equilibrium(case, d), P_h_settled=mean['P_h'][1],
         P_acc_settled=mean['P_acc'][1], P_h_drift=mean['P_h'][1] - mean['P_h'][0],
@@ -223,8 +224,8 @@ def _held_pressure(case, d):
     Return the most that trapped oil can see from a pushing load [Pa] (else 0).
 
     A load stepped onto the oil column (a spring) overshoots to twice its static pressure
-    (F + F_s)/A_o before the losses settle it.
+    (F + F_s)/A_o above the bias before the losses settle it.
     """
     if case not in PUSH_FRACTION:
         return 0.0
-    return 2.0 * (PUSH_FRACTION[case] * blocked_force(d) + d.F_s) / d.A_o
+    return d.P_b + 2.0 * (PUSH_FRACTION[case] * blocked_force(d) + d.F_s) / d.A_o

@@ -21,6 +21,7 @@ import re
 import textwrap
 
 from ..model.faults import Faults, orifice_gain, LEAK_TRANSITION_PA
+from ..model.oil import AeratedOil
 from ..model.state import TRACE_SIGNALS
 
 __all__ = ['Code', 'fragment', 'generate_kernel']
@@ -131,6 +132,8 @@ def _to_content(names, d):
     D = rho/rho0 is the oil content per unit volume, the Pade form of exp(p/beta)
     (model/conservation.py): contents add exactly, pressures follow from them.
     """
+    if isinstance(d.oil, AeratedOil):  # MODEL.md §7.3, the mixture's closed form
+        return _lines(f'D{n[1:]} = {d.oil.content_text(n)}' for n in names)
     two_beta = _lit(2.0 * d.beta)
     return _lines(f'D{n[1:]} = ({two_beta} + {_gauge(n, d)}) / ({two_beta} - {_gauge(n, d)})'
                   for n in names)
@@ -138,6 +141,8 @@ def _to_content(names, d):
 
 def _from_content(names, d):
     """Return the lines ``P3 = P_b + 2 beta (D3 - 1) / (D3 + 1)``: pressures of contents."""
+    if isinstance(d.oil, AeratedOil):  # the root of a quadratic, as model/oil.py has it
+        return _lines(line for n in names for line in d.oil.pressure_lines(n, f'D{n[1:]}'))
     base = '' if d.P_b == 0.0 else f'{_lit(d.P_b)} + '
     return _lines(f'{n} = {base}{_lit(2.0 * d.beta)} * (D{n[1:]} - 1.0) / (D{n[1:]} + 1.0)'
                   for n in names)
@@ -159,6 +164,11 @@ def _density_gain(gain, pressure, d, bias=None, inv_beta=None):
     bias = d.P_b if bias is None else bias
     inv_beta = 1.0 / d.beta if inv_beta is None else inv_beta
     dp = pressure if bias == 0.0 else f'({pressure} - {_lit(bias)})'
+    if isinstance(d.oil, AeratedOil):  # the mixture's own series about P_b (model/oil.py)
+        s1, s2 = d.oil.density_series()
+        per = inv_beta * d.beta  # 1, or 1/2 for a sum of two pressures
+        return Code(f'({_lit(gain)} + ({_lit(gain * s2 * per * per)} * {dp} '
+                    f'- {_lit(gain * s1 * per)}) * {dp})')
     return Code(f'({_lit(gain)} + ({_lit(0.5 * gain * inv_beta * inv_beta)} * {dp} '
                 f'- {_lit(gain * inv_beta)}) * {dp})')
 

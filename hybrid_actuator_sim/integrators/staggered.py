@@ -87,14 +87,14 @@ class Staggered(FixedStepIntegrator):
 
     def _on_faults(self, faults):
         d_new = effective_derived(self.d, faults)
-        if d_new.beta != self._d_run.beta:
-            # The oil keeps its content D = (2 beta + p)/(2 beta - p), p = P - P_b, as beta
-            # changes: p scales with beta. Holding p instead would make or lose oil.
-            lay, P_b, scale = self.d.layout, self.d.P_b, d_new.beta / self._d_run.beta
+        if d_new.oil != self._d_run.oil:
+            # The oil keeps its content D as beta changes, and its pressure follows
+            # (model/oil.py): holding the pressure instead would make or lose oil.
+            lay, old, new = self.d.layout, self._d_run.oil, d_new.oil
             oil = [lay.P_ch, lay.P_h, *range(lay.P_lines.start, lay.P_lines.stop)]
             oil += [lay.P_vp, lay.P_vb] if lay.has_directional_valve else []
             for i in oil:
-                self._s[i] = P_b + scale * (self._s[i] - P_b)
+                self._s[i] = float(new.pressure(old.content(self._s[i])))
         self._d_run = d_new
         if faults.return_valve == 'stuck' and self.faults.return_valve != 'stuck':
             self._valve_command = float(self.valve_opening[0])  # frozen where it is

@@ -10,7 +10,8 @@ balance closes to round-off:
 - every oil volume V at P holds V D(y), D = rho/rho0 = (2 + y)/(2 - y), y = (P - P_b)/beta:
   the [1/1] Pade form of MODEL.md §3's rho0 exp(y), whose tangent modulus beta (1 - y^2/4)
   is §3's beta to 1e-4 at the pressures here. Its inverse, P = P_b + 2 beta (D - 1)/(D + 1),
-  costs one division, so the method can carry D and add contents exactly;
+  costs one division, so the method can carry D and add contents exactly. With entrained
+  air (MODEL.md §7.3) D is the mixture's, in closed form both ways (model/oil.py);
 - the accumulator holds its oil volume A_acc^2 P_acc / K_acc above the rest charge (§3.9).
 
 Flows between volumes are contents per second (mass flow / rho0), so a flow that leaves
@@ -55,8 +56,7 @@ def oil_content(y, d):
     y = np.asarray(y, dtype=float)
 
     def content(P, V):
-        p = P - d.P_b
-        return V * (2.0 * d.beta + p) / (2.0 * d.beta - p)
+        return V * d.oil.content(P)
 
     x_L = y[..., lay.x_L]
     total = content(y[..., lay.P_ch], d.A_ch * (d.L_ch - y[..., lay.x_p]))

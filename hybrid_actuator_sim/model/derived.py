@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 
+from .oil import oil_law
 from .parameters import ActuatorParameters
 from .state import StateLayout, layout_for
 
@@ -73,8 +74,9 @@ class Derived:
     intake_laminar: float  # R_t L_t + R_port L_port, 1/(m s)
     # oil and accumulator (§3.9)
     rho0: float
-    beta: float
-    c_wave: float  # acoustic speed sqrt(beta/rho0) [m/s]
+    oil: object  # the content law D(P) and beta_eff(P) (model/oil.py)
+    beta: float  # Pa: the constant beta, or with air the largest beta_eff up to the rating
+    c_wave: float  # acoustic speed sqrt(beta/rho0) [m/s]: the stability bounds use it
     P_b: float
     A_acc: float
     K_acc: float  # N/m
@@ -140,7 +142,9 @@ def derive(p):
     K_a = p.active_modulus * A_a / p.active_length
     m_a = p.active_density * A_a * p.active_length
     A_ch = _area(p.chamber_diameter)
-    K_ch = p.bulk_modulus * A_ch / p.chamber_length
+    oil = oil_law(p)
+    beta_rest = oil.modulus(p.bias_pressure)  # the oil's stiffness at rest (beta if constant)
+    K_ch = beta_rest * A_ch / p.chamber_length
     K_d = _diaphragm_stiffness(p)
     # MODEL.md §3.2: omega_p and c_p with m_p alone, as in the original code.
     omega_p = math.sqrt((K_a + K_ch + K_d + p.preload_stiffness) / p.piston_mass)
@@ -184,9 +188,9 @@ def derive(p):
         K_ec=0.42 * (1.0 - (p.tube_diameter / p.accumulator_diameter) ** 2),
         intake_inertance=p.tube_length / A_t + p.port_length / A_port,
         intake_laminar=laminar(A_t) * p.tube_length + laminar(A_port) * p.port_length,
-        rho0=p.oil_density, beta=p.bulk_modulus,
-        c_wave=math.sqrt(p.bulk_modulus / p.oil_density), P_b=p.bias_pressure, A_acc=A_acc,
-        K_acc=p.gas_stiffness_ratio * p.bulk_modulus * A_acc / p.accumulator_length,
+        rho0=p.oil_density, oil=oil, beta=oil.stability_modulus,
+        c_wave=math.sqrt(oil.stability_modulus / p.oil_density), P_b=p.bias_pressure,
+        A_acc=A_acc, K_acc=p.gas_stiffness_ratio * beta_rest * A_acc / p.accumulator_length,
         P_floor=p.cavitation_pressure, P_rated=p.pressure_rating,
         lump_area=lump_area, lump_length=np.array(lump_length),
         lump_laminar=8.0 * math.pi * p.viscosity / lump_area,

@@ -118,8 +118,8 @@ def rhs(y, held, F_ext, m_L, d):
         P, Q, Q_in, P_end, d.L_o - x_L, d)  # §3.8
     dy[..., lay.P_acc] = sub.accumulator(Q_to_acc + Q_rv, m_in, d)  # §3.9
     if lay.has_directional_valve:
-        dy[..., lay.P_vp] = sub.valve_port(Q[..., last[2]] - Q_PA - Q_PB, d)  # §7.2
-        dy[..., lay.P_vb] = sub.valve_port(Q[..., last[3]] + Q_PB - Q_BT, d)
+        dy[..., lay.P_vp] = sub.valve_port(P_vp, Q[..., last[2]] - Q_PA - Q_PB, d)  # §7.2
+        dy[..., lay.P_vb] = sub.valve_port(P_vb, Q[..., last[3]] + Q_PB - Q_BT, d)
     return dy
 
 

@@ -112,10 +112,12 @@ def effective_derived(d, faults):
     """
     Return the derived quantities the faulted plant runs with.
 
-    Air ingress lowers the oil's bulk modulus, beta (1 - air_ingress), and its wave speed
-    with it; the accumulator's gas spring (K_acc) is not the oil and keeps its stiffness.
+    Air ingress lowers the oil's bulk modulus, beta (1 - air_ingress) (with entrained air,
+    the liquid's), and its wave speed with it; the accumulator's gas spring (K_acc) is not
+    the oil and keeps its stiffness.
     """
     if not faults.air_ingress:
         return d
-    beta = d.beta * (1.0 - faults.air_ingress)
-    return replace(d, beta=beta, c_wave=math.sqrt(beta / d.rho0))
+    oil = d.oil.scaled(1.0 - faults.air_ingress)
+    beta = oil.stability_modulus
+    return replace(d, oil=oil, beta=beta, c_wave=math.sqrt(beta / d.rho0))

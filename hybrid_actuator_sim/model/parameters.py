@@ -14,6 +14,7 @@ import os
 __all__ = [
     'ActuatorParameters',
     'INCH',
+    'INPUT_FIELDS',
     'PSI',
     'LBF',
     'parameter_info',
@@ -23,6 +24,7 @@ __all__ = [
     'read_preset',
     'preset_text',
     'parse_override',
+    'amplifier_overrides',
 ]
 
 INCH = 0.0254  # m, as in the original code
@@ -108,14 +110,22 @@ class ActuatorParameters:
     # oil
     oil_density: float = _p(871.0, 'kg/m^3', 'rho0', 'oil density at the bias pressure')
     viscosity: float = _p(31.5e-6, 'm^2/s', 'nu', 'oil kinematic viscosity')
-    bulk_modulus: float = _p(50e3 * PSI, 'Pa', 'beta', 'effective oil bulk modulus')
-    bias_pressure: float = _p(0.0, 'Pa', 'P_b', 'bias (pre-charge) pressure, gauge',
-                              low=-_INF)
+    bulk_modulus: float = _p(50e3 * PSI, 'Pa', 'beta', 'oil bulk modulus: the effective '
+                             'one, constant, with air_fraction 0 (MODEL.md §3); the '
+                             "liquid's beta_l with entrained air (§7.3, model/oil.py)")
+    air_fraction: float = _p(0.0, '1', 'alpha', 'entrained air volume fraction at the '
+                             'atmosphere (MODEL.md §7.3): 0 is the reference model, constant '
+                             'beta; above 0, beta_eff follows the local pressure and P_b is '
+                             'the real gauge bias', low_open=False, high=0.5)
+    bias_pressure: float = _p(0.0, 'Pa', 'P_b', 'bias (pre-charge) pressure, gauge: the rest '
+                              'pressure of every volume and the accumulator',
+                              low_open=False, high=20e6)
     cavitation_pressure: float = _p(
         3e3 - 101325.0 - 300 * PSI, 'Pa', 'P_cav', 'lowest pressure the oil sustains, in the '
         "model's pressure datum: vapour pressure (3 kPa absolute) less the atmosphere and the "
         'bias the set stands for (300 psi for the PMN sets, 50 psi for the Terfenol-D sets, '
-        'whose bias is folded into beta)', low=-_INF, high=0.0, low_open=False)
+        'whose bias is folded into beta); with air_fraction > 0 pressures are gauge against '
+        'the atmosphere, so 3e3 - 101325', low=-_INF, high=0.0, low_open=False)
     pressure_rating: float = _p(1000 * PSI, 'Pa', 'P_rated', 'rated pressure of the '
                                 'hydraulics (manifold, cylinder): a pressure above it is '
                                 'reported (assumed 1000 psi)')
@@ -395,6 +405,18 @@ def load_preset(name_or_path, **overrides):
         return ActuatorParameters().with_overrides(**values)
     except ValueError as exc:
         raise ValueError(f'preset {preset_path(name_or_path)}: {exc}') from None
+
+
+#: The input model's fields (amplifier and coil, MODEL.md §3.1): what swapping the
+#: amplifier of a prototype changes, and nothing else.
+INPUT_FIELDS = ('input_model', 'input_polynomial', 'input_gain', 'input_gain_dc', 'input_c2',
+                'input_c1')
+
+
+def amplifier_overrides(name_or_path):
+    """Return the input model of a preset (``INPUT_FIELDS``): its amplifier, to swap in."""
+    p = load_preset(name_or_path)
+    return {k: getattr(p, k) for k in INPUT_FIELDS}
 
 
 def preset_text(name, parameters, description='', source='', provenance=None, writer='',

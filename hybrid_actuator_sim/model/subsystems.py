@@ -32,8 +32,8 @@ __all__ = [
 
 
 def density(P, d):
-    """Return rho(P) = rho0 exp((P - P_b)/beta), kg/m^3 (MODEL.md §3)."""
-    return d.rho0 * np.exp((P - d.P_b) / d.beta)
+    """Return rho(P), kg/m^3: rho0 exp((P - P_b)/beta) (MODEL.md §3), or §7.3's mixture."""
+    return d.rho0 * d.oil.density_ratio(P)
 
 
 def drive_signal(phase, amplitude, G_ac, G_dc, d):
@@ -65,12 +65,13 @@ def pump_piston(V, x_p, v_p, P_ch, d):
 def chamber(P_ch, x_p, v_p, m_out, m_in, d):
     """Return dP_ch/dt of the compressible pumping chamber [Pa/s] (MODEL.md §3.3)."""
     rho_ch = density(P_ch, d)
-    return d.beta * (rho_ch * d.A_ch * v_p - m_out + m_in) / (rho_ch * d.A_ch * (d.L_ch - x_p))
+    return d.oil.modulus(P_ch) * (rho_ch * d.A_ch * v_p - m_out + m_in) \
+        / (rho_ch * d.A_ch * (d.L_ch - x_p))
 
 
 def driving_side(P_h, x_L, v_L, Q_h, d):
     """Return dP_h/dt of the cylinder's driving side (MODEL.md §3.4)."""
-    return d.beta * (Q_h - d.A_o * v_L) / (d.A_o * x_L)
+    return d.oil.modulus(P_h) * (Q_h - d.A_o * v_L) / (d.A_o * x_L)
 
 
 def shaft(v_L, P_h, P_l1, F_ext, m_L, d):
@@ -149,7 +150,7 @@ def line_lumps(P, Q, Q_in, P_end, L_return, d):
     length[..., first[3]:] = (np.asarray(L_return) / d.n_return)[..., None]
     A = d.lump_area
     volume = A * length
-    dP = d.beta * (Q_up - Q) / volume
+    dP = d.oil.modulus(P) * (Q_up - Q) / volume
     dQ = (A / (density(P, d) * length)) * (P - P_down) - d.lump_laminar * Q \
         - 0.5 * d.lump_end_loss * np.abs(Q) * Q / volume
     return dP, dQ
@@ -209,6 +210,6 @@ def directional_valve_flows(P_vp, P_h, P_vb, P_acc, spool, d):
             orifice_flow(d.dv_gain, c_ext, P_vb - P_acc, d.dv_p_cr))
 
 
-def valve_port(Q_net, d):
+def valve_port(P, Q_net, d):
     """Return dP/dt = beta Q_net / V_port of a directional-valve port volume (§7.2)."""
-    return d.beta * Q_net / d.V_port
+    return d.oil.modulus(P) * Q_net / d.V_port
