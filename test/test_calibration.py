@@ -115,6 +115,10 @@ def test_cli_writes_a_preset_with_provenance_that_loads(tmp_path, capsys):
      r"line 2: mean_velocity_m_s = 'fast' is not a number"),
     ('frequency_hz,amplitude,load_kg,mean_velocity_m_s,colour\n600,1,0,0.1,red\n',
      'unknown column.*colour'),
+    ('frequency_hz,amplitude,load_kg,mean_velocity_m_s,bias_pressure_pa\n600,1,0,0.1,-5\n',
+     r'line 2: bias_pressure_pa = -5: allowed \[0, 2e\+07\] Pa'),
+    ('frequency_hz,amplitude,load_kg,mean_velocity_m_s,amplifier\n600,1,0,0.1,lvc9\n',
+     r"line 2: amplifier = 'lvc9': .*lvc9"),
 ])
 def test_bad_measurements_are_refused(tmp_path, csv_text, match):
     path = tmp_path / 'bad.csv'

@@ -6,7 +6,7 @@ peak manifold pressure) are simulated with the real-time method from rest to a s
 velocity; :func:`calibrate` adjusts the chosen parameters within bounds with
 ``scipy.optimize.least_squares`` (in log coordinates, so parameters of any magnitude are
 scaled alike). A point marked ``is_peak`` is the measured maximum over frequency (MODEL.md
-§6 reports peaks): the model is also run at f - 8, 7, ..., 1 and f + 1, 2 times
+§6 reports peaks): the model is also run at f - 8, 7, ..., 1 and f + 1, 2, 3, 4, 6, 8 times
 ``peak_delta_hz`` and penalised wherever it is faster there (a curve can be locally flat at
 f yet peak far below it).
 """
@@ -20,15 +20,18 @@ import numpy as np
 from ..execution import InProcessEngine
 from ..integrators import make_integrator
 from ..model.commands import Commands
-from ..model.parameters import parameter_info
+from ..model.parameters import amplifier_overrides, parameter_info
 from .metrics import steady_velocity
 
 __all__ = ['MeasuredPoint', 'FitParameter', 'CalibrationResult', 'PointRun', 'run_point',
            'read_measurements', 'read_log_points', 'parse_fit', 'simulate_point', 'calibrate']
 
 _REQUIRED = ('frequency_hz', 'amplitude', 'mean_velocity_m_s')
-_OPTIONAL = ('load_kg', 'force_n', 'peak_manifold_pressure_pa', 'is_peak')
-_PEAK_OFFSETS = (-8, -7, -6, -5, -4, -3, -2, -1, 1, 2)  # multiples of peak_delta_hz
+_OPTIONAL = ('load_kg', 'force_n', 'bias_pressure_pa', 'amplifier', 'peak_manifold_pressure_pa',
+             'is_peak')
+# Multiples of peak_delta_hz. Far above as far as below: a joint fit over several conditions
+# otherwise finds descriptions whose true maximum sits 400 Hz above the measured one.
+_PEAK_OFFSETS = (-8, -7, -6, -5, -4, -3, -2, -1, 1, 2, 3, 4, 6, 8)
 _PEAK_WEIGHT = 3.0  # a peak in the wrong place misleads more than a few % of magnitude
 _PEAK_RANGE_HZ = (100.0, 1000.0)  # flanks are checked within the pumping range only
 
@@ -45,6 +48,8 @@ class MeasuredPoint:
     peak_manifold_pressure_pa: float = math.nan
     is_peak: bool = False
     cycles: float = math.nan  # cycles from rest the measurement spans, if known (a log)
+    bias_pressure_pa: float = math.nan  # gauge bias of the test; NaN: the set's own
+    amplifier: str = ''  # a preset whose input model (amplifier) the test used; '': own
 
 
 @dataclass(frozen=True)
@@ -102,7 +107,10 @@ def read_measurements(path):
 
     Columns: ``frequency_hz`` ((0, 5000] Hz), ``amplitude`` ([0, 1]), ``mean_velocity_m_s``
     (> 0) and at least one of ``load_kg`` (hung mass) and ``force_n`` (external force);
-    optional ``peak_manifold_pressure_pa`` (empty: not measured) and ``is_peak`` (0/1).
+    optional ``bias_pressure_pa`` (the test's gauge bias, a working input with entrained
+    air, MODEL.md §7.3; empty: the set's own), ``amplifier`` (a preset whose input model
+    the test used, ``INPUT_FIELDS``; empty: the set's own), ``peak_manifold_pressure_pa``
+    (empty: not measured) and ``is_peak`` (0/1).
     """
     with open(path, newline='', encoding='utf-8') as fh:
         reader = csv.DictReader(fh)
@@ -135,11 +143,20 @@ def read_measurements(path):
                 raise ValueError(f'{path} line {line}: mean_velocity_m_s = {v:g}: must be > 0 '
                                  '(the pump only extends; a stalled point has no speed to fit)')
             p = row.get('peak_manifold_pressure_pa') or ''
+            bias = row.get('bias_pressure_pa') or ''
+            bias_range = parameter_info()['bias_pressure']
+            if bias.strip() and not (bias_range['low'] <= _number(
+                    row, 'bias_pressure_pa', line, path) <= bias_range['high']):
+                raise ValueError(f'{path} line {line}: bias_pressure_pa = {bias.strip()}: '
+                                 f'allowed [{bias_range["low"]:g}, {bias_range["high"]:g}] Pa '
+                                 '(gauge)')
             points.append(MeasuredPoint(
                 frequency_hz=f, amplitude=a, mean_velocity_m_s=v,
                 load_kg=load,
                 force_n=_number(row, 'force_n', line, path) if row.get('force_n') else 0.0,
                 peak_manifold_pressure_pa=float(p) if p.strip() else math.nan,
+                bias_pressure_pa=_number(row, 'bias_pressure_pa', line, path) if bias.strip()
+                else math.nan, amplifier=_amplifier(row, line, path),
                 is_peak=(row.get('is_peak') or '0').strip() in ('1', 'true', 'True')))
     if not points:
         raise ValueError(f'{path}: no measured points')
@@ -237,8 +254,22 @@ def parse_fit(text, params):
     return FitParameter(name, low, high)
 
 
-def _run(params, f, a, m, F, cycles):
+def _amplifier(row, line, path):
+    name = (row.get('amplifier') or '').strip()
+    if name:
+        try:
+            amplifier_overrides(name)
+        except (OSError, ValueError) as exc:
+            raise ValueError(f'{path} line {line}: amplifier = {name!r}: {exc}') from None
+    return name
+
+
+def _run(params, f, a, m, F, cycles, bias=math.nan, amplifier=''):
     """Return (steady velocity [m/s], peak manifold pressure [Pa]) of one run from rest."""
+    if math.isfinite(bias):
+        params = params.with_overrides(bias_pressure=bias)
+    if amplifier:
+        params = params.with_overrides(**amplifier_overrides(amplifier))
     integ = make_integrator(params, 'staggered', Commands.make(f, a, m, F))
     d = integ.d
     t, y = integ.advance(cycles / f, record_every=1)
@@ -251,7 +282,8 @@ def _run(params, f, a, m, F, cycles):
 def simulate_point(params, point, cycles=30):
     """Return (steady velocity [m/s], peak manifold pressure [Pa]) at a measured point."""
     return run_point(PointRun(params, point.frequency_hz, point.amplitude, point.load_kg,
-                              point.force_n, cycles))
+                              point.force_n, cycles, bias_pressure_pa=point.bias_pressure_pa,
+                              amplifier=point.amplifier))
 
 
 @dataclass(frozen=True)
@@ -265,17 +297,22 @@ class PointRun:
     force_n: float
     cycles: float
     trial: str = ''  # the fitted values of this trial, for an error message
+    bias_pressure_pa: float = math.nan  # the test's bias; NaN: the set's own
+    amplifier: str = ''  # the test's amplifier: a preset's input model; '': the set's own
 
     def describe(self):
         """Name the run and the trial's parameters for an error message."""
+        bias = (f', bias {self.bias_pressure_pa:g} Pa' if math.isfinite(self.bias_pressure_pa)
+                else '') + (f', amplifier of {self.amplifier}' if self.amplifier else '')
         return (f'{self.frequency_hz:g} Hz, amplitude {self.amplitude:g}, '
-                f'{self.load_kg:g} kg, {self.force_n:g} N; {self.trial or "start values"}')
+                f'{self.load_kg:g} kg, {self.force_n:g} N{bias}; '
+                f'{self.trial or "start values"}')
 
 
 def run_point(run):
     """Return (steady velocity [m/s], peak manifold pressure [Pa]) of a :class:`PointRun`."""
     return _run(run.params, run.frequency_hz, run.amplitude, run.load_kg, run.force_n,
-                run.cycles)
+                run.cycles, run.bias_pressure_pa, run.amplifier)
 
 
 def _point_runs(params, points, cycles, peak_delta_hz, trial=''):
@@ -284,10 +321,11 @@ def _point_runs(params, points, cycles, peak_delta_hz, trial=''):
     for p in points:
         own = p.cycles if math.isfinite(p.cycles) else cycles  # a log's segment: its own
         runs.append(PointRun(params, p.frequency_hz, p.amplitude, p.load_kg, p.force_n,
-                             own, trial))
+                             own, trial, p.bias_pressure_pa, p.amplifier))
         if p.is_peak:
             runs += [PointRun(params, p.frequency_hz + df, p.amplitude, p.load_kg, p.force_n,
-                              cycles, trial) for df in _flank_offsets(p, peak_delta_hz)]
+                              cycles, trial, p.bias_pressure_pa, p.amplifier)
+                     for df in _flank_offsets(p, peak_delta_hz)]
     return runs
 
 

@@ -31,7 +31,9 @@ _EXAMPLES = """examples:
   hybrid-actuator-calibrate ... --global-samples 16 --workers 2   (runs on local Dask)
 
 CSV columns: frequency_hz, amplitude, mean_velocity_m_s and load_kg and/or force_n;
-optional peak_manifold_pressure_pa and is_peak (1: this point is the maximum over f).
+optional bias_pressure_pa (the test's bias: one fit over rows at several biases, with
+air_fraction > 0), amplifier (a preset whose input model the test used), peak_manifold_
+pressure_pa and is_peak (1: the maximum over f).
 """
 
 
@@ -93,10 +95,7 @@ def write_preset(result, base_path, out, name, data_path, points, overrides=None
                        'bounds': [float(b) for b in result.bounds[k]]}
                    for k, v in result.fitted.items()},
         'rms_residual_start': result.rms_start, 'rms_residual_final': result.rms_final,
-        'points': [{'frequency_hz': p.frequency_hz, 'load_kg': p.load_kg,
-                    'force_n': p.force_n, 'measured_m_s': p.mean_velocity_m_s,
-                    'simulated_m_s': float(s[0])}
-                   for p, s in zip(points, result.simulated)],
+        'points': [_anchor(p, s) for p, s in zip(points, result.simulated)],
         'warnings': list(result.warnings),
     }
     text = preset_text(
@@ -107,6 +106,19 @@ def write_preset(result, base_path, out, name, data_path, points, overrides=None
         source=f'fitted from {base.get("name", base_path)} ({base.get("source", "")})')
     with open(out, 'w', encoding='utf-8') as fh:
         fh.write(text)
+
+
+def _anchor(point, sim):
+    """Return one point's provenance: its conditions, measured, simulated, residual."""
+    out = {'frequency_hz': point.frequency_hz, 'amplitude': point.amplitude,
+           'load_kg': point.load_kg, 'force_n': point.force_n}
+    if math.isfinite(point.bias_pressure_pa):
+        out['bias_pressure_pa'] = point.bias_pressure_pa
+    if point.amplifier:
+        out['amplifier'] = point.amplifier
+    out.update(measured_m_s=point.mean_velocity_m_s, simulated_m_s=float(sim[0]),
+               residual=float(sim[0] / point.mean_velocity_m_s - 1.0))
+    return out
 
 
 def _plot(points, result, path):
@@ -193,11 +205,15 @@ def main(argv=None):
               f'[{f.low:g}, {f.high:g}]')
     print(f'rms residual {result.rms_start:.4f} -> {result.rms_final:.4f} '
           f'({result.evaluations} model evaluations)')
-    print(f'{"f [Hz]":>7} {"load":>8} {"measured [mm/s]":>16} {"model [mm/s]":>13}')
+    print(f'{"f [Hz]":>7} {"amp.":>5} {"bias [MPa]":>10} {"load":>8} {"measured [mm/s]":>16} '
+          f'{"model [mm/s]":>13} {"residual":>9}')
     for p, s in zip(points, result.simulated):
         load = f'{p.force_n + G * p.load_kg:.1f} N'
+        bias = p.bias_pressure_pa if math.isfinite(p.bias_pressure_pa) else params.bias_pressure
         v = 1e3 * s[0] if math.isfinite(s[0]) else float('nan')
-        print(f'{p.frequency_hz:7g} {load:>8} {1e3 * p.mean_velocity_m_s:16.2f} {v:13.2f}')
+        print(f'{p.frequency_hz:7g} {p.amplitude:5g} {bias * 1e-6:10.3f} {load:>8} '
+              f'{1e3 * p.mean_velocity_m_s:16.2f} {v:13.2f} '
+              f'{v / (1e3 * p.mean_velocity_m_s) - 1.0:+9.1%}')
     for w in result.warnings:
         print(f'warning: {w}', file=sys.stderr)
     print(f'wrote {args.out}', file=sys.stderr)
