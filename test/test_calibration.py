@@ -66,6 +66,27 @@ def test_the_evaluation_budget_is_never_exceeded():
     assert result.rms_final <= result.rms_start
 
 
+def test_one_fit_over_rows_at_several_biases_recovers_the_air_fraction():
+    """
+    A row's bias is its test's: data made at two biases by a known air fraction give it back.
+
+    With entrained air (MODEL.md §7.3) the bias sets the oil's stiffness, so the two rows
+    see one description at two stiffnesses; a fit that ignored the column would see two
+    points of one condition and could not match both.
+    """
+    true = load_preset('pmn_pt_hardware')
+    start = true.with_overrides(air_fraction=0.5 * true.air_fraction)
+    points = []
+    for bias in (0.69e6, 2.07e6):
+        p = MeasuredPoint(600.0, 1.0, 0.0, bias_pressure_pa=bias)
+        v, _ = simulate_point(true, p, cycles=12)
+        points.append(MeasuredPoint(600.0, 1.0, v, bias_pressure_pa=bias))
+    assert abs(points[0].mean_velocity_m_s / points[1].mean_velocity_m_s - 1) > 0.05
+    result = calibrate(start, points, [FitParameter('air_fraction', 1e-3, 0.3)], cycles=12,
+                       max_evaluations=15)
+    assert result.fitted['air_fraction'] == pytest.approx(true.air_fraction, rel=0.05)
+
+
 def test_cli_writes_a_preset_with_provenance_that_loads(tmp_path, capsys):
     data = tmp_path / 'm.csv'
     start = load_preset('pmn_pt')

@@ -19,11 +19,13 @@ from hybrid_actuator_sim.analysis.soak import CASES, run_case, sealed_chamber_pr
 SOAK_S = 20.0
 
 
-#: Every case on pmn_pt; on Terfenol-D (5 us) the two that reach the cavitation floor.
-#: benchmarks/soak.py runs every case for 600 s on three presets.
+#: Every case on pmn_pt; on Terfenol-D (5 us) the two that reach the cavitation floor; with
+#: entrained air (MODEL.md §7.3: its content law) the random case, which visits the stops.
+#: benchmarks/soak.py runs every case for 600 s.
 SUITE_CASES = [('pmn_pt', case) for case in CASES] + [
     ('terfenol_51mm_lvc623', 'retracted_stop_pushed'),
-    ('terfenol_51mm_lvc623', 'random_commands')]
+    ('terfenol_51mm_lvc623', 'random_commands'),
+    ('pmn_pt_hardware', 'random_commands')]
 
 
 @pytest.mark.parametrize('preset, case', SUITE_CASES)

@@ -1,0 +1,84 @@
+"""
+What each candidate mechanism does to the PMN-PT hardware description's residuals.
+
+The one description (``pmn_pt_hardware``) misses the 300 V / 400 V ratio and the blocked
+force (README, "Hardware presets"). MODEL.md §7.3 lists candidates: an amplifier current
+limit, preload, seat leakage. Each is applied on top of the fitted set, one at a time, and
+the four anchors the fit uses are re-run at their measured frequency (no refit):
+
+- 400 V, 300 psi, 800 Hz, no load (measured 330.2 mm/s);
+- 300 V (amplitude 0.75), 300 psi, 600 Hz (223.5 mm/s);
+- 400 V, 200 psi, 600 Hz, the 0.54 kg fixture (185 mm/s);
+- 400 V, 200 psi, 600 Hz, 3.2 kg (101 mm/s, the load line to the 62.7 N blocked force).
+
+It prints each residual, the 300 V / 400 V ratio (measured 0.677) and the blocked force of
+the load line through the last two. Leaks and the amplifier limit are the real-time
+method's faults (docs/FAULTS.md) used as mechanisms. Usage::
+
+    python benchmarks/hardware_mechanisms.py [PRESET]
+"""
+
+import sys
+
+from hybrid_actuator_sim.analysis.metrics import steady_velocity
+from hybrid_actuator_sim.integrators import make_integrator
+from hybrid_actuator_sim.model import Commands, load_preset
+from hybrid_actuator_sim.model.derived import G
+from hybrid_actuator_sim.model.faults import Faults
+from hybrid_actuator_sim.model.parameters import PSI
+
+#: (frequency [Hz], amplitude, bias [Pa], hung mass [kg], measured [m/s])
+ANCHORS = [(800.0, 1.0, 300 * PSI, 0.0, 0.3302), (600.0, 0.75, 300 * PSI, 0.0, 0.2235),
+           (600.0, 1.0, 200 * PSI, 0.54, 0.185), (600.0, 1.0, 200 * PSI, 3.2, 0.101)]
+#: label -> (parameter changes: factor on the fitted value, or a value), faults
+CANDIDATES = [
+    ('the fitted set', {}, Faults()),
+    ('air fraction x 0.3', {'air_fraction': ('x', 0.3)}, Faults()),
+    ('air fraction x 2', {'air_fraction': ('x', 2.0)}, Faults()),
+    ('reed opening pressure x 4', {'reed_open_pressure': ('x', 4.0)}, Faults()),
+    ('intake loss x 0.2', {'intake_loss': ('x', 0.2)}, Faults()),
+    ('static friction x 3', {'static_friction': ('x', 3.0)}, Faults()),
+    ('viscous seal friction 200 N s/m', {'viscous_friction': 200.0}, Faults()),
+    ('shaft mass x 3', {'shaft_mass': ('x', 3.0)}, Faults()),
+    ('accumulator gas x 10 stiffer', {'gas_stiffness_ratio': ('x', 10.0)}, Faults()),
+    ('stack preload spring 1 MN/m', {'preload_stiffness': 1e6}, Faults()),
+    ('piston seal leak 0.5 mm', {}, Faults(piston_leak_diameter=0.5e-3)),
+    ('piston seal leak 0.8 mm', {}, Faults(piston_leak_diameter=0.8e-3)),
+    ('piston seal leak 1.2 mm', {}, Faults(piston_leak_diameter=1.2e-3)),
+    ('discharge reed seat leak 0.3 mm', {},
+     Faults(discharge_reed='leaky', reed_leak_diameter=0.3e-3)),
+    ('intake reed seat leak 0.6 mm', {},
+     Faults(intake_reed='leaky', reed_leak_diameter=0.6e-3)),
+    ('amplifier limited to 0.8', {}, Faults(amplifier='limited', amplifier_limit=0.8)),
+]
+
+
+def velocity(params, faults, f, amplitude, bias, load_kg, cycles=30):
+    """Return the steady velocity [m/s] from rest (as the calibration fits it)."""
+    integ = make_integrator(params.with_overrides(bias_pressure=bias), 'staggered',
+                            Commands.make(f, amplitude, load_kg))
+    if faults.active():
+        integ.set_faults(faults)
+    t, y = integ.advance(cycles / f, record_every=1)
+    return steady_velocity(t, y[:, 0, integ.d.layout.x_L])
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    base = load_preset(argv[0] if argv else 'pmn_pt_hardware')
+    print(f'{"mechanism":34} {"400V":>7} {"300V":>7} {"fixture":>7} {"3.2 kg":>7} '
+          f'{"ratio":>6} {"F_block":>8}   [residuals against MODEL.md §6]')
+    for label, changes, faults in CANDIDATES:
+        values = {k: getattr(base, k) * v[1] if isinstance(v, tuple) else v
+                  for k, v in changes.items()}
+        p = base.with_overrides(**values)
+        v = [velocity(p, faults, f, a, b, m) for f, a, b, m, _ in ANCHORS]
+        (_, _, _, m1, _), (_, _, _, m2, _) = ANCHORS[2:]
+        f_block = G * (m1 + v[2] * (m2 - m1) / (v[2] - v[3])) if v[2] > v[3] else float('inf')
+        res = ' '.join(f'{x / a[4] - 1:+7.1%}' for x, a in zip(v, ANCHORS))
+        print(f'{label:34} {res} {v[1] / v[0]:6.3f} {f_block:6.1f} N', flush=True)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

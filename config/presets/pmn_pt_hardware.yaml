@@ -1,0 +1,98 @@
+# Written by hybrid-actuator-calibrate (see provenance); SI units.
+name: pmn_pt_hardware
+description: >-
+  One hardware description of the PMN-32%PT pump (second prototype): its measured free strain
+  (1475 ppm at 400 V), 2.54 mm chamber and the oil datasheet modulus, with entrained air and
+  the bias pressure as a working input (MODEL.md §7.3), fitted jointly to the 300 V and 400 V
+  peaks at 300 psi and the 200 psi fixture point (README, "Hardware presets").
+source: fitted from pmn_pt (MODEL.md §4 "PMN-32%PT pump (second prototype) - the validated reference
+  set")
+base: pmn_pt
+provenance:
+  data: config/calibration/pmn_pt_hardware.csv
+  date: '2026-12-15'
+  set:
+    free_strain: 0.001475
+    chamber_length: 0.00254
+    bias_pressure: 2068500.0
+    realtime_step: 0.0
+    air_fraction: 0.06840000000000002
+    reed_damping: 1.6165529755249042
+    reed_thickness: 0.00026680000000000003
+    port_diameter: 0.004734999999999999
+    discharge_loss: 313.70000000000005
+    bulk_modulus: 1793000000.0
+    cavitation_pressure: -98325.0
+  step_s: 5.0e-06
+  fitted:
+    air_fraction:
+      start: 0.06840000000000002
+      value: 0.06846101869296753
+      bounds:
+      - 0.001
+      - 0.2
+    reed_damping:
+      start: 1.6165529755249042
+      value: 1.6151232073826887
+      bounds:
+      - 0.3
+      - 4.0
+    reed_thickness:
+      start: 0.00026680000000000003
+      value: 0.0002677464246982139
+      bounds:
+      - 6.0e-05
+      - 0.001
+    port_diameter:
+      start: 0.004734999999999999
+      value: 0.004738154745574162
+      bounds:
+      - 0.0015
+      - 0.008
+    discharge_loss:
+      start: 313.70000000000005
+      value: 313.76228059588584
+      bounds:
+      - 5.0
+      - 400.0
+  rms_residual_start: 0.027948764907870276
+  rms_residual_final: 0.027847376930858005
+  points:
+  - frequency_hz: 800.0
+    amplitude: 1.0
+    load_kg: 0.0
+    force_n: 0.0
+    bias_pressure_pa: 2068500.0
+    measured_m_s: 0.3302
+    simulated_m_s: 0.2882214818760491
+    residual: -0.12713058184115955
+  - frequency_hz: 600.0
+    amplitude: 0.75
+    load_kg: 0.0
+    force_n: 0.0
+    bias_pressure_pa: 2068500.0
+    measured_m_s: 0.2235
+    simulated_m_s: 0.25035521259187893
+    residual: 0.1201575507466619
+  - frequency_hz: 600.0
+    amplitude: 1.0
+    load_kg: 0.54
+    force_n: 0.0
+    bias_pressure_pa: 1379000.0
+    measured_m_s: 0.185
+    simulated_m_s: 0.1873707940694732
+    residual: 0.012815103078233525
+  warnings:
+  - 'the residual did not improve: the chosen parameters do not move the model towards the data'
+parameters:
+  free_strain: 0.001475
+  chamber_length: 0.00254
+  bias_pressure: 2068500.0
+  realtime_step: 5.0e-06
+  air_fraction: 0.06846101869296753
+  reed_damping: 1.6151232073826887
+  reed_thickness: 0.0002677464246982139
+  port_diameter: 0.004738154745574162
+  discharge_loss: 313.76228059588584
+  bulk_modulus: 1793000000.0
+  cavitation_pressure: -98325.0

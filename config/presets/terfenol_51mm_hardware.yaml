@@ -1,0 +1,90 @@
+# Written by hybrid-actuator-calibrate (see provenance); SI units.
+name: terfenol_51mm_hardware
+description: >-
+  One hardware description of the Terfenol-D pump (first prototype), 51 mm rod, with its
+  LVC623 amplifier (terfenol_51mm_hardware_lvc5050 swaps in the LVC5050): the oil datasheet
+  modulus with entrained air and the bias pressure as a working input (MODEL.md §7.3), fitted
+  jointly to both amplifiers' peaks at the biases of their tests (README, "Hardware presets").
+source: fitted from terfenol_51mm_lvc623 (MODEL.md §4 "Terfenol-D pump (first prototype)", preset
+  row terfenol_51mm_lvc623)
+base: terfenol_51mm_lvc623
+provenance:
+  data: config/calibration/terfenol_51mm_hardware.csv
+  date: '2026-12-15'
+  set:
+    bias_pressure: 689500.0
+    realtime_step: 5.0e-06
+    air_fraction: 0.009308049848829153
+    reed_damping: 3.28
+    reed_thickness: 0.00043
+    port_diameter: 0.004588
+    discharge_loss: 118.3
+    bulk_modulus: 1793000000.0
+    cavitation_pressure: -98325.0
+  step_s: 5.0e-06
+  fitted:
+    air_fraction:
+      start: 0.009308049848829153
+      value: 0.009308049848829153
+      bounds:
+      - 0.001
+      - 0.2
+    reed_damping:
+      start: 3.28
+      value: 3.28
+      bounds:
+      - 0.3
+      - 4.0
+    reed_thickness:
+      start: 0.00043
+      value: 0.0004300000000000001
+      bounds:
+      - 6.0e-05
+      - 0.001
+    port_diameter:
+      start: 0.004588
+      value: 0.004588000000000001
+      bounds:
+      - 0.0015
+      - 0.008
+    discharge_loss:
+      start: 118.3
+      value: 118.3
+      bounds:
+      - 5.0
+      - 400.0
+  rms_residual_start: 0.19610648830520178
+  rms_residual_final: 0.19610648836187222
+  points:
+  - frequency_hz: 325.0
+    amplitude: 1.0
+    load_kg: 0.0
+    force_n: 0.0
+    bias_pressure_pa: 689500.0
+    amplifier: terfenol_51mm_lvc623
+    measured_m_s: 0.084
+    simulated_m_s: 0.07042864803185107
+    residual: -0.1615637139065349
+  - frequency_hz: 500.0
+    amplitude: 1.0
+    load_kg: 0.0
+    force_n: 0.0
+    bias_pressure_pa: 1379000.0
+    amplifier: terfenol_51mm_lvc5050
+    measured_m_s: 0.098
+    simulated_m_s: 0.08691556701617721
+    residual: -0.11310645901859995
+  warnings:
+  - 'the budget of 1 evaluations ran out before the fit converged: the best point it saw is kept
+    (raise --max-evaluations)'
+  - 'the residual did not improve: the chosen parameters do not move the model towards the data'
+parameters:
+  bias_pressure: 689500.0
+  realtime_step: 5.0e-06
+  air_fraction: 0.009308049848829153
+  reed_damping: 3.28
+  reed_thickness: 0.0004300000000000001
+  port_diameter: 0.004588000000000001
+  discharge_loss: 118.3
+  bulk_modulus: 1793000000.0
+  cavitation_pressure: -98325.0

@@ -1,0 +1,95 @@
+"""
+One hardware description per prototype, held to every measured anchor (MODEL.md §6).
+
+The README's table (``benchmarks/hardware_table.py``) is computed here on every run: the peak
+velocity and its frequency at each test condition (voltage as amplitude, bias pressure,
+amplifier, fixture), the blocked force from the load line, and the bias-pressure trend, each
+against the issue's target (``analysis.hardware.TOLERANCE``). An anchor the description
+cannot reach is listed in ``KNOWN_MISSES`` with the evidence of why; it is a strict xfail,
+so a model change that brings it within its target fails here until the list is updated.
+"""
+
+import functools
+
+import pytest
+
+from hybrid_actuator_sim.analysis.hardware import ANCHORS, HARDWARE_PRESETS, anchor_table
+from hybrid_actuator_sim.model import load_preset
+
+#: (preset, condition, quantity) -> why the one description misses it (README, "Hardware
+#: presets": the mechanisms tried and what each did to the residuals).
+_RATIO = ('the model is sub-linear in amplitude: its 300 V / 400 V ratio is 0.87 against '
+          "the prototype's 0.68, and no candidate mechanism brings it below 0.82 without "
+          'losing another anchor (benchmarks/hardware_mechanisms.py)')
+_FLAT = ('the PMN-PT curves are flat, within 3 % over 600-850 Hz (400 V) and 550-800 Hz '
+         '(300 V), both with their maximum near 690 Hz: the model does not move the peak '
+         'with the voltage as the table does (the text says it "remains almost unchanged")')
+_BROAD = ('the curve is broad and its maximum sits where the joint fit left it, not where '
+          'the one measured condition puts it: the fit places the velocities')
+_STALL = ('the model holds 2-6x the stall pressure the prototypes did; only a leak at '
+          'pressure lowers it (a 1.2 mm piston-seal leak: PMN-PT 79 N) and it costs the '
+          'no-load peaks (benchmarks/hardware_mechanisms.py)')
+KNOWN_MISSES = {
+    ('pmn_pt_hardware', '400 V, 300 psi', 'velocity'): _RATIO,
+    ('pmn_pt_hardware', '300 V, 300 psi', 'velocity'): _RATIO,
+    ('pmn_pt_hardware', '400 V, 300 psi', 'frequency_hz'): _FLAT,
+    ('pmn_pt_hardware', '300 V, 300 psi', 'frequency_hz'): _FLAT,
+    ('pmn_pt_hardware', '400 V, 200 psi, 0.54 kg fixture', 'force'): _STALL,
+    ('pmn_pt_hardware', '400 V, 100 psi', 'trend_hz'): (
+        'the trend has the right direction (the 100 psi peak is below the 300 psi one) but '
+        'sits at 340 Hz, 160 Hz below the measured 500-600 Hz'),
+    ('terfenol_51mm_hardware', 'LVC623, 100 psi', 'frequency_hz'): (
+        'the LVC623 curve has a local peak of 72 mm/s at 300 Hz and rises on to 92 mm/s at '
+        '700-750 Hz'),
+    ('terfenol_51mm_hardware', 'LVC5050, 200 psi', 'frequency_hz'): _BROAD,
+    ('terfenol_51mm_hardware', 'LVC623, 100 psi', 'force'): _STALL,
+    ('terfenol_102mm_hardware', 'LVC623, 100 psi', 'frequency_hz'): _BROAD,
+    ('terfenol_102mm_hardware', 'LVC5050, 200 psi', 'velocity'): (
+        '+11.7 %: the joint fit trades it against the LVC623 peak, -8.8 %'),
+    ('terfenol_102mm_hardware', 'LVC5050, 200 psi', 'frequency_hz'): _BROAD,
+    ('terfenol_102mm_hardware', 'LVC623, 100 psi', 'force'): _STALL,
+}
+
+
+@functools.lru_cache(maxsize=None)
+def _table(preset):
+    return anchor_table(preset)[0]
+
+
+def _cases():
+    for preset in HARDWARE_PRESETS:
+        for anchor in ANCHORS[preset]:
+            quantities = {'peak': ['velocity'] + (['frequency_hz'] if anchor.frequency_hz
+                                                  == anchor.frequency_hz else []),
+                          'blocked': ['force'], 'trend': ['trend_hz']}[anchor.kind]
+            for q in quantities:
+                key = (preset, anchor.condition.label, q)
+                marks = ([pytest.mark.xfail(strict=True, reason=KNOWN_MISSES[key])]
+                         if key in KNOWN_MISSES else [])
+                yield pytest.param(*key, marks=marks, id='-'.join(key).replace(' ', '_'))
+
+
+@pytest.mark.parametrize('preset, condition, quantity', list(_cases()))
+def test_the_hardware_description_meets_the_anchor(preset, condition, quantity):
+    row = next(r for r in _table(preset)
+               if r['anchor'].condition.label == condition and r['quantity'] == quantity)
+    assert row['ok'], (f'{preset}, {condition}: {quantity} measured {row["measured"]:.4g}, '
+                       f'model {row["model"]:.4g} (error {row["error"]:+.3g})')
+
+
+@pytest.mark.parametrize('preset', HARDWARE_PRESETS)
+def test_a_hardware_preset_keeps_the_measured_values(preset):
+    """
+    Measured and datasheet values stay as measured (issue 17), the fit moves the rest.
+
+    The liquid's bulk modulus is the oil's datasheet value without air (1.793 GPa, MODEL.md
+    §6), the free strain the stack's or rod's measured one, the PMN-PT chamber its measured
+    2.54 mm; the bias is a working input, so the floor is the vapour pressure, in gauge.
+    """
+    p = load_preset(preset)
+    assert p.bulk_modulus == 1.793e9 and p.air_fraction > 0.0
+    assert p.cavitation_pressure == pytest.approx(3e3 - 101325.0)
+    if preset.startswith('pmn_pt'):
+        assert p.free_strain == 1475e-6 and p.chamber_length == 2.54e-3
+    else:
+        assert p.free_strain == 1600e-6
