@@ -1,11 +1,12 @@
 """
 Real-time factor and accuracy of the real-time method against RK4 at 1 us (0.5 us with air).
 
-For every preset at 100, 200, ... 1000 Hz (no load, full amplitude, 20 cycles from rest):
-the real-time factor (simulated seconds per wall second, one core) of the ``staggered``
-method at the preset's real-time step (``realtime_step_s``: 10 us PMN, 5 us Terfenol-D)
-with its real-time lump counts, its mean-velocity error and its peak chamber-pressure
-error against the reference RK4 at 1 us with the preset's own lumps. With entrained air
+For the reference and hardware presets at 100, 200, ... 1000 Hz (no load, full amplitude,
+20 cycles from rest): the real-time factor (simulated seconds per wall second, one core) of
+the ``staggered`` method at the preset's real-time step (``realtime_step_s``: 10 us PMN,
+5 us Terfenol-D and the hardware sets) with its real-time lump counts, its mean-velocity
+error and its peak chamber-pressure error against the reference RK4 at 1 us with the
+preset's own lumps. With entrained air
 (MODEL.md §7.3: the hardware presets) the oil is up to 5x stiffer at pressure, and RK4 at
 1 us diverges on the short lumps: the reference runs at 0.5 us there (``rk4_step_s``).
 
@@ -36,10 +37,11 @@ from hybrid_actuator_sim.integrators import RunSpec
 from hybrid_actuator_sim.model import Commands, load_preset
 
 FREQUENCIES = [100.0 * k for k in range(1, 11)]
-# The six reference sets of MODEL.md §4 (the calibrated presets run at their own stable
-# step; see README).
+# The six reference sets of MODEL.md §4 and the three hardware descriptions (README,
+# "Hardware presets"); the calibrated presets run at their own stable step (see README).
 REFERENCE_PRESETS = ['pmn_pt', 'pmn_pt_300v', 'terfenol_51mm_lvc623', 'terfenol_51mm_lvc5050',
-                     'terfenol_102mm_lvc623', 'terfenol_102mm_lvc5050']
+                     'terfenol_102mm_lvc623', 'terfenol_102mm_lvc5050', 'pmn_pt_hardware',
+                     'terfenol_51mm_hardware', 'terfenol_102mm_hardware']
 CYCLES = 20
 CACHE = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'rk4_reference.json')
 
