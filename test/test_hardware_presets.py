@@ -15,6 +15,7 @@ import pytest
 
 from hybrid_actuator_sim.analysis.hardware import ANCHORS, HARDWARE_PRESETS, anchor_table
 from hybrid_actuator_sim.model import load_preset
+from hybrid_actuator_sim.model.parameters import INPUT_FIELDS, amplifier_overrides
 
 #: (preset, condition, quantity) -> why the one description misses it (README, "Hardware
 #: presets": the mechanisms tried and what each did to the residuals).
@@ -93,3 +94,13 @@ def test_a_hardware_preset_keeps_the_measured_values(preset):
         assert p.free_strain == 1475e-6 and p.chamber_length == 2.54e-3
     else:
         assert p.free_strain == 1600e-6
+
+
+@pytest.mark.parametrize('rod', ['51mm', '102mm'])
+def test_the_lvc5050_preset_swaps_the_amplifier_and_nothing_of_the_pump(rod):
+    """The amplifier is an input model (MODEL.md §4's table): the pump stays the same."""
+    pump = load_preset(f'terfenol_{rod}_hardware').as_dict()
+    other = load_preset(f'terfenol_{rod}_hardware_lvc5050').as_dict()
+    changed = {k for k in pump if pump[k] != other[k]}
+    assert changed <= set(INPUT_FIELDS) | {'bias_pressure'}
+    assert {k: other[k] for k in INPUT_FIELDS} == amplifier_overrides(f'terfenol_{rod}_lvc5050')
