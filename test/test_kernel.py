@@ -10,7 +10,8 @@ from hybrid_actuator_sim.integrators.show_kernel import main as show_kernel
 from hybrid_actuator_sim.model import Commands, load_preset
 
 
-@pytest.mark.parametrize('name', ['pmn_pt', 'pmn_pt_bidirectional', 'terfenol_51mm_lvc623'])
+@pytest.mark.parametrize('name', ['pmn_pt', 'pmn_pt_bidirectional', 'terfenol_51mm_lvc623',
+                                  'pmn_pt_hardware'])
 def test_the_printed_kernel_is_the_one_that_runs(name, capsys):
     assert show_kernel([name]) == 0
     out = capsys.readouterr().out
