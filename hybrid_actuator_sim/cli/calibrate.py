@@ -32,8 +32,8 @@ _EXAMPLES = """examples:
 
 CSV columns: frequency_hz, amplitude, mean_velocity_m_s and load_kg and/or force_n;
 optional bias_pressure_pa (the test's bias: one fit over rows at several biases, with
-air_fraction > 0), amplifier (a preset whose input model the test used), peak_manifold_
-pressure_pa and is_peak (1: the maximum over f).
+air_fraction > 0), amplifier (a preset whose input model the test used),
+peak_manifold_pressure_pa and is_peak (1: the maximum over f).
 """
 
 
