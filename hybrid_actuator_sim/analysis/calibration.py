@@ -143,20 +143,12 @@ def read_measurements(path):
                 raise ValueError(f'{path} line {line}: mean_velocity_m_s = {v:g}: must be > 0 '
                                  '(the pump only extends; a stalled point has no speed to fit)')
             p = row.get('peak_manifold_pressure_pa') or ''
-            bias = row.get('bias_pressure_pa') or ''
-            bias_range = parameter_info()['bias_pressure']
-            if bias.strip() and not (bias_range['low'] <= _number(
-                    row, 'bias_pressure_pa', line, path) <= bias_range['high']):
-                raise ValueError(f'{path} line {line}: bias_pressure_pa = {bias.strip()}: '
-                                 f'allowed [{bias_range["low"]:g}, {bias_range["high"]:g}] Pa '
-                                 '(gauge)')
             points.append(MeasuredPoint(
                 frequency_hz=f, amplitude=a, mean_velocity_m_s=v,
                 load_kg=load,
                 force_n=_number(row, 'force_n', line, path) if row.get('force_n') else 0.0,
                 peak_manifold_pressure_pa=float(p) if p.strip() else math.nan,
-                bias_pressure_pa=_number(row, 'bias_pressure_pa', line, path) if bias.strip()
-                else math.nan, amplifier=_amplifier(row, line, path),
+                bias_pressure_pa=_bias(row, line, path), amplifier=_amplifier(row, line, path),
                 is_peak=(row.get('is_peak') or '0').strip() in ('1', 'true', 'True')))
     if not points:
         raise ValueError(f'{path}: no measured points')
@@ -254,7 +246,20 @@ def parse_fit(text, params):
     return FitParameter(name, low, high)
 
 
+def _bias(row, line, path):
+    """Return a row's bias_pressure_pa [Pa, gauge], NaN where empty (the set's own)."""
+    if not (row.get('bias_pressure_pa') or '').strip():
+        return math.nan
+    value, allowed = _number(row, 'bias_pressure_pa', line, path), parameter_info()[
+        'bias_pressure']
+    if not allowed['low'] <= value <= allowed['high']:
+        raise ValueError(f'{path} line {line}: bias_pressure_pa = {value:g}: allowed '
+                         f'[{allowed["low"]:g}, {allowed["high"]:g}] Pa (gauge)')
+    return value
+
+
 def _amplifier(row, line, path):
+    """Return a row's amplifier (a preset whose input model the test used), '' if empty."""
     name = (row.get('amplifier') or '').strip()
     if name:
         try:
