@@ -36,7 +36,7 @@ def _one(job):
     run = RunSpec.of(params, 'staggered')
     return (preset, stop, run, stop_equilibrium(params, stop),
             stop_equilibrium(params, stop, **CONVERGED),
-            sealed_chamber_pressure(run.derived, DRIVE_HZ, 1.0))
+            sealed_chamber_pressure(run.derived, DRIVE_HZ, 1.0, run.derived.P_b))
 
 
 def main(argv=None):
