@@ -109,8 +109,15 @@ class AeratedOil:
         return self._v(self.P_b)
 
     def content(self, P):
-        """Return D = v(P_b)/v(P) at gauge pressure(s) ``P`` [Pa] (> -P_ATM)."""
-        return self._v_b / self._v(P)
+        """
+        Return D = v(P_b)/v(P) at gauge pressure(s) ``P`` [Pa].
+
+        Written as v_b p / ((A0 - k p) p + c), p absolute, so that a volume run dry (D = 0,
+        the pressure at absolute zero: column separation) maps back to D = 0, not to a
+        division by zero.
+        """
+        p = P + P_ATM
+        return self._v_b * p / ((self._A0 - self._k * p) * p + self._c)
 
     def pressure(self, D):
         """
@@ -125,9 +132,9 @@ class AeratedOil:
                 - P_ATM)
 
     def modulus(self, P):
-        """Return beta_eff [Pa] at gauge pressure(s) ``P``: -v / (dv/dp)."""
+        """Return beta_eff [Pa] at gauge pressure(s) ``P``: -v / (dv/dp), 0 at vacuum."""
         p = P + P_ATM
-        return self._v(P) / (self._k + self._c / (p * p))
+        return ((self._A0 - self._k * p) * p + self._c) * p / (self._k * p * p + self._c)
 
     def density_ratio(self, P):
         """Return rho/rho0 at ``P``: the content D (the air's own mass is negligible)."""
@@ -144,9 +151,10 @@ class AeratedOil:
 
     # --- the kernel's text: the same formulae, constants folded ------------------------
     def content_text(self, pressure):
-        """Return the text of D at the pressure named ``pressure``."""
-        return (f'{_lit(self._v_b)} / ({_lit(self._A0 - self._k * P_ATM)} - {_lit(self._k)}'
-                f' * {pressure} + {_lit(self._c)} / ({pressure} + {_lit(P_ATM)}))')
+        """Return the text of D at the pressure named ``pressure`` (as :meth:`content`)."""
+        p = f'({pressure} + {_lit(P_ATM)})'
+        return (f'{_lit(self._v_b)} * {p} / (({_lit(self._A0 - self._k * P_ATM)} - '
+                f'{_lit(self._k)} * {pressure}) * {p} + {_lit(self._c)})')
 
     def pressure_lines(self, target, content):
         """Return the lines setting ``target`` to the gauge pressure of ``content``."""
