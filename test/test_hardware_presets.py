@@ -17,8 +17,6 @@ from hybrid_actuator_sim.analysis.hardware import ANCHORS, HARDWARE_PRESETS, anc
 from hybrid_actuator_sim.model import load_preset
 from hybrid_actuator_sim.model.parameters import INPUT_FIELDS, amplifier_overrides
 
-#: (preset, condition, quantity) -> why the one description misses it (README, "Hardware
-#: presets": the mechanisms tried and what each did to the residuals).
 _RATIO = ('the model is sub-linear in amplitude: its 300 V / 400 V ratio is 0.87 against '
           "the prototype's 0.68, and no candidate mechanism brings it below 0.82 without "
           'losing another anchor (benchmarks/hardware_mechanisms.py)')
@@ -30,6 +28,8 @@ _BROAD = ('the curve is broad and its maximum sits where the joint fit left it, 
 _STALL = ('the model holds 2-6x the stall pressure the prototypes did; only a leak at '
           'pressure lowers it (a 1.2 mm piston-seal leak: PMN-PT 79 N) and it costs the '
           'no-load peaks (benchmarks/hardware_mechanisms.py)')
+#: (preset, condition, quantity) -> why the one description misses it (README, "Hardware
+#: presets": the mechanisms tried and what each did to the residuals).
 KNOWN_MISSES = {
     ('pmn_pt_hardware', '400 V, 300 psi', 'velocity'): _RATIO,
     ('pmn_pt_hardware', '300 V, 300 psi', 'velocity'): _RATIO,
