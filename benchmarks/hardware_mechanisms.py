@@ -20,10 +20,9 @@ method's faults (docs/FAULTS.md) used as mechanisms. Usage::
 
 import sys
 
-from hybrid_actuator_sim.analysis.metrics import steady_velocity
+from hybrid_actuator_sim.analysis.metrics import blocked_force, steady_velocity
 from hybrid_actuator_sim.integrators import make_integrator
 from hybrid_actuator_sim.model import Commands, load_preset
-from hybrid_actuator_sim.model.derived import G
 from hybrid_actuator_sim.model.faults import Faults
 from hybrid_actuator_sim.model.parameters import PSI
 
@@ -73,8 +72,11 @@ def main(argv=None):
                   for k, v in changes.items()}
         p = base.with_overrides(**values)
         v = [velocity(p, faults, f, a, b, m) for f, a, b, m, _ in ANCHORS]
-        (_, _, _, m1, _), (_, _, _, m2, _) = ANCHORS[2:]
-        f_block = G * (m1 + v[2] * (m2 - m1) / (v[2] - v[3])) if v[2] > v[3] else float('inf')
+        loads = [a[3] for a in ANCHORS[2:]]
+        try:  # the load line through the last two, at v = 0
+            f_block = blocked_force(loads, v[2:])
+        except ValueError:
+            f_block = float('inf')
         res = ' '.join(f'{x / a[4] - 1:+7.1%}' for x, a in zip(v, ANCHORS))
         print(f'{label:34} {res} {v[1] / v[0]:6.3f} {f_block:6.1f} N', flush=True)
     return 0

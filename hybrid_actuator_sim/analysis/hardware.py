@@ -22,9 +22,9 @@ import math
 
 import numpy as np
 
-from ..model.derived import G
-from ..model.parameters import PSI, amplifier_overrides, load_preset
+from ..model.parameters import PSI, load_preset
 from .calibration import MeasuredPoint, simulate_point
+from .metrics import blocked_force
 
 __all__ = ['Condition', 'Anchor', 'ANCHORS', 'FREQUENCIES_HZ', 'HARDWARE_PRESETS', 'TOLERANCE',
            'anchor_table', 'velocity_curve']
@@ -45,12 +45,11 @@ class Condition:
     load_kg: float = 0.0
     amplifier: str = ''  # a preset whose input model the test used; '': the preset's own
 
-    def params(self, base):
-        """Return ``base`` at this condition's bias and amplifier."""
-        over = dict(bias_pressure=self.bias_pressure_pa)
-        if self.amplifier:
-            over.update(amplifier_overrides(self.amplifier))
-        return base.with_overrides(**over)
+    def point(self, frequency_hz, load_kg=None):
+        """Return this condition at ``frequency_hz`` as a point to simulate (no measurement)."""
+        return MeasuredPoint(frequency_hz, self.amplitude, 0.0,
+                             load_kg=self.load_kg if load_kg is None else load_kg,
+                             bias_pressure_pa=self.bias_pressure_pa, amplifier=self.amplifier)
 
 
 @dataclass(frozen=True)
@@ -115,10 +114,8 @@ HARDWARE_PRESETS = tuple(ANCHORS)
 
 def velocity_curve(params, condition, frequencies_hz=FREQUENCIES_HZ, cycles=30):
     """Return steady velocities [m/s] over ``frequencies_hz`` at ``condition``."""
-    p = condition.params(params)
-    return np.array([simulate_point(p, MeasuredPoint(f, condition.amplitude, 0.0,
-                                                     load_kg=condition.load_kg),
-                                    cycles)[0] for f in frequencies_hz])
+    return np.array([simulate_point(params, condition.point(f), cycles)[0]
+                     for f in frequencies_hz])
 
 
 def _peak(frequencies, v):
@@ -134,12 +131,12 @@ def _peak(frequencies, v):
 
 
 def _blocked(params, condition, frequency_hz, loads_kg, cycles=30):
-    """Return the blocked force [N]: the load line through two hung masses, at v = 0."""
-    p = condition.params(params)
-    v = [simulate_point(p, MeasuredPoint(frequency_hz, condition.amplitude, 0.0,
-                                         load_kg=m), cycles)[0] for m in loads_kg]
-    (m1, m2), (v1, v2) = loads_kg, v
-    return G * (m1 + v1 * (m2 - m1) / (v1 - v2)) if v1 > v2 else math.inf
+    """Return the blocked force [N]: the load line through the hung masses, at v = 0."""
+    v = [simulate_point(params, condition.point(frequency_hz, m), cycles)[0] for m in loads_kg]
+    try:
+        return blocked_force(loads_kg, v)
+    except ValueError:  # the line does not fall with load: nothing blocks it
+        return math.inf
 
 
 def anchor_table(preset, params=None):
