@@ -27,6 +27,7 @@ text the real-time kernel is generated from (the same formulae, the constants fo
 """
 
 from dataclasses import dataclass
+import functools
 
 import numpy as np
 
@@ -87,26 +88,24 @@ class AeratedOil:
     P_b: float
     P_max: float
 
-    # v(p) = A0 - k p + c / p with p absolute; v_b = v(P_b + p_atm).
-    @property
+    # v(p) = A0 - k p + c / p with p absolute; v_b = v(P_b + p_atm). Computed once per law:
+    # the RK4 right-hand side reads them on every evaluation.
+    @functools.cached_property
     def _k(self):
         return (1.0 - self.alpha) / self.beta_l
 
-    @property
+    @functools.cached_property
     def _c(self):
         return self.alpha * P_ATM
 
-    @property
+    @functools.cached_property
     def _A0(self):
         return (1.0 - self.alpha) * (1.0 + P_ATM / self.beta_l)
 
-    def _v(self, P):
-        p = P + P_ATM
-        return self._A0 - self._k * p + self._c / p
-
-    @property
+    @functools.cached_property
     def _v_b(self):
-        return self._v(self.P_b)
+        p = self.P_b + P_ATM
+        return self._A0 - self._k * p + self._c / p
 
     def content(self, P):
         """

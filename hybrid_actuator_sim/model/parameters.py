@@ -8,6 +8,7 @@ descriptors all read the same table. Presets live as YAML under ``config/presets
 """
 
 from dataclasses import dataclass, field, fields, replace
+import functools
 import math
 import os
 
@@ -415,8 +416,14 @@ INPUT_FIELDS = ('input_model', 'input_polynomial', 'input_gain', 'input_gain_dc'
 
 def amplifier_overrides(name_or_path):
     """Return the input model of a preset (``INPUT_FIELDS``): its amplifier, to swap in."""
+    return dict(_input_model(name_or_path))
+
+
+@functools.lru_cache(maxsize=None)
+def _input_model(name_or_path):
+    # A fit runs every point with its amplifier: read each preset once, not once per run.
     p = load_preset(name_or_path)
-    return {k: getattr(p, k) for k in INPUT_FIELDS}
+    return tuple((k, getattr(p, k)) for k in INPUT_FIELDS)
 
 
 def preset_text(name, parameters, description='', source='', provenance=None, writer='',
