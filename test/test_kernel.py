@@ -1,6 +1,7 @@
 """The staggered kernel's generator: its printed source is what runs, section by section."""
 
 import math
+import re
 
 import pytest
 
@@ -76,3 +77,56 @@ def test_reed_fragment_clamps_at_the_seat_and_stops_the_closing_motion():
     assert scope['r_out'] == 0.0 and scope['rdot_out'] == 0.0
     assert scope['r_out_old'] == 0.01
     assert scope['r_in'] == 0.5 and scope['rdot_in'] == 0.0
+
+
+def test_a_reed_shut_and_pushed_shut_skips_its_transition_and_stays_exactly_shut():
+    """
+    Check the reed fragment's shortcut against the transition it skips.
+
+    With r = 0, rdot = 0 and r_c <= 0 the transition gives r = r_c (1 - R00) <= 0 and
+    rdot = -R10 r_c <= 0 (R00 in [0, 1], R10 <= 0), which the clamps return to r = rdot = 0:
+    skipping it changes nothing. Any other state (open, opening, or a command to open)
+    takes the full transition.
+    """
+    transition = (0.99997, 4.8e-6, -13.05, 0.936)
+    full = gen._reeds(transition)
+    for r, rdot, rc in [(0.0, 0.0, -0.3), (0.0, 0.0, 0.0), (0.0, 0.0, 0.2), (0.0, 5.0, -1.0),
+                        (0.4, -3.0, -1.0)]:
+        scope = {'r_out': r, 'rdot_out': rdot, 'rc_out': rc,
+                 'r_in': r, 'rdot_in': rdot, 'rc_in': rc}
+        exec(full, scope)
+        e = r - rc
+        r_new = rc + transition[0] * e + transition[1] * rdot
+        rdot_new = transition[2] * e + transition[3] * rdot
+        if r_new <= 0.0:
+            r_new, rdot_new = 0.0, max(rdot_new, 0.0)
+        elif r_new >= 1.0:
+            r_new, rdot_new = 1.0, min(rdot_new, 0.0)
+        assert (scope['r_out'], scope['rdot_out']) == (r_new, rdot_new)
+        assert (scope['r_in'], scope['rdot_in']) == (r_new, rdot_new)
+    assert 'if r_out > 0.0 or rdot_out > 0.0 or rc_out > 0.0:' in full
+
+
+@pytest.mark.parametrize('name, faults', [
+    ('pmn_pt', {}), ('terfenol_51mm_lvc623', {}), ('pmn_pt_bidirectional', {}),
+    ('pmn_pt_hardware', {}),
+    ('pmn_pt', {'discharge_reed': 'leaky', 'intake_reed': 'stuck_open',
+                'piston_leak_diameter': 0.3e-3, 'amplifier': 'limited', 'air_ingress': 0.2}),
+    ('pmn_pt_bidirectional', {'discharge_reed': 'stuck_closed', 'intake_reed': 'leaky',
+                              'piston_leak_diameter': 0.3e-3})])
+def test_the_step_reads_only_acting_pressures_never_a_stale_state(name, faults):
+    """
+    Check that no step line reads a pressure state the step no longer forms.
+
+    The loop keeps contents D and forms the acting pressures E* from them (P3 itself only
+    for the records); P3 keeps the value it was unpacked with. A line reading P3 (not
+    E3, and not P_acc, which is a state) would silently see the pressure of the call's
+    start.
+    """
+    run = RunSpec.of(load_preset(name), 'staggered')
+    source, _ = gen.generate_kernel(run.derived, run.step_s, (0.9, 1e-6, -5e3, 0.8),
+                                    gen.Faults(**faults))
+    step = source.split('for k in range(1, n_steps + 1):', 1)[1].split('if k == k_record:')[0]
+    code = re.sub(r'#.*', '', step)  # comments may name a pressure
+    assert re.findall(r'\bP(?:_ch|_h|_vp|_vb|\d+)\b', code) == []
+    assert 'E_ch' in step and 'E0' in step

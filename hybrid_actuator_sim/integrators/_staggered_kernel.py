@@ -21,7 +21,6 @@ import re
 import textwrap
 
 from ..model.faults import Faults, orifice_gain, LEAK_TRANSITION_PA
-from ..model.oil import AeratedOil
 from ..model.state import TRACE_SIGNALS
 
 __all__ = ['Code', 'fragment', 'generate_kernel']
@@ -112,65 +111,54 @@ def _ran_dry():
     raise OverflowError('a volume ran out of oil')
 
 
-def _effective(names, floor):
-    """
-    Return the lines ``E3 = P3 if P3 > floor else floor`` for pressure states ``names``.
-
-    A cavitating volume whose oil is all gone (D <= 0: a line run dry, far outside what the
-    lumped model describes) stops the run as a divergence instead of going negative.
-    """
-    def dry(n):  # the accumulator holds gas, not oil: it cannot run dry
-        return None if n == 'P_acc' else f'({_lit(floor)} if D{n[1:]} > 0.0 else _ran_dry())'
-
-    return _lines(f'E{n[1:]} = {_floored(n, floor, dry(n))}' for n in names)
-
-
 def _to_content(names, d):
     """
-    Return the lines ``D3 = (2 beta + p) / (2 beta - p)``, p = P3 - P_b, for ``names``.
+    Return the lines ``D3 = D(P3)`` for ``names``: the oil law's text (model/oil.py).
 
-    D = rho/rho0 is the oil content per unit volume, the Pade form of exp(p/beta)
-    (model/conservation.py): contents add exactly, pressures follow from them.
+    D = rho/rho0 is the oil content per unit volume (model/conservation.py): contents add
+    exactly, pressures follow from them.
     """
-    if isinstance(d.oil, AeratedOil):  # MODEL.md §7.3, the mixture's closed form
-        return _lines(f'D{n[1:]} = {d.oil.content_text(n)}' for n in names)
-    two_beta = _lit(2.0 * d.beta)
-    return _lines(f'D{n[1:]} = ({two_beta} + {_gauge(n, d)}) / ({two_beta} - {_gauge(n, d)})'
-                  for n in names)
+    return _lines(f'D{n[1:]} = {d.oil.content_text(n)}' for n in names)
 
 
 def _from_content(names, d):
-    """Return the lines ``P3 = P_b + 2 beta (D3 - 1) / (D3 + 1)``: pressures of contents."""
-    if isinstance(d.oil, AeratedOil):  # the root of a quadratic, as model/oil.py has it
-        return _lines(line for n in names for line in d.oil.pressure_lines(n, f'D{n[1:]}'))
-    base = '' if d.P_b == 0.0 else f'{_lit(d.P_b)} + '
-    return _lines(f'{n} = {base}{_lit(2.0 * d.beta)} * (D{n[1:]} - 1.0) / (D{n[1:]} + 1.0)'
-                  for n in names)
+    """Return the lines ``P3 = P(D3)``: the pressures of the contents (the law's text)."""
+    return _lines(line for n in names for line in d.oil.pressure_lines(n, f'D{n[1:]}'))
 
 
-def _gauge(pressure, d):
-    """Return the text of ``pressure - P_b`` (just the pressure when P_b is 0)."""
-    return pressure if d.P_b == 0.0 else f'({pressure} - {_lit(d.P_b)})'
-
-
-def _density_gain(gain, pressure, d, bias=None, inv_beta=None):
+def _acting_from_content(names, d, dry=True):
     """
-    Return the text of ``gain * rho0 / rho(P)`` to second order in x = (P - P_b)/beta.
+    Return the lines ``E3 = P(D3)``, held at the cavitation floor, for pressure states ``names``.
 
-    gain (1 - x + x^2/2), in Horner form with the constants folded: no temporary, three
-    multiplications (the lump kicks are most of the loop's arithmetic). ``bias`` and
-    ``inv_beta`` default to P_b and 1/beta (a sum of two pressures passes 2 P_b, 1/(2 beta)).
+    The step reads only acting pressures (:func:`_acting`), so it never forms P3 itself: the
+    records do. ``dry``: a cavitating volume whose oil is all gone (D <= 0, a line run dry,
+    far outside what the lumped model describes) stops the run as a divergence instead of
+    going negative; without it the floor alone holds.
+    """
+    floor = _lit(d.P_floor)
+    out = []
+    for n in names:
+        e, content = f'E{n[1:]}', f'D{n[1:]}'
+        out += d.oil.pressure_lines(e, content)
+        out += [f'if {e} <= {floor}:',
+                f'    {e} = {floor} if {content} > 0.0 else _ran_dry()' if dry else
+                f'    {e} = {floor}']
+    return _lines(out)
+
+
+def _density_gain(gain, pressure, d, bias=None, per=1.0):
+    """
+    Return the text of ``gain * rho0 / rho(P)`` to second order in dp = P - P_b.
+
+    gain (1 - s1 dp + s2 dp^2) with the law's series (model/oil.py), in Horner form with
+    the constants folded: no temporary, three multiplications. ``bias`` defaults to P_b;
+    a sum of two pressures passes 2 P_b and ``per`` = 1/2.
     """
     bias = d.P_b if bias is None else bias
-    inv_beta = 1.0 / d.beta if inv_beta is None else inv_beta
     dp = pressure if bias == 0.0 else f'({pressure} - {_lit(bias)})'
-    if isinstance(d.oil, AeratedOil):  # the mixture's own series about P_b (model/oil.py)
-        s1, s2 = d.oil.density_series()
-        per = inv_beta * d.beta  # 1, or 1/2 for a sum of two pressures
-        return Code(f'({_lit(gain)} + ({_lit(gain * s2 * per * per)} * {dp} '
-                    f'- {_lit(gain * s1 * per)}) * {dp})')
-    return Code(f'({_lit(gain)} + ({_lit(0.5 * gain * inv_beta * inv_beta)} * {dp} '
-                f'- {_lit(gain * inv_beta)}) * {dp})')
+    s1, s2 = d.oil.density_series()
+    return Code(f'({_lit(gain)} + ({_lit(gain * s2 * per * per)} * {dp} '
+                f'- {_lit(gain * s1 * per)}) * {dp})')
 
 
 def _pressures(d):
@@ -185,17 +173,17 @@ def _oil_volumes(d):
 
 
 def _contents_to_pressures(d, h):
-    """Start a step: pressures from the contents, and the acting pressures E* (§5b)."""
+    """Start a step: the acting pressures E* (§5b) from the contents, and the accumulator's."""
     fixed = [f'P{j}' for j in range(d.segment_first[3])]
     return fragment(
         '''
         # Pressures from the contents. Below the cavitation floor a content is short of
         # filling its volume (a vapour cavity): the floor acts, E* (conservation.py).
-        {from_content}
         {effective}
+        E_acc = {acc}
         {fixed_lumps}
-        ''', from_content=_from_content(_oil_volumes(d), d),
-        effective=_effective([n for n in _pressures(d) if n not in fixed], d.P_floor),
+        ''', effective=_acting_from_content([n for n in _oil_volumes(d) if n not in fixed], d),
+        acc=Code(_floored('P_acc', d.P_floor)),  # gas, not oil: it cannot run dry
         fixed_lumps=_lines(_fixed_lump_effective(d, h, j) for j in range(len(fixed))))
 
 
@@ -223,15 +211,13 @@ def _fixed_lump_effective(d, h, j):
         '''
         D{u} -= cut * out_up * {h_over_V_up}
         {up} += cut * out_up
-        {from_up}
-        E{u} = {floored_up}
+        {acting_up}
         ''', u=j - 1, up=up, h_over_V_up=h / (d.lump_area[j - 1] * d.lump_length[j - 1]),
-        from_up=_from_content([f'P{j - 1}'], d), floored_up=Code(_floored(f'P{j - 1}', floor)))
+        acting_up=_acting_from_content([f'P{j - 1}'], d, dry=False))
     return fragment(
         '''
-        if P{j} > {floor}:
-            E{j} = P{j}
-        else:
+        {acting_j}
+        if E{j} <= {floor}:
             E{j} = {floor}
             if D{j} <= 0.0:
                 # Column separation: lump {j} has run dry (see _fixed_lump_effective).
@@ -242,16 +228,14 @@ def _fixed_lump_effective(d, h, j):
                 cut = -D{j} * {volume_over_h} / (out_up + out_down)
                 D{dn} -= cut * out_down * {h} / {down_volume}
                 Q{j} -= cut * out_down
-                {from_down}
-                E{dn} = {floored_down}
+                {acting_down}
                 {take_up}
                 D{j} = 0.0
-                {from_j}
         ''', j=j, floor=Code(floor), h=h, volume_over_h=volume / h,
+        acting_j=_lines(d.oil.pressure_lines(f'E{j}', f'D{j}')),
         out_up=Code('0.0' if up is None else f'-{up} if {up} < 0.0 else 0.0'),
         dn=down_p[1:], down_volume=Code(down_volume), take_up=take_up,
-        from_down=_from_content([down_p], d), floored_down=Code(_floored(down_p, floor)),
-        from_j=_from_content([f'P{j}'], d))
+        acting_down=_acting_from_content([down_p], d, dry=False))
 
 
 # --- §5 held commands, §3.1 drive and input lag -----------------------------------------
@@ -305,9 +289,8 @@ def _reed(r, reed_transition, mode):
             {rdot} = 0.0
             ''', mode=mode, at=_STUCK_AT[mode], **names)
     R00, R01, R10, R11 = reed_transition
-    return fragment(
+    step = fragment(
         '''
-        {r}_old = {r}
         e = {r} - {rc}
         {r}, {rdot} = {rc} + {R00} * e + {R01} * {rdot}, {R10} * e + {R11} * {rdot}
         if {r} <= 0.0:
@@ -319,6 +302,16 @@ def _reed(r, reed_transition, mode):
             if {rdot} > 0.0:
                 {rdot} = 0.0
         ''', rc='rc_' + r[2:], R00=R00, R01=R01, R10=R10, R11=R11, **names)
+    if not (0.0 <= R00 <= 1.0 and R01 >= 0.0 and R10 <= 0.0 and R11 >= 0.0):
+        return fragment('{r}_old = {r}\n{step}', step=step, **names)
+    # Shut (r = 0, rdot <= 0) with r_c <= 0: the transition gives r <= 0 and rdot <= 0, which
+    # the clamps turn back into r = rdot = 0. Half of every cycle, so it is skipped.
+    return fragment(
+        '''
+        {r}_old = {r}
+        if {r} > 0.0 or {rdot} > 0.0 or {rc} > 0.0:
+            {step}
+        ''', rc='rc_' + r[2:], step=step, **names)
 
 
 def _reeds(reed_transition, faults=Faults()):
@@ -365,14 +358,16 @@ def _shut_flow(m, r, d):
 
 def _pump_piston(d, h):
     """MODEL.md §3.2: m_eff dv_p/dt = K_a (d_A V L_a - x_p) - P_ch A_ch - K_s x_p - c_p v_p."""
+    # v_p' = (v_p + h/m_eff (K_a d_A L_a V - (K_a + K_s) x_p - A_ch P_ch)) / (1 + h c_p/m_eff)
+    damp = 1.0 / (1.0 + h * d.c_p / d.m_eff)
+    kick = h / d.m_eff * damp
     return fragment(
         '''
         # --- kick: flows and velocities from the current pressures ---
         # §3.2 pump piston, damping implicit.
-        v_p = (v_p + {pump_kick} * ({K_a} * ({dAL} * V - x_p) - P_ch * {A_ch}
-                                     - {K_s} * x_p)) * {pump_damp}
-        ''', acting=True, pump_kick=h / d.m_eff, K_a=d.K_a, dAL=d.d_A * d.L_a, A_ch=d.A_ch,
-        K_s=d.K_s, pump_damp=1.0 / (1.0 + h * d.c_p / d.m_eff))
+        v_p = v_p * {damp} + {drive_gain} * V - {spring_gain} * x_p - {area_gain} * P_ch
+        ''', acting=True, damp=damp, drive_gain=kick * d.K_a * d.d_A * d.L_a,
+        spring_gain=kick * (d.K_a + d.K_s), area_gain=kick * d.A_ch)
 
 
 def _discharge_port(d, h):
@@ -389,8 +384,8 @@ def _discharge_port(d, h):
             {open_out}
             s_P = P_ch + P_port1  # the loss's density at the mean pressure s_P / 2
             b = m_out + th * {out_kick} * (P_ch - P_port1)
-            q = th * {out_loss_gain} / r_mid * (b if b > 0.0 else -b)
-            m_out = 2.0 * b / (1.0 + sqrt(1.0 + 4.0 * q))
+            q = th * {out_loss_gain} / r_mid * (b if b > 0.0 else -b)  # 4 q, folded
+            m_out = 2.0 * b / (1.0 + sqrt(1.0 + q))
             {shut_out}
         else:
             m_out = 0.0
@@ -398,7 +393,7 @@ def _discharge_port(d, h):
         ''', acting=True, p0=d.segment_first[0], r_min=d.r_min,
         open_out=_open_fraction('r_out', d), shut_out=_shut_flow('m_out', 'r_out', d),
         out_kick=h * d.A_port / d.L_port_out,
-        out_loss_gain=_density_gain(loss_gain, 's_P', d, 2.0 * d.P_b, 0.5 / d.beta))
+        out_loss_gain=_density_gain(4.0 * loss_gain, 's_P', d, 2.0 * d.P_b, 0.5))
 
 
 def _intake_path(d, h):
@@ -411,16 +406,16 @@ def _intake_path(d, h):
             {open_in}
             b = m_in + th * {in_kick} * (P_acc - P_ch)
             q = th * {in_loss_scale} * ({in_loss_fixed} + {K_v_in} / r_mid) \\
-                * (b if b > 0.0 else -b)
+                * (b if b > 0.0 else -b)  # 4 q, folded
             al = 1.0 + th * {in_alpha_m1}
-            m_in = 2.0 * b / (al + sqrt(al * al + 4.0 * q))
+            m_in = 2.0 * b / (al + sqrt(al * al + q))
             {shut_in}
         else:
             m_in = 0.0
             m_in_d = 0.0
         ''', acting=True, r_min=d.r_min, open_in=_open_fraction('r_in', d),
         shut_in=_shut_flow('m_in', 'r_in', d), in_kick=h / d.intake_inertance,
-        in_loss_scale=h / d.intake_inertance * 0.5 / (d.rho0 * d.A_port * d.A_port),
+        in_loss_scale=h / d.intake_inertance * 2.0 / (d.rho0 * d.A_port * d.A_port),
         in_loss_fixed=d.K_ec * (d.A_port / d.A_t) ** 2 + d.K_bend, K_v_in=d.K_v_in,
         in_alpha_m1=alpha - 1.0)
 
@@ -445,18 +440,20 @@ def _fixed_lump_flows(d, h):
         a, length = float(d.lump_area[j]), float(d.lump_length[j])
         lam = 1.0 + h * float(d.lump_laminar[j])
         k_end = float(d.lump_end_loss[j])
-        values = dict(j=j, j_next=exit_end if j == l2 else f'P{j + 1}',
-                      kick=h * a / (d.rho0 * length), lam=lam,
-                      lam_sq=lam * lam, inv_lam=1.0 / lam)
-        lines.append(fragment('b = Q{j} + {kick} * (P{j} - {j_next})', **values))
-        if k_end:
+        kick = h * a / (d.rho0 * length)
+        values = dict(j=j, j_next=exit_end if j == l2 else f'P{j + 1}', kick=kick)
+        if k_end:  # Q = 2b / (lam + sqrt(lam^2 + 4 q)), the 4 folded into q
             lines.append(fragment(
                 '''
-                q = {end} * (b if b > 0.0 else -b)
-                Q{j} = 2.0 * b / ({lam} + sqrt({lam_sq} + 4.0 * q))
-                ''', end=h * 0.5 * k_end / (a * length), **values))
+                b = Q{j} + {kick} * (P{j} - {j_next})
+                q = {end4} * (b if b > 0.0 else -b)
+                Q{j} = 2.0 * b / ({lam} + sqrt({lam_sq} + q))
+                ''', end4=2.0 * h * k_end / (a * length), lam=lam, lam_sq=lam * lam, **values))
+        elif lam != 1.0:  # Q = (Q + kick dP) / lam, the division folded
+            lines.append(fragment('Q{j} = Q{j} * {inv_lam} + {kick_lam} * (P{j} - {j_next})',
+                                  inv_lam=1.0 / lam, kick_lam=kick / lam, **values))
         else:
-            lines.append(fragment('Q{j} = b * {inv_lam}', **values))
+            lines.append(fragment('Q{j} += {kick} * (P{j} - {j_next})', **values))
     return fragment(
         '''
         # §3.8 lump flows of the fixed segments; rho(P) to second order.
@@ -531,18 +528,19 @@ def _shaft(d, h):
     m dv_L/dt = (P_h - P_l1) A_o - F_ext - F_f - c_L v_L; the stops act before any volume
     sees the motion, so the displacement flow q_in is exact.
     """
+    damping = Code(f' - {_lit(d.c_L)} * v_L' if d.c_L else '')  # c_L v_L, when there is one
     return fragment(
         '''
         # §3.5 shaft with Karnopp stiction, on the step's state.
         F = (P_h - P{p3}) * {A_o} - F_ext
         if -{v_min} < v_L < {v_min}:
             if F > {F_s}:
-                v_L += inv_mass * (F - {F_s} - {c_L} * v_L)
+                v_L += inv_mass * (F - {F_s}{damping})
             elif F < -{F_s}:
-                v_L += inv_mass * (F + {F_s} - {c_L} * v_L)
+                v_L += inv_mass * (F + {F_s}{damping})
         else:
             F_f = {F_d} if v_L > 0.0 else -{F_d}
-            v_new = v_L + inv_mass * (F - F_f - {c_L} * v_L)
+            v_new = v_L + inv_mass * (F - F_f{damping})
             # Coulomb friction cannot reverse the motion: stop in the band and stick.
             if (v_new > 0.0) != (v_L > 0.0) and -{F_s} <= F <= {F_s}:
                 v_new = 0.0
@@ -557,9 +555,10 @@ def _shaft(d, h):
         elif x_new <= {x_lo}:
             x_new = {x_lo}
             v_L = 0.0
-        q_in = {A_o} * (x_new - x_L) * {inv_h}  # the displacement flow of this step
+        q_in = {A_o_over_h} * (x_new - x_L)  # the displacement flow of this step
         ''', acting=True, p3=d.segment_first[3], A_o=d.A_o, v_min=d.v_min, F_s=d.F_s,
-        F_d=d.F_d, c_L=d.c_L, h=h, x_hi=d.L_o - d.x_L0, x_lo=d.x_L0, inv_h=1.0 / h)
+        F_d=d.F_d, damping=damping, h=h, x_hi=d.L_o - d.x_L0, x_lo=d.x_L0,
+        A_o_over_h=d.A_o / h)
 
 
 # --- §3.8 driven side, §7.1 return valve, §7.2 directional valve --------------------------
@@ -636,19 +635,27 @@ def _valve_network(d):
         l2=d.segment_last[2], l3=d.segment_last[3], inv_V_port=1.0 / d.V_port)
 
 
-def _driven_lumps_explicit(d):
-    """One explicit kick/drift pass of the driven-side lumps (g, dr, drc, al, ke given)."""
+def _driven_lumps_explicit(d, al='al'):
+    """
+    One explicit kick/drift pass of the driven-side lumps (g, drc, ke given).
+
+    ``al``, the laminar factor 1 + h R/L: the text of a number (a whole step), or the name
+    ``al`` (sub-cycles scale it).
+    """
     p3, l3, n = d.segment_first[3], d.segment_last[3], len(d.lump_area)
     return_end = _exit_end(d)[1]
+    folded = al != 'al'
+    al_sq, inv_al = ((_lit(float(al) ** 2), _lit(1.0 / float(al))) if folded
+                     else ('al * al', None))
     lines = []
     for j in range(p3, n):
         j_next = return_end if j == l3 else f'P{j + 1}'
         lines.append(f'b = Q{j} + g * (P{j} - {j_next})')
         if j == l3:
             lines += ['q = ke * (b if b > 0.0 else -b)',
-                      f'Q{j} = 2.0 * b / (al + sqrt(al * al + 4.0 * q))']
+                      f'Q{j} = 2.0 * b / ({al} + sqrt({al_sq} + 4.0 * q))']
         else:
-            lines.append(f'Q{j} = b / al')
+            lines.append(f'Q{j} = b * {inv_al}' if folded else f'Q{j} = b / al')
     for j in range(p3, n):
         q_up = 'q_ret' if j == p3 else f'Q{j - 1}'
         lines.append(f'D{j} += drc * ({q_up} - Q{j})')
@@ -734,13 +741,11 @@ def _driven_lumps_sub_cycled(d, h, L_crit):
         al = 1.0 + (al - 1.0) * inv_n
         {setup}
         for _ in range(n_sub):
-            {from_content}
             {effective}
             {lumps}
         Q_T /= n_sub
         ''', L_crit=L_crit, setup=_valve_step_setup(d, h, sub_cycled=True),
-        from_content=_from_content(sub_pressures, d),
-        effective=_effective(sub_pressures, d.P_floor), lumps=_driven_lumps_explicit(d))
+        effective=_acting_from_content(sub_pressures, d), lumps=_driven_lumps_explicit(d))
 
 
 def _driven_side(d, h):
@@ -766,15 +771,15 @@ def _driven_side(d, h):
         L_ret = ({L_o} - x_new) * {inv_n_ret}
         inv_L = 1.0 / L_ret
         g = {g_h} * inv_L
-        dr = {dr_h} * inv_L
         drc = {drc_h} * inv_L
-        al = {al_h}
         ke = {ke_h} * inv_L
         if L_ret >= {L_crit}:
             # One explicit pass (most steps): the step's constants folded in.
             {setup}
             {explicit}
         else:
+            dr = {dr_h} * inv_L
+            al = {al_h}
             {short}
         ''', acting=True,
         return_density=Code(f'({" + ".join(f"D{j}" for j in range(p3, len(d.lump_area)))}) '
@@ -783,7 +788,7 @@ def _driven_side(d, h):
         drc_h=h / d.A_o, al_h=1.0 + h * float(d.lump_laminar[p3]),
         ke_h=h * 0.5 * float(d.lump_end_loss[l3]) / d.A_o, L_crit=L_crit,
         setup=_valve_step_setup(d, h, sub_cycled=False) if valve else Code('Q_l = 0.0'),
-        explicit=_driven_lumps_explicit(d),
+        explicit=_driven_lumps_explicit(d, _lit(1.0 + h * float(d.lump_laminar[p3]))),
         short=_driven_lumps_sub_cycled(d, h, L_crit) if valve else _driven_lumps_implicit(d))
 
 
@@ -883,7 +888,8 @@ def _record(d, h, state):
     """Every ``record_every``-th step: the full state, or just the trace signals."""
     return fragment(
         '''
-        if record_every and k % record_every == 0:
+        if k == k_record:
+            k_record += record_every
             {from_content}
             if trace is None:
                 ts.append((k0 + k) * {h})
@@ -925,6 +931,7 @@ def generate_kernel(d, h, reed_transition, faults=Faults()):
             ts = []
             ys = []
             k = 0
+            k_record = record_every or -1  # the next step to record (none: -1)
             overflow = False
             try:
                 # Each volume's oil as its density ratio D = rho/rho0 (model/conservation.py).

@@ -23,7 +23,9 @@ rho0 is the density at the bias pressure. Two laws, chosen by ``air_fraction``:
   cavitation floor P_cav holds below that as in the reference model.
 
 Each law gives the functions the RK4 reference and the analyses use (vectorised), and the
-text the real-time kernel is generated from (the same formulae, the constants folded).
+text the real-time kernel is generated from (the same formulae, the constants folded):
+``content_text``, ``pressure_lines`` and ``density_series``, so the kernel's generator
+never asks which law it has.
 """
 
 from dataclasses import dataclass
@@ -72,6 +74,31 @@ class PadeOil:
     def stability_modulus(self):
         """Return the largest modulus the oil reaches [Pa]: beta."""
         return self.beta
+
+    # --- the kernel's text: the same formulae, constants folded ------------------------
+    def content_text(self, pressure):
+        """Return the text of D at the pressure named ``pressure`` (as :meth:`content`)."""
+        two_beta = _lit(2.0 * self.beta)
+        p = pressure if self.P_b == 0.0 else f'({pressure} - {_lit(self.P_b)})'
+        return f'({two_beta} + {p}) / ({two_beta} - {p})'
+
+    def pressure_lines(self, target, content):
+        """
+        Return the line setting ``target`` to the gauge pressure of ``content``.
+
+        :meth:`pressure` as P_b + 2 beta - 4 beta / (D + 1): one division and two
+        additions per volume per step.
+        """
+        return [f'{target} = {_lit(self.P_b + 2.0 * self.beta)} - {_lit(4.0 * self.beta)} '
+                f'/ ({content} + 1.0)']
+
+    def density_series(self):
+        """
+        Return (s1, s2): rho0/rho(P) ~ 1 - s1 dp + s2 dp^2, dp = P - P_b.
+
+        exp(-dp/beta) to second order, as :meth:`density_ratio` has it.
+        """
+        return 1.0 / self.beta, 0.5 / (self.beta * self.beta)
 
 
 @dataclass(frozen=True)
