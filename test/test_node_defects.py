@@ -58,7 +58,7 @@ def test_a_namespaced_node_reads_its_params_file_then_a_preset_override(probe, t
                        '/left_blade/joint_states')
     log = (tmp_path / 'node.log').read_text()
     # The file's rate (read under the namespace) and the command line's preset.
-    assert re.search(r'terfenol_51mm_lvc623: staggered at 5e-06 s, .*, 500 Hz', log), log
+    assert re.search(r'terfenol_51mm_lvc623: staggered at 6.25e-06 s, .*, 500 Hz', log), log
 
 
 def test_integer_values_for_float_parameters_are_taken(probe, tmp_path):

@@ -20,7 +20,7 @@ STEP = 10e-6  # the PMN sets' real-time step (MODEL.md §5)
 
 
 def step_of(name, **overrides):
-    """Return the preset's real-time step [s] (10 us PMN, 5 us Terfenol-D)."""
+    """Return the preset's real-time step [s] (10 us PMN, 6.25 us Terfenol-D)."""
     return realtime_step_s(derive(load_preset(name, **overrides)))
 
 
@@ -31,18 +31,18 @@ def realtime(name, step_s=STEP, **overrides):
 
 def test_real_time_steps_divide_a_tick_and_respect_the_validated_step():
     assert step_of('pmn_pt') == STEP
-    assert step_of('terfenol_51mm_lvc5050') == pytest.approx(5e-6)  # its realtime_step
+    assert step_of('terfenol_51mm_lvc5050') == pytest.approx(6.25e-6)  # its realtime_step
     assert step_of('pmn_pt', realtime_step=8e-6) == pytest.approx(8e-6)
     # A stiff oil gets a smaller stable step whatever the validated one.
     assert step_of('pmn_pt', bulk_modulus=4e9) < STEP
     # Every default goes through the same rule; RK4 keeps its own step and the lumps.
     terfenol = load_preset('terfenol_51mm_lvc5050')
     run = RunSpec.of(terfenol, 'staggered')
-    assert run.step_s == pytest.approx(5e-6) and run.params == realtime(
-        'terfenol_51mm_lvc5050', 5e-6)
+    assert run.step_s == pytest.approx(6.25e-6) and run.params == realtime(
+        'terfenol_51mm_lvc5050', 6.25e-6)
     assert RunSpec.of(terfenol, 'rk4') == RunSpec(terfenol, 'rk4', 1e-6)
     integ = make_integrator(terfenol, 'staggered', Commands.make(300.0, 1.0))
-    assert integ.h == pytest.approx(5e-6)
+    assert integ.h == pytest.approx(6.25e-6)
     # The policy's lumps are stable at its step, and the preset's own are refused there.
     with pytest.raises(ValueError, match=r'lumps_tube = 8: at a step of 1e-05 s'):
         RunSpec.of(load_preset('pmn_pt'), 'staggered', lumps='preset').check()
@@ -65,7 +65,7 @@ def test_converges_to_rk4_with_the_same_lumps(pmn):
 @pytest.mark.parametrize('name, f, cycles', [
     ('pmn_pt',                600.0, 10),
     ('terfenol_51mm_lvc623',  300.0, 6),
-    # 20 cycles from rest as in the benchmark: +3.1 % at 10 us, within 0.1 % at 5 us.
+    # 20 cycles from rest as in the benchmark: +0.3 % at 6.25 us, +1.1 % at 8 us.
     ('terfenol_102mm_lvc623', 700.0, 20),
 ])
 def test_agrees_with_rk4_within_the_real_time_tolerances(name, f, cycles):

@@ -84,5 +84,6 @@ parameters:
   lumps_return: 2
   # MODEL.md §5: the staggered method's step for this set. The soft Terfenol-D oil makes
   # the net flow a small difference of reed flows whose timing the step must resolve:
-  # at 10 us 7 of 40 benchmark points are 2-3.3 % off RK4, at 5 us none (worst 1.4 %).
-  realtime_step: 5.0e-6   # s (0: the largest stable step alone)
+  # against RK4 (benchmarks/realtime.py, 40 points) 7 are 2-3.3 % off at 10 us and one
+  # 3.6 % at 8 us; at 6.25 us none (worst -1.8 %; at 5 us worst 1.4 %). 160 steps a tick.
+  realtime_step: 6.25e-6   # s (0: the largest stable step alone)

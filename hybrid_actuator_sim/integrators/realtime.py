@@ -26,7 +26,7 @@ __all__ = ['H_OMEGA', 'check_lump_stability', 'realtime_lumps', 'realtime_step_s
 #: h omega the real-time rule allows on the explicit modes (stable below 2).
 H_OMEGA = 1.6
 #: Steps [s] the real-time rule chooses from, largest first; each divides a 1 ms tick.
-STEP_CANDIDATES_S = (10e-6, 8e-6, 5e-6, 4e-6, 2.5e-6, 2e-6, 1e-6)
+STEP_CANDIDATES_S = (10e-6, 8e-6, 6.25e-6, 5e-6, 4e-6, 2.5e-6, 2e-6, 1e-6)
 #: Fixed line segments (MODEL.md §3.8): lump-count field, index in Derived's segments.
 _FIXED_SEGMENTS = (('lumps_port', 0), ('lumps_tube', 1), ('lumps_exit', 2))
 

@@ -86,6 +86,8 @@ class _Plant:
 
     # --- one tick ---------------------------------------------------------------------
     def _take_commands(self):
+        if self.shared.command_sequence == self._sequence:  # most ticks: nothing new
+            return
         got = self.shared.read_commands()
         if got is None or got[0] == self._sequence:
             return

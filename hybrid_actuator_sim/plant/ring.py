@@ -169,6 +169,11 @@ class SharedTicks:
         block[-1] = reset_request
         block[0] += 1.0  # even: complete
 
+    @property
+    def command_sequence(self):
+        """Return the command block's sequence number (odd while it is being written)."""
+        return self.command[0]
+
     def read_commands(self):
         """Return ``(sequence, values, faults, reset_request)``, or None while written."""
         block = self.command
