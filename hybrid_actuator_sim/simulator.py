@@ -16,7 +16,7 @@ import numpy as np
 
 from .integrators import RunSpec
 from .model.commands import COMMAND_FIELDS, CommandLimits, Commands
-from .model.conservation import acting_state, oil_content
+from .model.conservation import acting_state, oil_content, pressure_indices
 from .model.faults import Faults
 from .model.state import TRACE_SIGNALS, trace_rows
 
@@ -109,6 +109,7 @@ class ActuatorSimulator:
         self.faults = Faults()
         self.last_error = ''
         self.ticks = 0
+        self._pressures = pressure_indices(self.derived.layout).tolist()
         self.reset()
 
     # --- commands -------------------------------------------------------------------
@@ -276,8 +277,11 @@ class ActuatorSimulator:
         """Return the :class:`Outputs` at the current time."""
         d = self.derived
         lay = d.layout
-        y = self.integrator.y[0] if self._halted_state is None else self._halted_state
-        y = acting_state(y, d)  # a cavitating volume reports the floor, not its content
+        y = (self.integrator.y[0] if self._halted_state is None else self._halted_state).tolist()
+        floor = d.P_floor
+        for i in self._pressures:  # a cavitating volume reports the floor, not its content
+            if y[i] < floor:
+                y[i] = floor
         P_ret = y[lay.P['return']]
         x_free = d.d_A * y[lay.V] * d.L_a
         c_v = float(self.integrator.valve_opening[0])
@@ -292,7 +296,7 @@ class ActuatorSimulator:
             hydraulic_force=float((y[lay.P_h] - P_ret[0]) * d.A_o),
             piston_position=float(y[lay.x_p]), piston_velocity=float(y[lay.v_p]),
             material_force=float(d.K_a * (x_free - y[lay.x_p])),
-            P_ch=float(y[lay.P_ch]), P_h=float(y[lay.P_h]), P_l=float(P_ret.mean()),
+            P_ch=float(y[lay.P_ch]), P_h=float(y[lay.P_h]), P_l=sum(P_ret) / len(P_ret),
             P_acc=float(y[lay.P_acc]), r_out=float(y[lay.r_out]),
             rdot_out=float(y[lay.rdot_out]), r_in=float(y[lay.r_in]),
             rdot_in=float(y[lay.rdot_in]), return_valve=c_v,

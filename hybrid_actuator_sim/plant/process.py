@@ -42,6 +42,9 @@ __all__ = ['main']
 _PR_SET_PDEATHSIG = 1
 _FULL_RING_POLL_S = 2e-4  # how often a sim-mode plant looks whether the node read on
 _GC_YOUNG_LIMIT = 50_000  # collect the young generation past this many allocations
+# The mass balance is read from the state every this many ticks (10 ms at 1 kHz; each read
+# is 2-3 % of a Terfenol-D tick): the monitor's 1 s windows see 100 readings.
+_BALANCE_EVERY = 10
 
 
 def _die_with_parent():
@@ -70,6 +73,7 @@ class _Plant:
         self.record = np.zeros(self.layout.width)
         self._sequence = 0.0
         self._resets = 0.0
+        self._balance = 0.0
         self.stop = False
 
     def facts(self, priority_note):
@@ -102,6 +106,7 @@ class _Plant:
         if resets != self._resets:
             self._resets = resets
             self.sim.reset()
+            self._balance = 0.0  # the balance counts from the reset
             self.shared.set('reset_t', self.sim.t)
             self.shared.set('reset_done', resets)
 
@@ -120,7 +125,9 @@ class _Plant:
         rec[col['command_sequence']] = self._sequence
         rec[col['resets']] = self._resets  # resets applied so far: the log shows each
         rec[col['healthy']] = 1.0 if sim.healthy else 0.0
-        rec[col['mass_balance_error']] = sim.mass_balance_error
+        if k % _BALANCE_EVERY == 0 or k == 1 or not sim.healthy:
+            self._balance = sim.mass_balance_error
+        rec[col['mass_balance_error']] = self._balance
         rec[lay.outputs] = [getattr(out, name) for name in OUTPUT_FIELDS]
         values = sim.command_values()
         rec[lay.commands] = [values[name] for name in COMMAND_FIELDS]
