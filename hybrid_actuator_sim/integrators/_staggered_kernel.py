@@ -635,27 +635,28 @@ def _valve_network(d):
         l2=d.segment_last[2], l3=d.segment_last[3], inv_V_port=1.0 / d.V_port)
 
 
-def _driven_lumps_explicit(d, al='al'):
+def _driven_lumps_explicit(d, al=None):
     """
     One explicit kick/drift pass of the driven-side lumps (g, drc, ke given).
 
-    ``al``, the laminar factor 1 + h R/L: the text of a number (a whole step), or the name
-    ``al`` (sub-cycles scale it).
+    ``al``: the laminar factor 1 + h R/L of a whole step, folded in as literals; None reads
+    the name ``al`` (the sub-cycles scale it).
     """
     p3, l3, n = d.segment_first[3], d.segment_last[3], len(d.lump_area)
     return_end = _exit_end(d)[1]
-    folded = al != 'al'
-    al_sq, inv_al = ((_lit(float(al) ** 2), _lit(1.0 / float(al))) if folded
-                     else ('al * al', None))
+    if al is None:
+        al_text, al_sq, over_al = 'al', 'al * al', ' / al'
+    else:
+        al_text, al_sq, over_al = _lit(al), _lit(al * al), f' * {_lit(1.0 / al)}'
     lines = []
     for j in range(p3, n):
         j_next = return_end if j == l3 else f'P{j + 1}'
         lines.append(f'b = Q{j} + g * (P{j} - {j_next})')
         if j == l3:
             lines += ['q = ke * (b if b > 0.0 else -b)',
-                      f'Q{j} = 2.0 * b / ({al} + sqrt({al_sq} + 4.0 * q))']
+                      f'Q{j} = 2.0 * b / ({al_text} + sqrt({al_sq} + 4.0 * q))']
         else:
-            lines.append(f'Q{j} = b * {inv_al}' if folded else f'Q{j} = b / al')
+            lines.append(f'Q{j} = b{over_al}')
     for j in range(p3, n):
         q_up = 'q_ret' if j == p3 else f'Q{j - 1}'
         lines.append(f'D{j} += drc * ({q_up} - Q{j})')
@@ -759,6 +760,7 @@ def _driven_side(d, h):
     p3, l3, n_ret = d.segment_first[3], d.segment_last[3], d.n_return
     # Highest driven-side mode: about 2c/L per lump for a ladder, c/L for a single lump.
     L_crit = (d.c_wave if n_ret == 1 else 2.0 * d.c_wave) * h / _RETURN_H_OMEGA
+    al = 1.0 + h * float(d.lump_laminar[p3])  # the driven lumps' laminar factor
     return fragment(
         '''
         # Flows are oil content per second (mass flow / rho0). The displacement moves
@@ -785,10 +787,10 @@ def _driven_side(d, h):
         return_density=Code(f'({" + ".join(f"D{j}" for j in range(p3, len(d.lump_area)))}) '
                             f'* {_lit(1.0 / n_ret)}'),
         L_o=d.L_o, inv_n_ret=1.0 / n_ret, g_h=h * d.A_o / d.rho0, dr_h=h * d.beta / d.A_o,
-        drc_h=h / d.A_o, al_h=1.0 + h * float(d.lump_laminar[p3]),
+        drc_h=h / d.A_o, al_h=al,
         ke_h=h * 0.5 * float(d.lump_end_loss[l3]) / d.A_o, L_crit=L_crit,
         setup=_valve_step_setup(d, h, sub_cycled=False) if valve else Code('Q_l = 0.0'),
-        explicit=_driven_lumps_explicit(d, _lit(1.0 + h * float(d.lump_laminar[p3]))),
+        explicit=_driven_lumps_explicit(d, al),
         short=_driven_lumps_sub_cycled(d, h, L_crit) if valve else _driven_lumps_implicit(d))
 
 
