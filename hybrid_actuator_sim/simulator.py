@@ -16,7 +16,7 @@ import numpy as np
 
 from .integrators import RunSpec
 from .model.commands import COMMAND_FIELDS, CommandLimits, Commands
-from .model.conservation import acting_state, oil_content, pressure_indices
+from .model.conservation import acting_state, oil_content
 from .model.faults import Faults
 from .model.state import TRACE_SIGNALS, trace_rows
 
@@ -109,7 +109,6 @@ class ActuatorSimulator:
         self.faults = Faults()
         self.last_error = ''
         self.ticks = 0
-        self._pressures = pressure_indices(self.derived.layout).tolist()
         self.reset()
 
     # --- commands -------------------------------------------------------------------
@@ -277,11 +276,9 @@ class ActuatorSimulator:
         """Return the :class:`Outputs` at the current time."""
         d = self.derived
         lay = d.layout
-        y = (self.integrator.y[0] if self._halted_state is None else self._halted_state).tolist()
-        floor = d.P_floor
-        for i in self._pressures:  # a cavitating volume reports the floor, not its content
-            if y[i] < floor:
-                y[i] = floor
+        y = self.integrator.y[0] if self._halted_state is None else self._halted_state
+        # A cavitating volume reports the floor, not its content; a list indexes cheaply.
+        y = acting_state(y, d).tolist()
         P_ret = y[lay.P['return']]
         x_free = d.d_A * y[lay.V] * d.L_a
         c_v = float(self.integrator.valve_opening[0])
