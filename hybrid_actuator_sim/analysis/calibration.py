@@ -445,7 +445,7 @@ def calibrate(params, points, fit, cycles=30, peak_delta_hz=50.0, max_evaluation
             local.update(best=np.array(x, dtype=float), cost=cost)
         return r
 
-    (r0, _), = _evaluate(engine, [(params, '')], points, cycles, peak_delta_hz, v_scale)
+    (r0, sims0), = _evaluate(engine, [(params, '')], points, cycles, peak_delta_hz, v_scale)
     rng = np.random.default_rng(seed)
     best, best_cost = x0, float(np.sum(r0 ** 2))
     starts = [lo + rng.random(len(fit)) * (hi - lo) for _ in range(global_samples)]
@@ -461,10 +461,13 @@ def calibrate(params, points, fit, cycles=30, peak_delta_hz=50.0, max_evaluation
         x_fit = local['best'] if local['cost'] < best_cost else best
         warnings.append(f'the budget of {max_evaluations} evaluations ran out before the fit '
                         'converged: the best point it saw is kept (raise --max-evaluations)')
-    fitted_params, label = trial(x_fit)
-    (r1, sims), = _evaluate(engine, [(fitted_params, label)], points, cycles, peak_delta_hz,
-                            v_scale)
-    fitted = {f.name: float(np.exp(v)) for f, v in zip(fit, x_fit)}
+    if x_fit is x0:  # nothing beat the start: keep it as it was (exp(log(v)) may miss v)
+        fitted_params, r1, sims, fitted = params, r0, sims0, dict(start)
+    else:
+        fitted_params, label = trial(x_fit)
+        (r1, sims), = _evaluate(engine, [(fitted_params, label)], points, cycles,
+                                peak_delta_hz, v_scale)
+        fitted = {f.name: float(np.exp(v)) for f, v in zip(fit, x_fit)}
     for f, v in zip(fit, x_fit):
         span = np.log(f.high) - np.log(f.low)
         if min(v - np.log(f.low), np.log(f.high) - v) < 0.01 * span:
