@@ -461,7 +461,7 @@ def calibrate(params, points, fit, cycles=30, peak_delta_hz=50.0, max_evaluation
         x_fit = local['best'] if local['cost'] < best_cost else best
         warnings.append(f'the budget of {max_evaluations} evaluations ran out before the fit '
                         'converged: the best point it saw is kept (raise --max-evaluations)')
-    if x_fit is x0:  # nothing beat the start: keep it as it was (exp(log(v)) may miss v)
+    if np.array_equal(x_fit, x0):  # nothing beat the start: keep it (exp(log(v)) may miss v)
         fitted_params, r1, sims, fitted = params, r0, sims0, dict(start)
     else:
         fitted_params, label = trial(x_fit)

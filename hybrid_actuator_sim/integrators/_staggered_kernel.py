@@ -101,10 +101,10 @@ def _acting(text):
     return '\n'.join(out)
 
 
-def _floored(name, floor, below=None):
-    """Return the text of ``name`` held at the cavitation floor (``below`` under it)."""
+def _floored(name, floor):
+    """Return the text of ``name`` held at the cavitation floor."""
     f = _lit(floor)
-    return f'{name} if {name} > {f} else {below or f}'
+    return f'{name} if {name} > {f} else {f}'
 
 
 def _ran_dry():
@@ -161,15 +161,11 @@ def _density_gain(gain, pressure, d, bias=None, per=1.0):
                 f'- {_lit(gain * s1 * per)}) * {dp})')
 
 
-def _pressures(d):
-    """Return the pressure states of the layout; the oil volumes are all but P_acc."""
-    n = len(d.lump_area)
-    return (['P_ch', 'P_h', 'P_acc'] + [f'P{j}' for j in range(n)]
-            + (['P_vp', 'P_vb'] if d.layout.has_directional_valve else []))
-
-
 def _oil_volumes(d):
-    return [name for name in _pressures(d) if name != 'P_acc']
+    """Return the pressure states of the layout that hold oil: all but the accumulator's."""
+    n = len(d.lump_area)
+    return (['P_ch', 'P_h'] + [f'P{j}' for j in range(n)]
+            + (['P_vp', 'P_vb'] if d.layout.has_directional_valve else []))
 
 
 def _contents_to_pressures(d, h):
