@@ -92,3 +92,30 @@ def test_a_floor_below_absolute_vacuum_is_refused_with_air():
     p = load_preset('pmn_pt')  # its floor is in the reference sets' datum, below -1 atm
     with pytest.raises(ValueError, match=r'cavitation_pressure = .*above -101325 Pa'):
         oil_law(p.with_overrides(air_fraction=0.01))
+
+
+def _run_lines(lines, **scope):
+    scope['sqrt'] = np.sqrt
+    exec('\n'.join(lines), scope)
+    return scope
+
+
+@pytest.mark.parametrize('oil', [PadeOil(1.5e9, 0.0), PadeOil(1.5e9, 2.0685e6),
+                                 AeratedOil(BETA_L, 0.0093, 0.6895e6, RATING),
+                                 AeratedOil(BETA_L, 0.068, 2.0685e6, RATING)],
+                         ids=['pade', 'pade-biased', 'air-51mm', 'air-pmn'])
+def test_the_kernel_text_of_each_law_is_the_law(oil):
+    """
+    The text the real-time step runs gives what the law's functions give.
+
+    content_text at P is content(P); pressure_lines (the records, any content) and
+    acting_lines (the step, only above the cavitation floor's content, so D > 0: the
+    aerated root divided through by D) are both pressure(D), from the floor at 3 kPa
+    absolute to the rating.
+    """
+    P = np.concatenate([np.linspace(3e3 - P_ATM, 0.0, 40), np.linspace(0.0, RATING, 40)[1:]])
+    scope = _run_lines([f'D = {oil.content_text("P")}'], P=P)
+    np.testing.assert_allclose(scope['D'], oil.content(P), rtol=1e-14)
+    D = oil.content(P)
+    for lines in (oil.pressure_lines('E', 'D'), oil.acting_lines('E', 'D')):
+        np.testing.assert_allclose(_run_lines(lines, D=D)['E'], P, rtol=1e-12, atol=1e-6)

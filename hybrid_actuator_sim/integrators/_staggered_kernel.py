@@ -126,6 +126,16 @@ def _from_content(names, d):
     return _lines(line for n in names for line in d.oil.pressure_lines(n, f'D{n[1:]}'))
 
 
+def _floor_content(d):
+    """
+    Return the text of D(P_floor): the content at and below which the floor acts (§5b).
+
+    The law is monotonic, so comparing the content is comparing its pressure with the
+    floor, and the pressure is formed only where it acts (the law's ``acting_lines``).
+    """
+    return _lit(float(d.oil.content(d.P_floor)))
+
+
 def _acting_from_content(names, d, dry=True):
     """
     Return the lines ``E3 = P(D3)``, held at the cavitation floor, for pressure states ``names``.
@@ -135,14 +145,15 @@ def _acting_from_content(names, d, dry=True):
     far outside what the lumped model describes) stops the run as a divergence instead of
     going negative; without it the floor alone holds.
     """
-    floor = _lit(d.P_floor)
+    floor, at_floor = _lit(d.P_floor), _floor_content(d)
     out = []
     for n in names:
         e, content = f'E{n[1:]}', f'D{n[1:]}'
-        out += d.oil.pressure_lines(e, content)
-        out += [f'if {e} <= {floor}:',
+        # The floor first: the common path then runs no jump past it.
+        out += [f'if {content} <= {at_floor}:',
                 f'    {e} = {floor} if {content} > 0.0 else _ran_dry()' if dry else
-                f'    {e} = {floor}']
+                f'    {e} = {floor}', 'else:']
+        out += ['    ' + line for line in d.oil.acting_lines(e, content)]
     return _lines(out)
 
 
@@ -193,7 +204,7 @@ def _fixed_lump_effective(d, h, j):
     was not there. It is taken back from where the lump's outflows put it, pro rata, and
     those flows are cut by as much: the column has separated, and the lump holds vapour
     only (D = 0). Contents move between volumes, so no oil is made; only the separated
-    column's momentum is lost. The common path is the comparison it always was.
+    column's momentum is lost. The common path is one comparison of the content.
     """
     up = f'Q{j - 1}' if j > 0 else None  # lump 0's upstream end is the discharge reed
     if j == d.segment_last[2]:
@@ -212,8 +223,7 @@ def _fixed_lump_effective(d, h, j):
         acting_up=_acting_from_content([f'P{j - 1}'], d, dry=False))
     return fragment(
         '''
-        {acting_j}
-        if E{j} <= {floor}:
+        if D{j} <= {at_floor}:
             E{j} = {floor}
             if D{j} <= 0.0:
                 # Column separation: lump {j} has run dry (see _fixed_lump_effective).
@@ -227,8 +237,11 @@ def _fixed_lump_effective(d, h, j):
                 {acting_down}
                 {take_up}
                 D{j} = 0.0
+        else:
+            {acting_j}
         ''', j=j, floor=Code(floor), h=h, volume_over_h=volume / h,
-        acting_j=_lines(d.oil.pressure_lines(f'E{j}', f'D{j}')),
+        at_floor=Code(_floor_content(d)),
+        acting_j=_lines(d.oil.acting_lines(f'E{j}', f'D{j}')),
         out_up=Code('0.0' if up is None else f'-{up} if {up} < 0.0 else 0.0'),
         dn=down_p[1:], down_volume=Code(down_volume), take_up=take_up,
         acting_down=_acting_from_content([down_p], d, dry=False))

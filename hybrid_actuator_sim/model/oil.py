@@ -24,8 +24,8 @@ rho0 is the density at the bias pressure. Two laws, chosen by ``air_fraction``:
 
 Each law gives the functions the RK4 reference and the analyses use (vectorised), and the
 text the real-time kernel is generated from (the same formulae, the constants folded):
-``content_text``, ``pressure_lines`` and ``density_series``, so the kernel's generator
-never asks which law it has.
+``content_text``, ``pressure_lines``, ``acting_lines`` and ``density_series``, so the
+kernel's generator never asks which law it has.
 """
 
 from dataclasses import dataclass
@@ -91,6 +91,10 @@ class PadeOil:
         """
         return [f'{target} = {_lit(self.P_b + 2.0 * self.beta)} - {_lit(4.0 * self.beta)} '
                 f'/ ({content} + 1.0)']
+
+    def acting_lines(self, target, content):
+        """Return :meth:`pressure_lines`, for a content above the cavitation floor's."""
+        return self.pressure_lines(target, content)
 
     def density_series(self):
         """
@@ -187,6 +191,19 @@ class AeratedOil:
         return [f'w_oil = {_lit(self._v_b)} - {_lit(self._A0)} * {content}',
                 f'{target} = {_lit(2.0 * self._c)} * {content} / (w_oil + sqrt(w_oil * w_oil + '
                 f'{_lit(4.0 * self._k * self._c)} * {content} * {content})) - {_lit(P_ATM)}']
+
+    def acting_lines(self, target, content):
+        """
+        Return the lines of :meth:`pressure_lines` for a content above the cavitation floor's.
+
+        The kernel calls them only there, so D > 0, and the root divides through by D:
+        with u = w/D = v_b/D - A0, p = 2 c / (u + sqrt(u^2 + 4 k c)). The same root, a
+        division for two multiplications and a product less: the step forms it per
+        volume, the oil law's largest cost.
+        """
+        return [f'u_oil = {_lit(self._v_b)} / {content} - {_lit(self._A0)}',
+                f'{target} = {_lit(2.0 * self._c)} / (u_oil + sqrt(u_oil * u_oil + '
+                f'{_lit(4.0 * self._k * self._c)})) - {_lit(P_ATM)}']
 
     def density_series(self):
         """
