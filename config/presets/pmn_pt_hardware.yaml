@@ -10,53 +10,53 @@ source: fitted from pmn_pt (MODEL.md §4 "PMN-32%PT pump (second prototype) - th
 base: pmn_pt
 provenance:
   data: config/calibration/pmn_pt_hardware.csv
-  date: '2026-12-15'
+  date: '2026-12-18'
   set:
     free_strain: 0.001475
     chamber_length: 0.00254
     bias_pressure: 2068500.0
-    realtime_step: 0.0
-    air_fraction: 0.06840000000000002
-    reed_damping: 1.6165529755249042
-    reed_thickness: 0.00026680000000000003
-    port_diameter: 0.004734999999999999
-    discharge_loss: 313.70000000000005
+    realtime_step: 6.25e-06
+    air_fraction: 0.06846101869296753
+    reed_damping: 1.6151232073826887
+    reed_thickness: 0.0002677464246982139
+    port_diameter: 0.004738154745574162
+    discharge_loss: 313.76228059588584
     bulk_modulus: 1793000000.0
     cavitation_pressure: -98325.0
-  step_s: 5.0e-06
+  step_s: 6.25e-06
   fitted:
     air_fraction:
-      start: 0.06840000000000002
+      start: 0.06846101869296753
       value: 0.06846101869296753
       bounds:
       - 0.001
       - 0.2
     reed_damping:
-      start: 1.6165529755249042
+      start: 1.6151232073826887
       value: 1.6151232073826887
       bounds:
       - 0.3
       - 4.0
     reed_thickness:
-      start: 0.00026680000000000003
+      start: 0.0002677464246982139
       value: 0.0002677464246982139
       bounds:
       - 6.0e-05
       - 0.001
     port_diameter:
-      start: 0.004734999999999999
+      start: 0.004738154745574162
       value: 0.004738154745574162
       bounds:
       - 0.0015
       - 0.008
     discharge_loss:
-      start: 313.70000000000005
+      start: 313.76228059588584
       value: 313.76228059588584
       bounds:
       - 5.0
       - 400.0
-  rms_residual_start: 0.027948764907870276
-  rms_residual_final: 0.027847376930858005
+  rms_residual_start: 0.028607798703526418
+  rms_residual_final: 0.028607798703526418
   points:
   - frequency_hz: 800.0
     amplitude: 1.0
@@ -64,31 +64,33 @@ provenance:
     force_n: 0.0
     bias_pressure_pa: 2068500.0
     measured_m_s: 0.3302
-    simulated_m_s: 0.2882214818760491
-    residual: -0.12713058184115955
+    simulated_m_s: 0.2878951050725528
+    residual: -0.12811900341443738
   - frequency_hz: 600.0
     amplitude: 0.75
     load_kg: 0.0
     force_n: 0.0
     bias_pressure_pa: 2068500.0
     measured_m_s: 0.2235
-    simulated_m_s: 0.25035521259187893
-    residual: 0.1201575507466619
+    simulated_m_s: 0.2501158485031472
+    residual: 0.11908657048388016
   - frequency_hz: 600.0
     amplitude: 1.0
     load_kg: 0.54
     force_n: 0.0
     bias_pressure_pa: 1379000.0
     measured_m_s: 0.185
-    simulated_m_s: 0.1873707940694732
-    residual: 0.012815103078233525
+    simulated_m_s: 0.18730737478249276
+    residual: 0.012472296121582627
   warnings:
+  - 'the budget of 1 evaluations ran out before the fit converged: the best point it saw is kept
+    (raise --max-evaluations)'
   - 'the residual did not improve: the chosen parameters do not move the model towards the data'
 parameters:
   free_strain: 0.001475
   chamber_length: 0.00254
   bias_pressure: 2068500.0
-  realtime_step: 5.0e-06
+  realtime_step: 6.25e-06
   air_fraction: 0.06846101869296753
   reed_damping: 1.6151232073826887
   reed_thickness: 0.0002677464246982139
