@@ -292,6 +292,23 @@ def test_a_plant_crash_is_an_error_and_a_nonzero_exit(probe, tmp_path):
 
 
 @pytest.mark.ros
+def test_a_sigterm_to_the_whole_group_is_a_clean_stop(probe, tmp_path):
+    """
+    systemd's stop, or ``kill -TERM -- -PGID``: node and plant get SIGTERM at once.
+
+    The plant runs on for the node to stop it (plant/process.py), so the node exits 0 and
+    never reports a plant that died under it; the plant is gone after.
+    """
+    log = tmp_path / 'node.log'
+    with running(NODE, '--params-file', CONFIG, log_path=log) as proc:
+        plant_pid = _wait_running(probe)
+        os.killpg(proc.pid, signal.SIGTERM)
+        assert proc.wait(10) == 0
+    assert 'exited unexpectedly' not in log.read_text()
+    assert _gone_within(plant_pid, 5.0)
+
+
+@pytest.mark.ros
 def test_sim_clock_node_matches_a_direct_run_with_its_command_timeline(probe, tmp_path):
     """
     Check sim mode against a direct run with the command timeline from ``commands``.

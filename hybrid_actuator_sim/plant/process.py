@@ -6,7 +6,10 @@ Started by :class:`~hybrid_actuator_sim.plant.client.PlantProcess` as
 stdin/stdout (pickles): the spec comes in, ``('ready', PlantFacts)`` or ``('error', text)``
 goes out, then one byte on stdin starts the clock. After that stdout is silent and stdin
 only tells the plant its parent is gone (end of file), as do ``PR_SET_PDEATHSIG`` and
-``getppid()``: the plant never outlives its node.
+``getppid()``: the plant never outlives its node. SIGINT is the node's to handle; a
+SIGTERM while the node lives came to the whole process group, so the plant runs on for
+the node to stop it (at most ``_TERM_GRACE_S``) and the node exits cleanly, not on a
+plant that died under it.
 
 The loop, in wall mode, for tick k (1-based) due at ``origin + k * tick_s``:
 
@@ -42,6 +45,9 @@ __all__ = ['main']
 _PR_SET_PDEATHSIG = 1
 _FULL_RING_POLL_S = 2e-4  # how often a sim-mode plant looks whether the node read on
 _GC_YOUNG_LIMIT = 50_000  # collect the young generation past this many allocations
+#: A SIGTERM while the node lives came to the whole group (systemd, ``kill -- -PGID``): the
+#: node got it too and stops us cleanly within this many wall seconds [s], or we stop.
+_TERM_GRACE_S = 1.0
 # The mass balance is read from the state every this many ticks (10 ms at 1 kHz; each read
 # is 2-3 % of a Terfenol-D tick): the monitor's 1 s windows see 100 readings.
 _BALANCE_EVERY = 10
@@ -75,6 +81,7 @@ class _Plant:
         self._resets = 0.0
         self._balance = 0.0
         self.stop = False
+        self.stop_at = float('inf')  # monotonic time [s] a SIGTERM stops the loop at
 
     def facts(self, priority_note):
         sim = self.sim
@@ -169,6 +176,8 @@ class _Plant:
             if gc.get_count()[0] > _GC_YOUNG_LIMIT:
                 gc.collect(0)
             now = time.monotonic()
+            if now > self.stop_at:
+                break
             if wall:
                 due = origin + k * tick
                 if now > due:
@@ -196,10 +205,12 @@ def main():
     plant = None
 
     def on_term(signum, frame):
-        if plant is not None:
-            plant.stop = True
-        else:
+        if plant is None:
             sys.exit(0)
+        elif os.getppid() != parent_pid:  # the node is gone (PR_SET_PDEATHSIG)
+            plant.stop = True
+        else:  # the group's: the node stops us, as it would on its own SIGTERM
+            plant.stop_at = time.monotonic() + _TERM_GRACE_S
 
     signal.signal(signal.SIGTERM, on_term)
     _die_with_parent()
