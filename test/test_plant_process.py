@@ -294,7 +294,7 @@ def test_a_plant_crash_is_an_error_and_a_nonzero_exit(probe, tmp_path):
 @pytest.mark.ros
 def test_a_sigterm_to_the_whole_group_is_a_clean_stop(probe, tmp_path):
     """
-    systemd's stop, or ``kill -TERM -- -PGID``: node and plant get SIGTERM at once.
+    A systemd stop, or ``kill -TERM -- -PGID``: node and plant get SIGTERM at once.
 
     The plant runs on for the node to stop it (plant/process.py), so the node exits 0 and
     never reports a plant that died under it; the plant is gone after.

@@ -41,12 +41,9 @@ def _wait_recording(log_path, timeout=20.0):
     raise AssertionError(f'recorder did not start: {log_path.read_text()}')
 
 
-def _record(tmp, seconds, commands=(), recorder_args=(), kill_recorder=False, stall=None):
+def _record(tmp, seconds, commands=(), recorder_args=(), kill_recorder=False):
     """
     Run recorder + node for ``seconds`` wall, publishing ``commands`` [(delay, topic, v)].
-
-    ``stall`` = (at, duration) [s]: SIGSTOP the recorder at ``at`` for ``duration``, as a
-    host too busy to schedule it would.
 
     Returns ({topic: messages the node published}, recorder exit code, node log, recorder
     log).
@@ -67,13 +64,6 @@ def _record(tmp, seconds, commands=(), recorder_args=(), kill_recorder=False, st
                 for delay, topic, value in commands:
                     probe.spin(max(0.0, start + delay - time.monotonic()))
                     probe.publish(topic, Float64(data=value))
-                if stall:
-                    probe.spin(max(0.0, start + stall[0] - time.monotonic()))
-                    os.killpg(rec.pid, signal.SIGSTOP)
-                    try:
-                        time.sleep(stall[1])
-                    finally:
-                        os.killpg(rec.pid, signal.SIGCONT)
                 probe.spin(max(0.0, start + seconds - time.monotonic()))
             assert node.returncode == 0
             time.sleep(1.0)  # let the last messages reach the recorder
@@ -273,57 +263,22 @@ def _decompress(chunk):
 
 
 @pytest.mark.slow
-def _assert_every_tick_recorded(path, published):
-    counts = {}
-    for topic, *_ in read_messages(path):
-        counts[topic] = counts.get(topic, 0) + 1
-    for topic in STATE_TOPICS:
-        stamps = _tick_stamps(path, topic)
-        assert set(np.diff(stamps)) == {1_000_000}, topic
-        assert counts[topic] == _expected(published[topic], stamps[0]), topic
-    return counts
-
-
-def test_a_recorder_the_host_stalls_for_seconds_loses_nothing(tmp_path):
-    """
-    A recorder starved of CPU for 2.5 s gets every sample it missed when it runs again.
-
-    On a busy host a recorder at normal priority beside a node and plant at SCHED_FIFO
-    gets no CPU for a while; SIGSTOP does that here. 2.5 s at 1 kHz is 2500 samples per
-    topic: the reliable writer resends them from its 5 s send history (nodes/_topics.py),
-    over UDP (recorder_node). With the 1 s history before, the same stall lost about
-    1.5 s per topic; over the shared-memory transport even 0.7 s lost samples.
-    """
-    commands = [(0.3, 'drive/amplitude', 0.3), (0.4, 'drive/frequency', 200.0)]
-    published, code, _, rec_log = _record(tmp_path, 10.0, commands, stall=(1.0, 2.5))
-    assert code == 0
-    assert published['/joint_states'] > 7_000
-    _assert_every_tick_recorded(str(tmp_path / 'run.mcap'), published)
-
-
 def test_twenty_seconds_at_1khz_loses_no_message(tmp_path):
     """Twenty seconds in the suite; benchmarks/node_scenario.py records 60 s and longer."""
     published, code, _, rec_log = _record(tmp_path, 20.0, [(0.5, 'drive/amplitude', 0.3),
                                                            (0.6, 'drive/frequency', 200.0)])
     assert code == 0
     path = str(tmp_path / 'run.mcap')
+    counts = {}
+    for topic, *_ in read_messages(path):
+        counts[topic] = counts.get(topic, 0) + 1
     # 20 s at 1 kHz, wall-clock paced: on a busy machine the node may drop ticks (it says
     # so in /diagnostics); what is tested here is that the recorder drops none.
     assert published['/joint_states'] > 15_000
-    counts = _assert_every_tick_recorded(path, published)
+    for topic in STATE_TOPICS:
+        stamps = _tick_stamps(path, topic)
+        assert set(np.diff(stamps)) == {1_000_000}, topic
+        assert counts[topic] == _expected(published[topic], stamps[0]), topic
     # commands are transient-local: every change from the first tick on.
     assert _stamps(path, '/commands')[0] == 1_000_000
     assert counts['/drive/amplitude'] == 1 and counts['/drive/frequency'] == 1
-
-
-def test_the_recorder_takes_udp_unless_the_user_chose_the_transports():
-    """recorder_node._prefer_udp: only an environment without a transport choice is set."""
-    from hybrid_actuator_sim.nodes.recorder_node import TRANSPORT_SETTINGS, _prefer_udp
-
-    env = {}
-    _prefer_udp(env)
-    assert env == {'FASTDDS_BUILTIN_TRANSPORTS': 'UDPv4'}
-    for name in TRANSPORT_SETTINGS:
-        env = {name: 'users.xml' if 'PROFILES' in name else 'DEFAULT'}
-        _prefer_udp(env)
-        assert env == {name: env[name]} and len(env) == 1

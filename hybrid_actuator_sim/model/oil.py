@@ -197,9 +197,9 @@ class AeratedOil:
         Return the lines of :meth:`pressure_lines` for a content above the cavitation floor's.
 
         The kernel calls them only there, so D > 0, and the root divides through by D:
-        with u = w/D = v_b/D - A0, p = 2 c / (u + sqrt(u^2 + 4 k c)). The same root, a
-        division for two multiplications and a product less: the step forms it per
-        volume, the oil law's largest cost.
+        with u = w/D = v_b/D - A0, p = 2 c / (u + sqrt(u^2 + 4 k c)). The same root with
+        four multiplications fewer and one division more; the step forms it per volume,
+        the oil law's largest cost.
         """
         return [f'u_oil = {_lit(self._v_b)} / {content} - {_lit(self._A0)}',
                 f'{target} = {_lit(2.0 * self._c)} / (u_oil + sqrt(u_oil * u_oil + '

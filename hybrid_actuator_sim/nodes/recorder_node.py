@@ -7,10 +7,6 @@ reception time, publish time the header stamp where the type has a header. Topic
 actuator are subscribed at once with their known types; any other configured topic is
 picked up with its type as soon as it appears in the graph. The actuator node's parameters
 go in as the metadata record ``hybrid_actuator_sim`` (:mod:`._run_record`).
-
-The recorder talks to the node over UDP on the loopback, not Fast DDS's shared memory
-(:func:`_prefer_udp`): a recorder the host starves for a while must get what it missed
-resent when it runs again.
 """
 
 import datetime
@@ -150,28 +146,8 @@ class RecorderNode(Node):
         return self.summary
 
 
-#: The environment that chooses Fast DDS's transports; any one set is the user's choice.
-TRANSPORT_SETTINGS = ('FASTDDS_BUILTIN_TRANSPORTS', 'FASTDDS_DEFAULT_PROFILES_FILE',
-                      'FASTRTPS_DEFAULT_PROFILES_FILE')
-
-
-def _prefer_udp(environ=os.environ):
-    """
-    Make this process's participant use UDPv4 only, unless the user chose the transports.
-
-    Over the shared-memory transport a reader frozen for 0.7 s (SIGSTOP, as a host too
-    busy to schedule it) lost samples on catching up, and one frozen for 3 s with a 5 s
-    history received nothing more; over UDP both lost nothing (test_recorder.py). Other
-    RMWs ignore the variable. ``FASTDDS_BUILTIN_TRANSPORTS=DEFAULT`` restores Fast DDS's
-    default.
-    """
-    if not any(name in environ for name in TRANSPORT_SETTINGS):
-        environ['FASTDDS_BUILTIN_TRANSPORTS'] = 'UDPv4'
-
-
 def main(args=None):
     """Record until SIGINT or SIGTERM, then finish the file."""
-    _prefer_udp()  # before rclpy creates the participant
     node = run_node(RecorderNode, args)
     print(f'{node.summary}\nlog written to {", ".join(node.writer.paths)}\n'
           f'review it with: hybrid-actuator-report {node.writer.paths[0]} --plots plots',
