@@ -61,7 +61,7 @@ def main(argv=None):
                   f'{r["min_pressure"] / 1e6:8.3f} {r["floor"] / 1e6:8.3f} '
                   f'{r["peak_P_h"] / 1e6:8.3f} {r["P_h_settled"] / 1e6:8.3f} '
                   f'{r["equilibrium"] / 1e6:8.3f} '
-                  f'{r["sealed_pressure"] / 1e6:8.3f} {r["rating"] / 1e6:7.2f} '
+                  f'{r["pressure_bound"] / 1e6:8.3f} {r["rating"] / 1e6:7.2f} '
                   f'{r["P_h_drift"] / 1e6:9.5f} {r["piston_drift"] * 1e6:8.3f}u '
                   f'{"yes" if r["finite"] else "NO":>3} '
                   f'{r["duration_s"] / r["wall_s"]:5.2f}', flush=True)

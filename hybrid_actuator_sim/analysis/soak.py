@@ -12,6 +12,8 @@ import math
 import time
 
 import numpy as np
+from scipy.integrate import quad
+from scipy.optimize import brentq
 
 from ..integrators import RunSpec
 from ..model.commands import Commands
@@ -20,7 +22,7 @@ from ..model.state import initial_state
 from ..simulator import ActuatorSimulator
 
 __all__ = ['CASES', 'run_case', 'rest_equilibrium', 'sealed_chamber_pressure', 'blocked_force',
-           'STOPS', 'stop_equilibrium']
+           'stepped_load_peak', 'STOPS', 'stop_equilibrium']
 #: The stops a pump can be held against: the far stop, or the retracted stop under a load
 #: twice the blocked force (a small driving-side volume).
 STOPS = ('far', 'retracted')
@@ -58,6 +60,58 @@ def sealed_chamber_pressure(d, frequency_hz, amplitude, P_start=0.0):
     x_free = d.d_A * u_max * d.L_a
     K_c = d.beta * d.A_ch ** 2 / (d.A_ch * d.L_ch)
     return P_start + d.K_a * x_free / d.A_ch * K_c / (d.K_a + d.K_s + K_c)
+
+
+def stepped_load_peak(d, force_n, P_start, v_start=0.0, x_L=None, moving_mass=None,
+                      P_driven=None):
+    """
+    Return the highest pressure [Pa] a load stepped onto the trapped driving side reaches.
+
+    A pushing load ``force_n`` [N] is stepped onto the shaft while the driving side's oil
+    is at ``P_start`` [Pa], the shaft at ``x_L`` [m] (default x_L0, the retracted stop)
+    moving at ``v_start`` [m/s] with ``moving_mass`` [kg] (default the shaft's), and the
+    driven side holds ``P_driven`` [Pa] (default P_b). The oil's mass m = rho0 V_h D(P_start),
+    V_h = A_o x_L, is trapped, so its volume is V(P) = V_h D(P_start) / D(P) (D the content
+    law, model/oil.py). The shaft stops where the oil has stored the work done on it:
+
+        integral from P_start to P_peak of (P - P_F) (-dV) = moving_mass v_start^2 / 2,
+        P_F = P_driven + force_n / A_o (the static pressure).
+
+    By parts, with -dV = V_h D(P_start) d(-1/D): (P - P_F)(-1/D) from P_start to P_peak,
+    plus the integral of dP / D, equals the right side over V_h D(P_start). For a constant
+    modulus -1/D is linear in P to O(P/beta), and P_peak = 2 P_F - P_start: twice the
+    static rise from rest. Entrained air (MODEL.md §7.3) makes the oil a hardening spring,
+    soft near vacuum and stiff at the rating, and a step from a low pressure reaches far
+    more. The shaft stops on the retracted stop at the latest, where the trapped oil fills
+    A_o x_L0: the peak is at most that pressure (the stop takes the load's remaining energy),
+    and a load stepped onto a shaft already on the stop compresses nothing.
+    Friction and valve losses take energy out; oil let in (the pump, a valve below
+    the accumulator's pressure) or a driven side that rings push in more, so it is the
+    lossless estimate of the trapped column, not a strict bound.
+    """
+    oil = d.oil
+    x_L = d.x_L0 if x_L is None else x_L
+    mass = d.m_L0 if moving_mass is None else moving_mass
+    P_F = (d.P_b if P_driven is None else P_driven) + force_n / d.A_o
+    P_start = max(P_start, d.P_floor)
+    D_start = float(oil.content(P_start))
+
+    def stored(P):  # the work per unit content, (P - P_F)(-1/D) + integral of dP/D
+        integral = quad(lambda s: 1.0 / float(oil.content(s)), P_start, P)[0]
+        return ((P_start - P_F) / D_start - (P - P_F) / float(oil.content(P)) + integral)
+
+    target = 0.5 * mass * v_start * v_start / (d.A_o * x_L * D_start)
+    low = max(P_start, P_F)
+    # The retracted stop ends the travel: there the oil fills A_o x_L0, D = D_start x_L/x_L0.
+    at_stop = float(oil.pressure(D_start * x_L / d.x_L0))
+    if stored(low) >= target or at_stop <= low:
+        return max(min(low, at_stop), P_start)
+    high = low + abs(P_F - P_start) + 1e5
+    while stored(high) < target and high < at_stop:
+        high = low + 2.0 * (high - low)
+    if stored(min(high, at_stop)) < target:
+        return at_stop  # the stop takes the rest, the load's remaining energy
+    return brentq(lambda P: stored(P) - target, low, high, xtol=1.0, rtol=1e-10)
 
 
 def blocked_force(d, frequency_hz=DRIVE_HZ, amplitude=1.0):
@@ -122,7 +176,9 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
     Run one soak case; return a dict of what it kept (module docstring).
 
     Keys: ``mass_balance_error`` [1], ``min_pressure`` and ``peak_P_h`` [Pa] (acting
-    pressures from the 20 kHz trace), ``floor``, ``rating`` and ``sealed_pressure`` [Pa],
+    pressures from the 20 kHz trace), ``floor`` and ``rating`` [Pa], ``pressure_bound``
+    [Pa] (the largest ``_event_bound`` of the case's commands: what each can lead to
+    from the state it was given in),
     ``equilibrium`` [Pa] (:func:`rest_equilibrium`, NaN where the pump holds the state),
     ``P_h_settled`` and ``P_acc_settled`` [Pa] (means over the last quarter),
     ``P_h_drift`` [Pa] (last quarter's mean less the third quarter's), ``piston_drift`` [m]
@@ -136,9 +192,11 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
     min_p, peak_h, finite = math.inf, -math.inf, True
     tic = time.perf_counter()
     k_event = 0
+    bound = -math.inf
     for k in range(n_ticks):
         t = k * sim.tick_s
         while k_event < len(events) and _due(events[k_event][0], t, sim):
+            bound = max(bound, _event_bound(sim, events[k_event][1]))
             _apply(sim, events[k_event][1])
             k_event += 1
         rows = sim.tick()
@@ -159,8 +217,7 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
     return dict(
         case=case, duration_s=duration_s, mass_balance_error=sim.mass_balance_error,
         min_pressure=min_p, peak_P_h=peak_h, floor=d.P_floor, rating=d.P_rated,
-        sealed_pressure=max(sealed_chamber_pressure(d, DRIVE_HZ, 1.0, d.P_b),
-                            _held_pressure(case, d)),
+        pressure_bound=bound,
         equilibrium=rest_equilibrium(case, d), P_h_settled=mean['P_h'][1],
         P_acc_settled=mean['P_acc'][1], P_h_drift=mean['P_h'][1] - mean['P_h'][0],
         piston_drift=mean['x_p'][1] - mean['x_p'][0], finite=finite and sim.healthy,
@@ -219,13 +276,22 @@ def stop_equilibrium(params, stop, step_s=None, lumps='realtime', duration_s=1.0
     return float(P_h[-max(1, len(P_h) // 6):].mean())
 
 
-def _held_pressure(case, d):
+def _event_bound(sim, commands):
     """
-    Return the most that trapped oil can see from a pushing load [Pa] (else 0).
+    Return the highest driving-side pressure [Pa] a command can lead to, from the state now.
 
-    A load stepped onto the oil column (a spring) overshoots to twice its static pressure
-    (F + F_s)/A_o above the bias before the losses settle it.
+    The largest of: the sealed-chamber pressure at the drive in effect after it; for a
+    pushing load, the pressure that lifts it off the retracted stop, P_b + (F + F_s)/A_o
+    (held there, the shaft cannot relieve the pump below that); and the load's
+    :func:`stepped_load_peak` from the present state.
     """
-    if case not in PUSH_FRACTION:
-        return 0.0
-    return d.P_b + 2.0 * (PUSH_FRACTION[case] * blocked_force(d) + d.F_s) / d.A_o
+    d, out, now = sim.derived, sim.outputs(), sim.command_values()
+    frequency = commands.get('frequency', now['frequency_hz'])
+    amplitude = commands.get('amplitude', now['amplitude'])
+    bound = sealed_chamber_pressure(d, frequency, amplitude, d.P_b) if frequency > 0 else d.P_b
+    force = commands.get('force', now['external_force_n'])
+    if force > 0.0:
+        bound = max(bound, d.P_b + (force + d.F_s) / d.A_o, stepped_load_peak(
+            d, force, out.P_h, out.shaft_velocity, out.shaft_position + d.x_L0,
+            d.m_L0 + now['load_mass_kg'], out.P_l))
+    return bound
