@@ -6,14 +6,15 @@ For every shipped preset (or those given) and every case of
 pushed back to the retracted stop, pushed and pulled above the blocked force, a seeded
 random command sequence), ROS-free and as fast as the kernel runs. Prints the oil
 mass-balance error, the lowest acting pressure against the cavitation floor, the peak and
-settled driving-side pressure against the sealed-chamber bound and the rating, the pump
-piston's drift and whether everything stayed finite. Usage::
+settled driving-side pressure against the bound (what the case's commands can lead to:
+the sealed-chamber pressure, a held load's lift-off, a stepped load's peak) and the
+rating, the pump piston's drift and whether everything stayed finite. Usage::
 
     python benchmarks/soak.py [SECONDS] [PRESET ...] [--jobs N] [--cases a,b]
 
 Default: 600 s per case, every shipped preset, one process per core. Targets: mass balance
-within 1e-6; nothing below the floor; P_h settled at or below the sealed-chamber bound and
-its drift within 1 % of it; a case that ends at rest back at the rest pressure
+within 1e-6; nothing below the floor; P_h settled at or below the bound and its drift
+within 1 % of it; a case that ends at rest back at the rest pressure
 (``rest_equilibrium``) within 1 % of that bound; the piston drift under 1 um; everything
 finite.
 """
