@@ -15,7 +15,8 @@ the recorded MCAP and print:
 - the plant's load, its compute time per tick over the tick (``plant_load_*`` of
   ``/diagnostics``): the median over the 1 s windows of their p50 and p99, and the max;
 - the node's publish latency (wall publish time minus the tick's due time), p50 / p99 /
-  max over the run (its last ``/diagnostics``) and the worst 1 s window's p99, and the
+  max over the run (its last ``/diagnostics``) and the worst 1 s window's p99, the
+  longest single publish call and its topic (a stall inside DDS shows there), and the
   delivery latency to the recorder (reception minus due time) from the log itself (only
   meaningful without dropped ticks, which move the clock origin);
 - messages recorded against those published (the node's count at exit) from the
@@ -32,6 +33,7 @@ Usage::
 """
 
 import argparse
+import math
 import os
 import re
 import signal
@@ -159,6 +161,9 @@ def analyse(mcap, node_log, mono_to_real):
     last = diags[-1]
     p50, p99, top = (float(last[f'publish_latency_run_{k}_ms']) for k in ('p50', 'p99', 'max'))
     worst_p99 = max(float(d['publish_latency_p99_ms']) for d in diags)
+    calls = [(float(d['publish_call_max_ms']), d['publish_call_max_topic'])
+             for d in diags if 'publish_call_max_ms' in d]  # logs of older nodes lack it
+    slowest = max(calls, default=(math.nan, 'not reported'))
     origin = float(last['wall_clock_origin_s']) + mono_to_real
     delivery = (received - (origin + stamps)) * 1e3
     published, lost = _published(node_log)
@@ -171,7 +176,8 @@ def analyse(mcap, node_log, mono_to_real):
              f'{np.median(load["p50"]):.3f}, p99 {np.median(load["p99"]):.3f}; max '
              f'{max(load["max"]):.3f}',
              f'  publish latency over the run p50 {p50:.1f} ms, p99 {p99:.1f} ms, max '
-             f'{top:.3f} ms; worst 1 s window p99 {worst_p99:.3f} ms',
+             f'{top:.3f} ms; worst 1 s window p99 {worst_p99:.3f} ms; longest publish call '
+             f'{slowest[0]:.1f} ms ({slowest[1]})',
              f'  delivery latency to the recorder p50 {np.percentile(delivery, 50):.3f} ms, '
              f'p99 {np.percentile(delivery, 99):.3f} ms, max {delivery.max():.3f} ms']
     # State topics are volatile: the recorder holds every tick from its first (its match).

@@ -186,6 +186,7 @@ from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import Float64  # noqa: E402
 
 from ros_helpers import BIN, REPO, Probe, running, stamp_s  # noqa: E402
+from hybrid_actuator_sim.nodes._topics import STATE_TOPICS  # noqa: E402
 
 NODE = os.path.join(BIN, 'actuator_node')
 CONFIG = os.path.join(REPO, 'config', 'actuator.yaml')
@@ -267,6 +268,10 @@ def test_a_stalled_node_process_loses_no_plant_tick(probe, tmp_path, kind):
     assert 'stalling' in (tmp_path / 'node.log').read_text()
     if kind == 'gil':
         assert worst >= 150.0  # the stall's ticks went out late, and it says so
+    else:  # the executor stalled, not the publisher thread: no publish call waited
+        assert max(float(v['publish_call_max_ms']) for v in values) < 100.0
+    assert {v['publish_call_max_topic'] for v in values} <= {
+        f'/{t}' for t in STATE_TOPICS} | {'/commands', 'none'}
 
 
 @pytest.mark.ros

@@ -9,7 +9,8 @@ tick's messages are out before its clock. A stalled node process delays this thr
 the plant: the records wait in the ring, and go out late with their true stamps.
 
 Per record it measures the publish latency, the wall time of its joint_states publish
-minus the tick's due wall time, for ``/diagnostics``.
+minus the tick's due wall time, for ``/diagnostics``; and per window the longest single
+publish call and its topic, which tells a stall inside DDS from one elsewhere in the node.
 """
 
 import collections
@@ -77,6 +78,7 @@ class TickPublisher:
         self._histogram = np.zeros(LATENCY_BINS, dtype=np.int64)  # of the whole run
         self.latency_max = 0.0  # [s], of the whole run
         self.window_peaks = {}
+        self.slowest_call = (0.0, '')  # ([s], topic) of this window's longest publish call
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, name='tick_publisher', daemon=True)
 
@@ -104,15 +106,21 @@ class TickPublisher:
                 pub.wait_for_all_acked(Duration(seconds=max(end - time.monotonic(), 0.0)))
 
     def take_window(self):
-        """Return ``(latencies [s], compute times [s], {name: peak [Pa]})`` since the last call."""
+        """
+        Return what was measured since the last call.
+
+        ``(latencies [s], compute times [s], {name: peak [Pa]}, (longest publish call [s],
+        its topic))``.
+        """
         latencies, self.latencies = np.asarray(self.latencies), []
         compute, self.compute = np.asarray(self.compute), []
         peaks, self.window_peaks = self.window_peaks, {}
+        slowest, self.slowest_call = self.slowest_call, (0.0, '')
         self._histogram += np.bincount(
             np.minimum(latencies / LATENCY_BIN_S, LATENCY_BINS - 1).astype(int),
             minlength=LATENCY_BINS)[:LATENCY_BINS] if len(latencies) else 0
         self.latency_max = max(self.latency_max, latencies.max(initial=0.0))
-        return latencies, compute, peaks
+        return latencies, compute, peaks, slowest
 
     def run_latency_ms(self, q):
         """Return the ``q``-quantile of the publish latency since the start [ms] (bin top)."""
@@ -136,7 +144,11 @@ class TickPublisher:
             self._publish(record)
 
     def _send(self, publisher, msg):
+        started = time.monotonic()
         publisher.publish(msg)
+        took = time.monotonic() - started
+        if took > self.slowest_call[0]:
+            self.slowest_call = (took, publisher.topic_name)
         self.published[publisher.topic_name] += 1  # only what really went out
 
     def _publish(self, rec):

@@ -36,6 +36,7 @@ __all__ = ['ActuatorNode', 'main']
 DIAGNOSTICS_PERIOD_S = 1.0  # wall seconds between /diagnostics messages
 REFUSAL_LOG_PERIOD_S = 1.0  # wall seconds between log lines for one refused input
 RESET_WAIT_S = 1.0  # wall seconds ~/reset waits for the plant to confirm
+SLOW_PUBLISH_S = 0.1  # a publish call this long [s] is logged: the middleware stalled the node
 
 
 class ActuatorNode(Node):
@@ -262,7 +263,10 @@ class ActuatorNode(Node):
         dropped, lost = int(shared.get('dropped')), self.plant.lost
         last = self._window or (shared.get('wall_origin'), 0.0, 0, 0)
         self._window = (wall, sim_t, dropped, lost)
-        latencies, compute, peaks = self._ticks.take_window()
+        latencies, compute, peaks, (slowest, slowest_topic) = self._ticks.take_window()
+        if slowest > SLOW_PUBLISH_S:
+            self.get_logger().warning(f'a publish on {slowest_topic} took {slowest * 1e3:.0f} ms '
+                                      '(the middleware held the node: its messages go late)')
         # The plant's own cost per tick, as a fraction of the tick: near 1 it cannot keep
         # real time whatever ROS does.
         load = (np.percentile(compute, [50, 99, 100]) / facts.tick_s if len(compute)
@@ -285,6 +289,9 @@ class ActuatorNode(Node):
                   'publish_latency_p50_ms': f'{p50:.3f}',
                   'publish_latency_p99_ms': f'{p99:.3f}',
                   'publish_latency_max_ms': f'{top:.3f}',
+                  # the longest single publish call, and its topic: a stall inside DDS
+                  'publish_call_max_ms': f'{slowest * 1e3:.3f}',
+                  'publish_call_max_topic': slowest_topic or 'none',
                   # the same over the whole run (quantiles to 0.1 ms)
                   'publish_latency_run_p50_ms': f'{self._ticks.run_latency_ms(0.5):.1f}',
                   'publish_latency_run_p99_ms': f'{self._ticks.run_latency_ms(0.99):.1f}',
