@@ -7,6 +7,7 @@ real actuator_node (or test/stalling_node.py) as a subprocess and talk to it ove
 
 import os
 import signal
+import struct
 import subprocess
 import sys
 import time
@@ -16,6 +17,7 @@ import pytest
 
 from hybrid_actuator_sim.model import load_preset
 from hybrid_actuator_sim.plant import PlantProcess, PlantSpec
+from hybrid_actuator_sim.plant.priority import CPU_LATENCY_DEVICE, hold_cpus_awake
 from hybrid_actuator_sim.simulator import ActuatorSimulator, COMMAND_FIELDS, OUTPUT_FIELDS
 
 TICK_S = 1e-3
@@ -158,6 +160,41 @@ def test_a_plant_whose_parent_is_killed_exits():
     finally:
         parent.kill()
         parent.wait(5)
+
+
+@pytest.mark.parametrize('priority', [0, 10])
+def test_a_real_time_plant_keeps_the_cpus_out_of_deep_idle(priority):
+    """
+    With ``realtime_priority`` the plant holds Linux's PM QoS request open while it runs.
+
+    /dev/cpu_dma_latency with 0 written keeps idle CPUs polling, not halting: a plant that
+    sleeps part of each tick otherwise computes the next 10-40 % slower (a cold core). The
+    request lasts while the descriptor is open, so the plant's open files show it; without
+    the priority there is none, and where the device is refused the plant says why.
+    """
+    spec = PlantSpec(load_preset('pmn_pt'), tick_s=TICK_S, commands=START,
+                     realtime_priority=priority)
+    plant = PlantProcess(spec)
+    try:
+        held = [os.readlink(f'/proc/{plant.pid}/fd/{fd}')
+                for fd in os.listdir(f'/proc/{plant.pid}/fd')]
+        permitted = os.access(CPU_LATENCY_DEVICE, os.W_OK)
+        assert (CPU_LATENCY_DEVICE in held) == (priority > 0 and permitted)
+        if priority and not permitted:
+            assert CPU_LATENCY_DEVICE in plant.facts.priority_note
+    finally:
+        plant.stop()
+        plant.close()
+
+
+def test_the_cpu_latency_request_names_a_device_it_cannot_open(tmp_path):
+    fd, note = hold_cpus_awake(str(tmp_path / 'missing' / 'cpu_dma_latency'))
+    assert fd is None and 'missing/cpu_dma_latency' in note
+    target = tmp_path / 'latency'
+    target.write_bytes(b'')
+    fd, note = hold_cpus_awake(str(target))
+    os.close(fd)
+    assert note == '' and target.read_bytes() == struct.pack('i', 0)  # int32 microseconds
 
 
 def _running(pid):

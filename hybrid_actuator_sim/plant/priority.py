@@ -1,8 +1,36 @@
 """Real-time scheduling for the threads that keep time: asked for, never required."""
 
 import os
+import struct
 
-__all__ = ['raise_priority', 'raise_process_priority']
+__all__ = ['raise_priority', 'raise_process_priority', 'hold_cpus_awake']
+
+#: Linux's PM QoS device: while a process holds it open with a value written, no CPU enters
+#: an idle state whose exit latency exceeds that many microseconds.
+CPU_LATENCY_DEVICE = '/dev/cpu_dma_latency'
+
+
+def hold_cpus_awake(path=CPU_LATENCY_DEVICE):
+    """
+    Keep every CPU out of deep idle while the returned file descriptor stays open.
+
+    A plant that sleeps a third of each tick pays for it in the next: its core idled (on a
+    virtual machine the vCPU halted and its caches went cold), and the tick computed 10-40 %
+    slower than back to back (measured here, terfenol_51mm_hardware at 5 us). With an exit
+    latency of 0 requested, idle CPUs poll instead of halting, as cyclictest asks for. It
+    costs power (host CPU time on a VM), not CPU time of any process here. Return
+    ``(fd, '')``, or ``(None, why not)``; closing the descriptor (or exiting) ends it.
+    """
+    try:
+        fd = os.open(path, os.O_WRONLY)
+    except OSError as exc:
+        return None, f'{path}: not permitted ({exc.strerror or exc}); CPUs may idle deeply'
+    try:
+        os.write(fd, struct.pack('i', 0))
+    except OSError as exc:
+        os.close(fd)
+        return None, f'{path}: refused ({exc.strerror or exc}); CPUs may idle deeply'
+    return fd, ''
 
 
 def raise_process_priority(priority):

@@ -36,7 +36,7 @@ import time
 import numpy as np
 
 from ..simulator import ActuatorSimulator, COMMAND_FIELDS, MONITORED_PRESSURES, OUTPUT_FIELDS
-from .priority import raise_priority
+from .priority import hold_cpus_awake, raise_priority
 from .ring import STATUS, RecordLayout, SharedTicks
 from .spec import PlantFacts
 
@@ -224,7 +224,11 @@ def main():
         pickle.dump(('error', str(exc)), stdout)
         stdout.flush()
         return 2
-    note = raise_priority(spec.realtime_priority if spec.clock_mode == 'wall' else 0)
+    realtime = spec.realtime_priority if spec.clock_mode == 'wall' else 0
+    note = raise_priority(realtime)
+    if realtime:  # held until we exit: the descriptor is never closed
+        awake_fd, awake_note = hold_cpus_awake()  # noqa: F841 (open until we exit)
+        note = '; '.join(filter(None, [note, awake_note]))
     pickle.dump(('ready', plant.facts(note)), stdout)
     stdout.flush()
     if not stdin.read(1):  # the node went away before starting us
