@@ -223,7 +223,7 @@ from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import Float64  # noqa: E402
 
 from ros_helpers import BIN, REPO, Probe, running, stamp_s  # noqa: E402
-from hybrid_actuator_sim.nodes._topics import STATE_TOPICS  # noqa: E402
+from hybrid_actuator_sim.nodes._topics import COMMANDS_QOS, STATE_TOPICS  # noqa: E402
 
 NODE = os.path.join(BIN, 'actuator_node')
 CONFIG = os.path.join(REPO, 'config', 'actuator.yaml')
@@ -351,29 +351,38 @@ def test_a_sigterm_to_the_whole_group_is_a_clean_stop(probe, tmp_path):
 
 
 @pytest.mark.ros
-def test_sim_clock_node_matches_a_direct_run_with_its_command_timeline(probe, tmp_path):
+def test_sim_clock_node_matches_a_direct_run_with_its_command_timeline(tmp_path):
     """
     Check sim mode against a direct run with the command timeline from ``commands``.
 
     Sim mode, 600 Hz full drive from the start, and a 30 N load commanded while it runs.
     ``commands`` says at which tick each command applied; a direct ActuatorSimulator given
     the same commands at the same ticks gives every received shaft position to the bit.
+    The probe takes ``commands`` as a recorder does, transient-local: a sim clock sends the
+    start commands at once, maybe before discovery has matched a volatile subscriber.
     """
-    with running(NODE, '--params-file', CONFIG, '-p', 'clock_mode:=sim', '-p',
-                 'trace.rate:=0.0', '-p', 'drive.frequency:=600.0', '-p',
-                 'drive.amplitude:=1.0', log_path=tmp_path / 'node.log'):
-        probe.wait_for(lambda: probe.received['joint_states'], 30.0, 'joint_states')
-        probe.wait_for_subscribers('load/force', Float64, timeout=30.0)
-        probe.spin(0.3)
-        probe.publish('load/force', Float64(data=30.0))
-        probe.wait_for(lambda: len(probe.received['commands']) >= 2, 10.0, 'the load applied')
-        t_load = stamp_s(probe.received['commands'][-1][1])
-        probe.wait_for(lambda: stamp_s(probe.received['joint_states'][-1][1]) > t_load + 0.3,
-                       30.0, '0.3 s under load')
-    timeline = {round(stamp_s(m) / TICK_S): dict(zip(COMMAND_FIELDS, m.position))
-                for _, m in probe.received['commands']}
-    received = {round(stamp_s(m) / TICK_S): m.position[0]
-                for _, m in probe.received['joint_states']}
+    probe = Probe('sim_probe')
+    probe.record('joint_states', JointState)
+    probe.record('commands', JointState, qos=COMMANDS_QOS)
+    try:
+        with running(NODE, '--params-file', CONFIG, '-p', 'clock_mode:=sim', '-p',
+                     'trace.rate:=0.0', '-p', 'drive.frequency:=600.0', '-p',
+                     'drive.amplitude:=1.0', log_path=tmp_path / 'node.log'):
+            probe.wait_for(lambda: probe.received['joint_states'], 30.0, 'joint_states')
+            probe.wait_for_subscribers('load/force', Float64, timeout=30.0)
+            probe.spin(0.3)
+            probe.publish('load/force', Float64(data=30.0))
+            probe.wait_for(lambda: len(probe.received['commands']) >= 2, 10.0,
+                           'the load applied')
+            t_load = stamp_s(probe.received['commands'][-1][1])
+            probe.wait_for(lambda: stamp_s(probe.received['joint_states'][-1][1]) >
+                           t_load + 0.3, 30.0, '0.3 s under load')
+        timeline = {round(stamp_s(m) / TICK_S): dict(zip(COMMAND_FIELDS, m.position))
+                    for _, m in probe.received['commands']}
+        received = {round(stamp_s(m) / TICK_S): m.position[0]
+                    for _, m in probe.received['joint_states']}
+    finally:
+        probe.close()
     sim = ActuatorSimulator(load_preset('pmn_pt'), tick_s=TICK_S)
     direct = {}
     for k in range(1, max(received) + 1):
