@@ -11,24 +11,29 @@ from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 
 from ..simulator import TRACE_SIGNALS
 
-__all__ = ['COMMAND_NAMES', 'stamp', 'joint_states', 'valves', 'commands', 'pressure',
-           'trace', 'diagnostics', 'diagnostic_level']
+__all__ = ['COMMAND_NAMES', 'stamp', 'stamp_parts', 'joint_states', 'valves', 'commands',
+           'pressure', 'trace', 'diagnostics', 'diagnostic_level']
 
 #: Names of the ``commands`` JointState entries (position = value, SI units).
 COMMAND_NAMES = ['drive_frequency', 'drive_amplitude', 'load_force', 'load_mass',
                  'return_valve', 'direction', 'resets']
 
 
+def stamp_parts(t_s):
+    """Return ``(sec, nanosec)`` of simulation time t [s], as :func:`stamp` writes them."""
+    sec = int(t_s)
+    return sec, int(round((t_s - sec) * 1e9)) % 1_000_000_000
+
+
 def stamp(t_s):
     """Return a builtin_interfaces/Time for simulation time t [s]."""
-    sec = int(t_s)
-    return Time(sec=sec, nanosec=int(round((t_s - sec) * 1e9)) % 1_000_000_000)
+    sec, nanosec = stamp_parts(t_s)
+    return Time(sec=sec, nanosec=nanosec)
 
 
-def joint_states(out, time_msg, msg=None):
-    """Return the output shaft and pump piston as a JointState (filling ``msg`` if given)."""
-    if msg is None:
-        msg = JointState(name=['output_shaft', 'pump_piston'])
+def joint_states(out, time_msg):
+    """Return the output shaft and pump piston as a JointState."""
+    msg = JointState(name=['output_shaft', 'pump_piston'])
     msg.header.stamp = time_msg
     msg.position = [out.shaft_position, out.piston_position]
     msg.velocity = [out.shaft_velocity, out.piston_velocity]
@@ -36,16 +41,15 @@ def joint_states(out, time_msg, msg=None):
     return msg
 
 
-def valves(out, time_msg, directional=False, msg=None):
+def valves(out, time_msg, directional=False):
     """
-    Return the valve positions and their rates as a JointState (filling ``msg`` if given).
+    Return the valve positions and their rates as a JointState.
 
     Reeds and return valve: opening 0..1. With a directional valve (``directional``) also
     ``directional_valve``: spool position -1 (retract) .. +1 (extend).
     """
-    if msg is None:
-        msg = JointState(name=['discharge_reed', 'intake_reed', 'return_valve'] +
-                         (['directional_valve'] if directional else []))
+    msg = JointState(name=['discharge_reed', 'intake_reed', 'return_valve'] +
+                     (['directional_valve'] if directional else []))
     msg.header.stamp = time_msg
     position = [out.r_out, out.r_in, out.return_valve]
     velocity = [out.rdot_out, out.rdot_in, out.return_valve_rate]
@@ -71,29 +75,27 @@ def commands(c, time_msg, resets=0):
                       velocity=[], effort=[])
 
 
-def pressure(value_pa, time_msg, frame_id, msg=None):
-    """Return a FluidPressure [Pa], variance 0: a simulated, exact value (fills ``msg``)."""
-    if msg is None:
-        msg = FluidPressure(variance=0.0)
-        msg.header.frame_id = frame_id
+def pressure(value_pa, time_msg, frame_id):
+    """Return a FluidPressure [Pa], variance 0: a simulated, exact value."""
+    msg = FluidPressure(variance=0.0)
+    msg.header.frame_id = frame_id
     msg.header.stamp = time_msg
     msg.fluid_pressure = value_pa
     return msg
 
 
-def trace(rows, msg=None):
+def trace(rows):
     """
     Return a tick's sub-samples as Float64MultiArray, shape (samples, signals).
 
     ``layout.dim[1].label`` lists the signal names in column order (SI units):
-    ``t,x_L,v_L,P_ch,P_h,P_l,P_acc,r_out,r_in,V``. Fills ``msg`` if given.
+    ``t,x_L,v_L,P_ch,P_h,P_l,P_acc,r_out,r_in,V``. ``data`` is the last field (the node's
+    serialized trace relies on it: :mod:`._wire`).
     """
     n, m = rows.shape
-    if msg is None or msg.layout.dim[0].size != n:
-        msg = Float64MultiArray()
-        msg.layout.dim = [MultiArrayDimension(label='sample', size=n, stride=n * m),
-                          MultiArrayDimension(label=','.join(TRACE_SIGNALS), size=m,
-                                              stride=m)]
+    msg = Float64MultiArray()
+    msg.layout.dim = [MultiArrayDimension(label='sample', size=n, stride=n * m),
+                      MultiArrayDimension(label=','.join(TRACE_SIGNALS), size=m, stride=m)]
     msg.data = array.array('d', np.ascontiguousarray(rows, dtype=np.float64).tobytes())
     return msg
 

@@ -1,12 +1,14 @@
 """
-Publishing the plant's tick records: one thread, woken by the plant, messages reused.
+Publishing the plant's tick records: one thread, woken by the plant, messages pre-serialized.
 
 The thread blocks on the plant's notify pipe (the GIL is free meanwhile), takes every
 record committed since it last looked, and publishes each tick's messages in order,
 stamped with the tick's simulation time: joint_states, commands (when they changed),
 valves, the four pressures, trace, and in sim clock mode ``/clock`` last, so that every
 tick's messages are out before its clock. A stalled node process delays this thread, never
-the plant: the records wait in the ring, and go out late with their true stamps.
+the plant: the records wait in the ring, and go out late with their true stamps. The state
+messages go out as serialized bytes refilled in place (:mod:`._wire`); ``commands`` and
+``/clock``, rare or optional, as messages.
 
 Per record it measures the publish latency, the wall time of its joint_states publish
 minus the tick's due wall time, for ``/diagnostics``; and per window the longest single
@@ -29,6 +31,7 @@ from ..model.commands import Commands
 from ..sensors import SENSORS
 from . import _messages as msgs
 from ._topics import COMMANDS_QOS, STATE_QOS
+from ._wire import OutputsMessage, TraceMessage
 
 __all__ = ['TickPublisher', 'PRESSURE_TOPICS']
 
@@ -70,7 +73,13 @@ class TickPublisher:
         self._clock = pub(Clock, '/clock', 10) if clock_mode == 'sim' else None
         self._applied = None  # the command sequence last seen
         self._applied_values = None  # the commands and resets last published
-        self._reused = {}  # one message per topic, refilled each tick (publish copies it)
+        # Each state message's bytes, refilled each tick (the trace's per row count).
+        self._joints_wire = OutputsMessage(msgs.joint_states)
+        self._valves_wire = OutputsMessage(
+            lambda out, t: msgs.valves(out, t, directional_valve))
+        self._pressures_wire = {name: OutputsMessage(_pressure_builder(name, field))
+                                for name, field in PRESSURE_TOPICS.items()}
+        self._trace_wire = None
         # What the diagnostics read: the latest record, this window's figures, totals.
         self.latest = None
         self.latencies = []  # [s], this window
@@ -158,10 +167,8 @@ class TickPublisher:
         missing = ()
         if self.sensors.active:
             out, missing = self._sensed(out, rec[col['resets']])
-        t = msgs.stamp(out.t)
-        reuse = self._reused
-        reuse['joints'] = msgs.joint_states(out, t, reuse.get('joints'))
-        self._send(self._joints, reuse['joints'])
+        sec, nanosec = msgs.stamp_parts(out.t)
+        self._send(self._joints, self._joints_wire.message(sec, nanosec, out))
         self.latencies.append(time.monotonic() - rec[col['due_wall']])
         self.compute.append(rec[col['compute_s']])
         if rec[col['command_sequence']] != self._applied:
@@ -173,22 +180,22 @@ class TickPublisher:
                 self._applied_values = applied
                 values = dict(zip(COMMAND_FIELDS, applied))
                 self._send(self._commands_pub,
-                           msgs.commands(Commands.make(**values, n_cases=1), t,
+                           msgs.commands(Commands.make(**values, n_cases=1), msgs.stamp(out.t),
                                          int(rec[col['resets']])))
-        reuse['valves'] = msgs.valves(out, t, self._directional, reuse.get('valves'))
-        self._send(self._valves, reuse['valves'])
+        self._send(self._valves, self._valves_wire.message(sec, nanosec, out))
         for name, field in PRESSURE_TOPICS.items():
             if field in missing:  # that sensor gave no reading this tick
                 continue
-            reuse[name] = msgs.pressure(getattr(out, field), t, name, reuse.get(name))
-            self._send(self._pressures[name], reuse[name])
+            self._send(self._pressures[name],
+                       self._pressures_wire[name].message(sec, nanosec, out))
         n = int(rec[lay.trace_count])
         if self._trace_pub is not None and n:
             rows = rec[lay.trace][:n * len(TRACE_SIGNALS)].reshape(n, len(TRACE_SIGNALS))
-            reuse['trace'] = msgs.trace(rows, reuse.get('trace'))
-            self._send(self._trace_pub, reuse['trace'])
+            if self._trace_wire is None or self._trace_wire.n_rows != n:
+                self._trace_wire = TraceMessage(n)
+            self._send(self._trace_pub, self._trace_wire.message(rows))
         if self._clock is not None:
-            self._send(self._clock, Clock(clock=t))
+            self._send(self._clock, Clock(clock=msgs.stamp(out.t)))
         for name, value in zip(MONITORED_PRESSURES, rec[lay.peaks].tolist()):
             if value > self.window_peaks.get(name, -np.inf):
                 self.window_peaks[name] = value
@@ -205,3 +212,8 @@ class TickPublisher:
                   for name, v in readings.items()}
         missing = {SENSORS[name][0] for name, v in readings.items() if v is None}
         return dataclasses.replace(out, **values), missing
+
+
+def _pressure_builder(name, field):
+    """Return the builder of the pressure/<name> message, from the Outputs ``field``."""
+    return lambda out, t: msgs.pressure(getattr(out, field), t, name)
