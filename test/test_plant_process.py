@@ -168,7 +168,7 @@ def test_a_real_time_plant_keeps_the_cpus_out_of_deep_idle(priority):
     With ``realtime_priority`` the plant holds Linux's PM QoS request open while it runs.
 
     /dev/cpu_dma_latency with 0 written keeps idle CPUs polling, not halting: a plant that
-    sleeps part of each tick otherwise computes the next 10-40 % slower (a cold core). The
+    sleeps part of each tick otherwise computes the next 10-30 % slower (a cold core). The
     request lasts while the descriptor is open, so the plant's open files show it; without
     the priority there is none, and where the device is refused the plant says why.
     """

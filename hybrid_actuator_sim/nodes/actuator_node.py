@@ -166,7 +166,8 @@ class ActuatorNode(Node):
                        0.1, 60.0, read_only=True)
         priority = declare(self, 'realtime_priority', 0, 'plant process scheduling: 0 '
                            'normal, 1-99 SCHED_FIFO at that priority (nice -10 where not '
-                           'permitted)', 0, 99, read_only=True)
+                           'permitted), the CPUs kept out of deep idle while it runs',
+                           0, 99, read_only=True)
         mass = declare(self, 'load.mass', 0.0, 'hung load mass m_L [kg]: adds to the moving '
                        'mass and m_L g to the force', 0.0, 1000.0)
         frequency = declare(self, 'drive.frequency', 0.0, 'start pumping frequency [Hz], 0 '

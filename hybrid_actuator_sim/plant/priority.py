@@ -15,7 +15,7 @@ def hold_cpus_awake(path=CPU_LATENCY_DEVICE):
     Keep every CPU out of deep idle while the returned file descriptor stays open.
 
     A plant that sleeps a third of each tick pays for it in the next: its core idled (on a
-    virtual machine the vCPU halted and its caches went cold), and the tick computed 10-40 %
+    virtual machine the vCPU halted and its caches went cold), and the tick computed 10-30 %
     slower than back to back (measured here, terfenol_51mm_hardware at 5 us). With an exit
     latency of 0 requested, idle CPUs poll instead of halting, as cyclictest asks for. It
     costs power (host CPU time on a VM), not CPU time of any process here. Return
