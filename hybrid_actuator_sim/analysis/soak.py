@@ -106,11 +106,11 @@ def stepped_load_peak(d, force_n, P_start, v_start=0.0, x_L=None, moving_mass=No
     at_stop = float(oil.pressure(D_start * x_L / d.x_L0))
     if stored(low) >= target or at_stop <= low:
         return max(min(low, at_stop), P_start)
-    high = low + abs(P_F - P_start) + 1e5
-    while stored(high) < target and high < at_stop:
-        high = low + 2.0 * (high - low)
-    if stored(min(high, at_stop)) < target:
-        return at_stop  # the stop takes the rest, the load's remaining energy
+    high = min(low + abs(P_F - P_start) + 1e5, at_stop)
+    while stored(high) < target:
+        if high >= at_stop:
+            return at_stop  # the stop takes the rest, the load's remaining energy
+        high = min(low + 2.0 * (high - low), at_stop)
     return brentq(lambda P: stored(P) - target, low, high, xtol=1.0, rtol=1e-10)
 
 

@@ -53,9 +53,9 @@ class OutputsMessage:
             raise RuntimeError(f'serialized as {data[:2]!r}, not little-endian CDR')
         places = [(self._find(data, struct.pack('<iI', _SEC, _NANOSEC)), 'iI', None)]
         for name, value in markers.items():
-            at = data.find(struct.pack('<d', value))
-            if at >= 0:
-                places.append((self._find(data, struct.pack('<d', value)), 'd', name))
+            pattern = struct.pack('<d', value)
+            if pattern in data:  # an output this message carries
+                places.append((self._find(data, pattern), 'd', name))
         places.sort()
         if places[0][2] is not None:
             raise RuntimeError('the stamp must come first: the header is the first field')

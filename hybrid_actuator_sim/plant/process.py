@@ -226,8 +226,8 @@ def main():
         return 2
     realtime = spec.realtime_priority if spec.clock_mode == 'wall' else 0
     note = raise_priority(realtime)
-    if realtime:  # held until we exit: the descriptor is never closed
-        awake_fd, awake_note = hold_cpus_awake()  # noqa: F841 (open until we exit)
+    if realtime:  # the descriptor is never closed: the request holds until we exit
+        _, awake_note = hold_cpus_awake()
         note = '; '.join(filter(None, [note, awake_note]))
     pickle.dump(('ready', plant.facts(note)), stdout)
     stdout.flush()
