@@ -24,7 +24,7 @@ from hybrid_actuator_sim.simulator import ActuatorSimulator  # noqa: E402
 
 from ros_helpers import BIN, REPO, Probe, running  # noqa: E402
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 NODE = os.path.join(BIN, 'actuator_node')
 RECORDER = os.path.join(BIN, 'recorder_node')
 CONFIG = os.path.join(REPO, 'config', 'actuator.yaml')
@@ -97,12 +97,28 @@ def _stamps(path, topic):
             for t, _, _, m in read_messages(path, topics=[topic]) if t == topic]
 
 
-def _tick_stamps(path, topic):
-    """Return a state topic's tick stamps [ns]; trace's from its first sample's time."""
-    if topic != '/trace':
-        return _stamps(path, topic)
-    return [(int(m.data[0] // 1e-3) + 1) * 1_000_000
-            for t, _, _, m in read_messages(path, topics=[topic]) if t == topic]
+def _tick_stamps(log, topic):
+    """
+    Return a topic's tick stamps [ns] from a columnar ``log``; trace's from its data.
+
+    A trace message carries no header: its first sample's time [s] lies in the tick it
+    closes, so the tick's stamp is the next whole millisecond.
+    """
+    t = log.topics[topic]
+    if topic == '/trace':
+        return (np.floor_divide(t['data'][:, 0], 1e-3).astype(np.int64) + 1) * 1_000_000
+    return t['header.stamp.sec'].astype(np.int64) * 1_000_000_000 + t['header.stamp.nanosec']
+
+
+def _message_counts(path):
+    """Return {topic: messages} from mcap's own reader, without decoding them."""
+    from mcap.reader import make_reader
+
+    counts = {}
+    with open(path, 'rb') as f:
+        for _, channel, _ in make_reader(f).iter_messages():
+            counts[channel.topic] = counts.get(channel.topic, 0) + 1
+    return counts
 
 
 def _expected(published, first_stamp_ns):
@@ -269,16 +285,14 @@ def test_twenty_seconds_at_1khz_loses_no_message(tmp_path):
                                                            (0.6, 'drive/frequency', 200.0)])
     assert code == 0
     path = str(tmp_path / 'run.mcap')
-    counts = {}
-    for topic, *_ in read_messages(path):
-        counts[topic] = counts.get(topic, 0) + 1
+    counts, log = _message_counts(path), load_log(path)
     # 20 s at 1 kHz, wall-clock paced: on a busy machine the node may drop ticks (it says
     # so in /diagnostics); what is tested here is that the recorder drops none.
     assert published['/joint_states'] > 15_000
     for topic in STATE_TOPICS:
-        stamps = _tick_stamps(path, topic)
+        stamps = _tick_stamps(log, topic)
         assert set(np.diff(stamps)) == {1_000_000}, topic
         assert counts[topic] == _expected(published[topic], stamps[0]), topic
     # commands are transient-local: every change from the first tick on.
-    assert _stamps(path, '/commands')[0] == 1_000_000
+    assert _tick_stamps(log, '/commands')[0] == 1_000_000
     assert counts['/drive/amplitude'] == 1 and counts['/drive/frequency'] == 1
