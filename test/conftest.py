@@ -1,6 +1,8 @@
 """Shared helpers of the test suite: short runs of the model, ROS environment."""
 
+import multiprocessing
 import os
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pytest
@@ -31,6 +33,21 @@ def simulate(params, method, duration_s, step_s, frequency_hz=600.0, amplitude=1
     t, y = integ.advance(duration_s, record_every=1)
     assert integ.status == 'running', integ.message
     return d, np.r_[0.0, t], np.vstack([y0, y[:, 0, :]])
+
+
+def map_in_processes(fn, *iterables):
+    """
+    Return ``list(map(fn, *iterables))``, computed two at a time in worker processes.
+
+    For the suite's long pure-physics runs: the machine has two cores, and while one test
+    runs no node does. Under pytest-xdist (scripts/test.sh) the other core already runs
+    other tests, so the map stays in this process. Spawned, not forked, as the test process
+    may hold rclpy's threads; ``fn`` and its arguments must pickle.
+    """
+    if os.environ.get('PYTEST_XDIST_WORKER'):
+        return list(map(fn, *iterables))
+    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context('spawn')) as pool:
+        return list(pool.map(fn, *iterables))
 
 
 @pytest.fixture

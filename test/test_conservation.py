@@ -19,6 +19,8 @@ from hybrid_actuator_sim.analysis.soak import (CASES, run_case, sealed_chamber_p
 from hybrid_actuator_sim.model.derived import derive
 from hybrid_actuator_sim.model.oil import P_ATM
 
+from conftest import map_in_processes
+
 SOAK_S = 20.0
 
 
@@ -31,8 +33,16 @@ SUITE_CASES = [('pmn_pt', case) for case in CASES] + [
     ('pmn_pt_hardware', 'random_commands')]
 
 
+@pytest.fixture(scope='module')
+def soak_runs():
+    """Run every suite case once, two at a time: {(preset, case): run_case's result}."""
+    results = map_in_processes(run_case, [load_preset(p) for p, _ in SUITE_CASES],
+                               [case for _, case in SUITE_CASES], [SOAK_S] * len(SUITE_CASES))
+    return dict(zip(SUITE_CASES, results))
+
+
 @pytest.mark.parametrize('preset, case', SUITE_CASES)
-def test_a_long_run_makes_no_oil_and_settles(preset, case):
+def test_a_long_run_makes_no_oil_and_settles(soak_runs, preset, case):
     """
     Mass balance, pressure bounds and drift over 20 s, against independent limits.
 
@@ -54,7 +64,7 @@ def test_a_long_run_makes_no_oil_and_settles(preset, case):
       oil is what it was at rest; 10 Pa is 0.05 mm^3 of oil in pmn_pt's accumulator, and
       both presets reach 0.01 Pa).
     """
-    r = run_case(load_preset(preset), case, SOAK_S)
+    r = soak_runs[preset, case]
     assert r['finite']
     assert abs(r['mass_balance_error']) < 1e-9
     assert r['min_pressure'] >= r['floor'] - 1e-6

@@ -109,7 +109,8 @@ def test_simulator_reports_the_spool_crossing_over_linearly():
 @pytest.mark.slow
 def test_retraction_agrees_with_the_reference_rk4():
     v = {}
-    for method, step_s, lumps in (('staggered', 1e-5, 'realtime'), ('rk4', 1e-6, 'preset')):
+    # RK4 at 2 us: -0.1155 m/s, within 0.2 % of its 1 us value (-0.1157), in half the time.
+    for method, step_s, lumps in (('staggered', 1e-5, 'realtime'), ('rk4', 2e-6, 'preset')):
         d, t, y = _run(method, step_s, lumps, 500.0, 0.005, 0.05, x0=0.04)
         v[method] = _slope(t, y[:, d.layout.x_L], 0.02, 0.05)
     assert v['rk4'] < -0.05

@@ -14,7 +14,7 @@ from hybrid_actuator_sim.model import Commands, derive, input_gains, load_preset
 from hybrid_actuator_sim.model.state import TRACE_SIGNALS, trace_rows
 from hybrid_actuator_sim.simulator import ActuatorSimulator
 
-from conftest import simulate
+from conftest import map_in_processes, simulate
 
 STEP = 10e-6  # the PMN sets' real-time step (MODEL.md §5)
 
@@ -61,17 +61,36 @@ def test_converges_to_rk4_with_the_same_lumps(pmn):
     assert fast[1] == pytest.approx(ref[1], rel=0.01)
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize('name, f, cycles', [
+#: (preset, frequency [Hz], cycles from rest) where the real-time method meets RK4 at 1 us.
+AGREEMENT_CASES = [
     ('pmn_pt',                600.0, 10),
     ('terfenol_51mm_lvc623',  300.0, 6),
     # 20 cycles from rest as in the benchmark: +0.3 % at 6.25 us, +1.1 % at 8 us.
     ('terfenol_102mm_lvc623', 700.0, 20),
-])
-def test_agrees_with_rk4_within_the_real_time_tolerances(name, f, cycles):
-    ref = figures(*simulate(load_preset(name), 'rk4', cycles / f, 1e-6, frequency_hz=f))
+]
+
+
+def agreement_figures(name, f, cycles, method):
+    """Return (mean velocity, peak chamber pressure) of one case by RK4 or staggered."""
+    if method == 'rk4':
+        return figures(*simulate(load_preset(name), 'rk4', cycles / f, 1e-6, frequency_hz=f))
     h = step_of(name)
-    fast = figures(*simulate(realtime(name, h), 'staggered', cycles / f, h, frequency_hz=f))
+    return figures(*simulate(realtime(name, h), 'staggered', cycles / f, h, frequency_hz=f))
+
+
+@pytest.fixture(scope='module')
+def agreement_runs():
+    """Run every agreement case by both methods, two at a time: {(case, method): figures}."""
+    keys = [(case, method) for case in AGREEMENT_CASES for method in ('rk4', 'staggered')]
+    values = map_in_processes(agreement_figures, *zip(*[(*case, method)
+                                                        for case, method in keys]))
+    return dict(zip(keys, values))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize('case', AGREEMENT_CASES, ids=lambda c: f'{c[0]}-{c[1]:g}-{c[2]}')
+def test_agrees_with_rk4_within_the_real_time_tolerances(agreement_runs, case):
+    ref, fast = agreement_runs[case, 'rk4'], agreement_runs[case, 'staggered']
     assert fast[0] == pytest.approx(ref[0], rel=0.02)  # mean velocity
     assert fast[1] == pytest.approx(ref[1], rel=0.05)  # peak chamber pressure
 
