@@ -39,8 +39,10 @@ setup(
     data_files=DATA_FILES,
     install_requires=['setuptools', 'numpy', 'scipy', 'PyYAML'],
     extras_require={
-        # flake8/pydocstyle: what the ament_flake8/ament_pep257 wheels run but do not pull in.
-        'test': ['pytest', 'colcon-common-extensions', 'rosbags', 'flake8', 'pydocstyle'],
+        # flake8/pydocstyle: what the ament_flake8/ament_pep257 wheels run but do not pull in;
+        # pytest-xdist: scripts/test.sh runs the tests that keep no wall clock on both cores.
+        'test': ['pytest', 'pytest-xdist', 'colcon-common-extensions', 'rosbags', 'flake8',
+                 'pydocstyle'],
         'plot': ['matplotlib', 'plotly'],  # PNG plots; the report's HTML page
         'mcap': ['mcap', 'mcap-ros2-support'],
         # Distributed sweeps, calibration and studies (hybrid_actuator_sim.execution).

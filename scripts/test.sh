@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Set up .venv and run the whole test suite. Extra arguments go to pytest.
+# Set up .venv and run the whole test suite. Extra arguments go to pytest, in both passes.
 # Test-only tools, outside the repository: Foxglove's npm packages (to read our logs as
 # Foxglove does) in ~/.cache/hybrid_actuator_sim/npm, and Debian's chromium (to look at the
 # HTML report). Where they cannot be installed, their tests skip and say why.
@@ -20,4 +20,14 @@ fi
 # Loopback-only DDS discovery, and a domain of our own so leftover nodes do not cross.
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-$(( $$ % 100 + 100 ))}"
-exec .venv/bin/python -m pytest -q "$@"
+# Two passes. The tests that keep no wall clock share both cores (pytest-xdist, a file's
+# tests on one worker, so a module's shared runs are made once); then the tests that start a
+# node or a real-time plant run one at a time, as a plant beside a busy core drops ticks.
+# Exit 5 is pytest's "nothing selected": fine for one pass that extra arguments empty.
+parallel=0 serial=0
+.venv/bin/python -m pytest -q -n 2 --dist loadfile -m 'not wall_clock' "$@" || parallel=$?
+.venv/bin/python -m pytest -q -m wall_clock "$@" || serial=$?
+if [ "$parallel" = 5 ] && [ "$serial" = 5 ]; then exit 5; fi
+for code in "$parallel" "$serial"; do
+  case "$code" in 0 | 5) ;; *) exit "$code" ;; esac
+done

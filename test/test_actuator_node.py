@@ -21,7 +21,7 @@ from hybrid_actuator_sim.simulator import TRACE_SIGNALS  # noqa: E402
 
 from ros_helpers import BIN, REPO, Probe, running, stamp_s  # noqa: E402
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 NODE = os.path.join(BIN, 'actuator_node')
 CONFIG = os.path.join(REPO, 'config', 'actuator.yaml')
 

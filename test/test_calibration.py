@@ -7,6 +7,7 @@ from hybrid_actuator_sim.analysis.calibration import (FitParameter, MeasuredPoin
                                                       simulate_point)
 from hybrid_actuator_sim.cli import calibrate as calibrate_cli
 from hybrid_actuator_sim.model import load_preset
+from hybrid_actuator_sim.replay.write import write_runs_from_rest
 
 
 def _synthetic(true_params, operating_points):
@@ -166,3 +167,37 @@ def test_cli_bad_input_exits_2(tmp_path, capsys):
                             '--fit', 'reed_damping=1:5', '--out', str(tmp_path / 'o.yaml')])
     assert info.value.code == 2
     assert 'none.csv' in capsys.readouterr().err
+
+
+@pytest.mark.ros
+def test_calibration_from_a_log_recovers_two_changed_parameters(tmp_path, capsys):
+    """A log made with free_strain +15 % and discharge_loss -20 %: both back within 5 %."""
+    pytest.importorskip('rclpy')  # the log's messages are serialized by rclpy
+    true = load_preset('pmn_pt')
+    changed = true.with_overrides(free_strain=1.15 * true.free_strain,
+                                  discharge_loss=0.8 * true.discharge_loss)
+    log = str(tmp_path / 'synthetic.mcap')
+    write_runs_from_rest(log, changed, [(f, m) for f in (300.0, 500.0, 700.0) for m in (0.0, 2.0)])
+    out = tmp_path / 'fitted.yaml'
+    code = calibrate_cli.main(['--preset', 'pmn_pt', '--log', log, '--out', str(out),
+                               '--fit', 'free_strain=0.8e-3:2e-3',
+                               '--fit', 'discharge_loss=5:30'])
+    err = capsys.readouterr().err
+    assert '6 data points from the log' in err
+    assert code == 0, err
+    fitted = load_preset(str(out))
+    assert fitted.free_strain == pytest.approx(changed.free_strain, rel=0.05)
+    assert fitted.discharge_loss == pytest.approx(changed.discharge_loss, rel=0.05)
+
+
+@pytest.mark.ros
+def test_calibration_refuses_a_log_without_enough_segments(tmp_path, capsys):
+    pytest.importorskip('rclpy')
+    params = load_preset('pmn_pt')
+    few = str(tmp_path / 'few.mcap')
+    write_runs_from_rest(few, params, [(500.0, 0.0)])
+    assert calibrate_cli.main(['--preset', 'pmn_pt', '--log', few, '--out',
+                               str(tmp_path / 'x.yaml'), '--fit', 'free_strain=1e-3:2e-3']) == 1
+    err = capsys.readouterr().err
+    assert '1 usable segment(s), a fit needs 2 or more' in err
+    assert not (tmp_path / 'x.yaml').exists()

@@ -24,7 +24,7 @@ from hybrid_actuator_sim.sensors import (SENSORS, NoiseSpec, SensorConfig,  # no
 
 from ros_helpers import BIN, REPO, Probe, ros_env, running, stamp_s  # noqa: E402
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 NODE = os.path.join(BIN, 'actuator_node')
 CONFIG = os.path.join(REPO, 'config', 'actuator.yaml')
 SIGMA = 1e-4  # m, the shaft encoder's white noise in this test

@@ -23,7 +23,7 @@ from std_msgs.msg import Float64  # noqa: E402
 
 from ros_helpers import BIN, REPO, Probe, ros_env, running, stamp_s  # noqa: E402
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 NODE = os.path.join(BIN, 'actuator_node')
 RECORDER = os.path.join(BIN, 'recorder_node')
 CONFIG = os.path.join(REPO, 'config', 'actuator.yaml')

@@ -20,6 +20,7 @@ from hybrid_actuator_sim.plant import PlantProcess, PlantSpec
 from hybrid_actuator_sim.plant.priority import CPU_LATENCY_DEVICE, hold_cpus_awake
 from hybrid_actuator_sim.simulator import ActuatorSimulator, COMMAND_FIELDS, OUTPUT_FIELDS
 
+pytestmark = pytest.mark.wall_clock  # real-time plants: never beside a parallel test
 TICK_S = 1e-3
 START = dict(frequency_hz=0.0, amplitude=0.0, external_force_n=0.0, load_mass_kg=0.0,
              return_valve=0.0, direction=1.0)

@@ -18,7 +18,7 @@ from std_msgs.msg import Float64  # noqa: E402
 
 from ros_helpers import BIN, REPO, Probe, running, stamp_s  # noqa: E402
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 CONTROLLER = [sys.executable, os.path.join(REPO, 'examples', 'position_controller.py')]
 TOLERANCE_M = 0.5e-3
 HOLD_S = 1.0  # simulated seconds the position must stay within the tolerance

@@ -19,7 +19,6 @@ from rcl_interfaces.srv import ListParameters  # noqa: E402
 from std_msgs.msg import Float64  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
-from hybrid_actuator_sim.cli import calibrate as calibrate_cli  # noqa: E402
 from hybrid_actuator_sim.cli import replay as replay_cli  # noqa: E402
 from hybrid_actuator_sim.cli import report as report_cli  # noqa: E402
 from hybrid_actuator_sim.logs.columns import load_log  # noqa: E402
@@ -27,11 +26,10 @@ from hybrid_actuator_sim.logs.record import run_record  # noqa: E402
 from hybrid_actuator_sim.model import load_preset  # noqa: E402
 from hybrid_actuator_sim.replay import deviations, logged_run, replay, timeline  # noqa: E402
 from hybrid_actuator_sim.sensors import SensorConfig  # noqa: E402
-from hybrid_actuator_sim.replay.write import write_runs_from_rest  # noqa: E402
 
 from ros_helpers import BIN, REPO, Probe, running  # noqa: E402
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 #: (wall seconds after the node is up, action, argument)
 SEQUENCE = [(0.2, 'drive/amplitude', 1.0), (0.25, 'drive/frequency', 500.0),
             (0.7, 'load/force', 10.0), (1.1, 'reset', None), (1.3, 'drive/frequency', 700.0),
@@ -163,33 +161,3 @@ def test_without_the_node_the_recorder_records_and_says_why(tmp_path):
     assert log.complete and run_record(log) is None
     with pytest.raises(ValueError, match='no hybrid_actuator_sim record'):
         logged_run(log)
-
-
-def test_calibration_from_a_log_recovers_two_changed_parameters(tmp_path, capsys):
-    """A log made with free_strain +15 % and discharge_loss -20 %: both back within 5 %."""
-    true = load_preset('pmn_pt')
-    changed = true.with_overrides(free_strain=1.15 * true.free_strain,
-                                  discharge_loss=0.8 * true.discharge_loss)
-    log = str(tmp_path / 'synthetic.mcap')
-    write_runs_from_rest(log, changed, [(f, m) for f in (300.0, 500.0, 700.0) for m in (0.0, 2.0)])
-    out = tmp_path / 'fitted.yaml'
-    code = calibrate_cli.main(['--preset', 'pmn_pt', '--log', log, '--out', str(out),
-                               '--fit', 'free_strain=0.8e-3:2e-3',
-                               '--fit', 'discharge_loss=5:30'])
-    err = capsys.readouterr().err
-    assert '6 data points from the log' in err
-    assert code == 0, err
-    fitted = load_preset(str(out))
-    assert fitted.free_strain == pytest.approx(changed.free_strain, rel=0.05)
-    assert fitted.discharge_loss == pytest.approx(changed.discharge_loss, rel=0.05)
-
-
-def test_calibration_refuses_a_log_without_enough_segments(tmp_path, capsys):
-    params = load_preset('pmn_pt')
-    few = str(tmp_path / 'few.mcap')
-    write_runs_from_rest(few, params, [(500.0, 0.0)])
-    assert calibrate_cli.main(['--preset', 'pmn_pt', '--log', few, '--out',
-                               str(tmp_path / 'x.yaml'), '--fit', 'free_strain=1e-3:2e-3']) == 1
-    err = capsys.readouterr().err
-    assert '1 usable segment(s), a fit needs 2 or more' in err
-    assert not (tmp_path / 'x.yaml').exists()

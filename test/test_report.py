@@ -34,7 +34,7 @@ from hybrid_actuator_sim.simulator import ActuatorSimulator  # noqa: E402
 
 from ros_helpers import BIN, REPO, Probe, running  # noqa: E402
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 NPM_CACHE = os.path.join(os.environ.get('XDG_CACHE_HOME', os.path.expanduser('~/.cache')),
                          'hybrid_actuator_sim', 'npm')
 DECODE_JS = os.path.join(REPO, 'test', 'foxglove', 'decode.cjs')

@@ -14,7 +14,7 @@ from sensor_msgs.msg import JointState  # noqa: E402
 
 from ros_helpers import BIN, REPO, Probe, running  # noqa: E402
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 PKG = 'hybrid_actuator_sim'
 _IGNORE = shutil.ignore_patterns('.venv', '.git', 'build', 'install', 'log', 'logs', 'plots',
                                  'csv', '__pycache__', '*.egg-info', '.pytest_cache', '*.mcap')
