@@ -2,7 +2,8 @@
 The QoS of actuator_node's output topics, chosen per topic, shared by node and recorder.
 
 - **State topics** (joint_states, valves, pressure/*, trace): reliable and volatile, with
-  1000 samples (1 s at 1 kHz) of send history for a reader that lags. A subscriber gets
+  5000 samples (5 s at 1 kHz) of send history for a reader that lags: a recorder frozen for
+  4.5 s still gets every sample (with 1000 it lost them after about 1 s). A subscriber gets
   current samples from its match on: ``ros2 topic echo`` (which copies the publisher's
   QoS), PlotJuggler and a controller see now, not seconds ago, and nothing old floods in.
   A recorder gets every sample from its match on (1-2 s after the node starts, here).
@@ -20,7 +21,7 @@ __all__ = ['STATE_TOPICS', 'STATE_QOS', 'COMMANDS_QOS']
 #: The actuator's state topics (relative names), all published with STATE_QOS.
 STATE_TOPICS = ('joint_states', 'valves', 'pressure/chamber', 'pressure/manifold',
                 'pressure/return', 'pressure/accumulator', 'trace')
-STATE_QOS = QoSProfile(depth=1000, history=HistoryPolicy.KEEP_LAST,
+STATE_QOS = QoSProfile(depth=5000, history=HistoryPolicy.KEEP_LAST,
                        reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.VOLATILE)
 COMMANDS_QOS = QoSProfile(depth=100, history=HistoryPolicy.KEEP_LAST,
