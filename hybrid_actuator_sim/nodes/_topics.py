@@ -3,8 +3,9 @@ The QoS of actuator_node's output topics, chosen per topic, shared by node and r
 
 - **State topics** (joint_states, valves, pressure/*, trace): reliable and volatile, with
   5000 samples (5 s at 1 kHz) of send history for a reader that lags: a recorder stopped
-  for 1.5 s gets every sample (with 1000 it lost about 470). A stop of 3 s or more can stall
-  Fast DDS's shared-memory stream for good (README, "Known gaps"). A subscriber gets
+  for 1.5 s catches up on every sample (with 1000 it lost about 470), unless Fast DDS's
+  shared-memory stream stalls for good, which a stop can make it do at random (README,
+  "Known gaps"). A subscriber gets
   current samples from its match on: ``ros2 topic echo`` (which copies the publisher's
   QoS), PlotJuggler and a controller see now, not seconds ago, and nothing old floods in.
   A recorder gets every sample from its match on (1-2 s after the node starts, here).
