@@ -54,8 +54,7 @@ def trial(out, stop_s, after_s, profile=None):
             os.kill(rec.pid, signal.SIGCONT)
         time.sleep(1.0)
     t = load_log(out).topics['/joint_states']
-    ms = np.unique(t['header.stamp.sec'].astype(np.int64) * 1000
-                   + t['header.stamp.nanosec'] // 1_000_000)
+    ms = np.unique(np.round(t.stamp * 1000.0).astype(np.int64))  # tick numbers
     lost = int(ms[-1] - ms[0] + 1 - len(ms))
     # The node ran STOP_AT_S + stop_s + after_s; a stream that died ends near STOP_AT_S.
     stalled = ms[-1] / 1000.0 < STOP_AT_S + stop_s

@@ -70,8 +70,9 @@ AGREEMENT_CASES = [
 ]
 
 
-def agreement_figures(name, f, cycles, method):
-    """Return (mean velocity, peak chamber pressure) of one case by RK4 or staggered."""
+def agreement_figures(key):
+    """Return (mean velocity, peak chamber pressure) of ((name, f, cycles), method)."""
+    (name, f, cycles), method = key
     if method == 'rk4':
         return figures(*simulate(load_preset(name), 'rk4', cycles / f, 1e-6, frequency_hz=f))
     h = step_of(name)
@@ -82,9 +83,7 @@ def agreement_figures(name, f, cycles, method):
 def agreement_runs():
     """Run every agreement case by both methods, two at a time: {(case, method): figures}."""
     keys = [(case, method) for case in AGREEMENT_CASES for method in ('rk4', 'staggered')]
-    values = map_in_processes(agreement_figures, *zip(*[(*case, method)
-                                                        for case, method in keys]))
-    return dict(zip(keys, values))
+    return dict(zip(keys, map_in_processes(agreement_figures, keys)))
 
 
 @pytest.mark.slow

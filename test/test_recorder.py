@@ -93,6 +93,7 @@ def split_run(tmp_path_factory):
 
 
 def _stamps(path, topic):
+    """Return a topic's stamps [ns], decoded by mcap_ros2: a split file reads alone."""
     return [m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
             for t, _, _, m in read_messages(path, topics=[topic]) if t == topic]
 
