@@ -413,3 +413,17 @@ def test_dropped_ticks_say_whether_the_plant_or_its_host_is_slow():
     assert 'integrator.step' in text
     level, text = diagnostic_level(plant_load=0.4, **common)
     assert level == WARN and 'other load' in text
+
+
+def test_publishes_the_middleware_refused_warn_only_in_their_second():
+    """
+    A write that Fast DDS refuses (its history full of samples a reliable reader has not
+    acknowledged) is counted by the tick publisher, which goes on; the second it happens
+    in is a WARN naming the count, and the next second is OK again.
+    """
+    from hybrid_actuator_sim.nodes._messages import OK, WARN, diagnostic_level
+    common = dict(healthy=True, error='', dropped_in_window=0, mass_balance_error=0.0,
+                  mass_balance_limit=1e-6, peaks={}, rating=1e7)
+    level, text = diagnostic_level(refused_in_window=7, **common)
+    assert level == WARN and text.startswith('7 messages refused by the middleware')
+    assert diagnostic_level(refused_in_window=0, **common)[0] == OK

@@ -110,14 +110,15 @@ def diagnostics(time_msg, level, message, values):
 
 def diagnostic_level(healthy, error, dropped_in_window, mass_balance_error,
                      mass_balance_limit, peaks, rating, lost_in_window=0, faults='',
-                     plant_load=math.nan):
+                     plant_load=math.nan, refused_in_window=0):
     """
     Return ``(level, message)`` of the simulator's status, the worst condition first.
 
     ERROR: the integration diverged, or the oil mass balance is past its limit (a defect
     of the method, never physics). WARN: a pressure above the hydraulics' rating (named),
     ticks dropped by the plant in this window, or tick messages lost in it because the ROS
-    side stalled longer than the ring holds (both only while it happens), or an injected
+    side stalled longer than the ring holds, or publishes the middleware refused
+    (``refused_in_window``; all three only while it happens), or an injected
     fault active (``faults``, their list). OK otherwise. ``plant_load`` (the median of the
     plant's compute time per tick over the tick) says whether dropped ticks are the plant's
     own cost or the host's.
@@ -139,6 +140,9 @@ def diagnostic_level(healthy, error, dropped_in_window, mass_balance_error,
     if lost_in_window:
         return WARN, (f'{lost_in_window} ticks not published in the last second: the ROS '
                       'side stalled longer than the plant ring holds')
+    if refused_in_window:
+        return WARN, (f'{refused_in_window} messages refused by the middleware in the last '
+                      'second: a reliable reader has not acknowledged the send history')
     if faults:
         return WARN, f'faults injected: {faults}'
     return OK, 'running'

@@ -10,7 +10,8 @@ the plant: the records wait in the ring, and go out late with their true stamps.
 messages go out as serialized bytes refilled in place (:mod:`._wire`); ``commands`` and
 ``/clock``, rare or optional, as messages.
 
-Per record it measures the publish latency, the wall time of its joint_states publish
+A publish that the middleware refuses is counted per topic (``refused``), and the thread
+goes on. Per record it measures the publish latency, the wall time of its joint_states publish
 minus the tick's due wall time, for ``/diagnostics``; and per window the longest single
 publish call and its topic, which tells a stall inside DDS from one elsewhere in the node.
 """
@@ -21,6 +22,7 @@ import threading
 import time
 
 import numpy as np
+from rclpy._rclpy_pybind11 import RCLError
 from rclpy.duration import Duration
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, JointState
@@ -61,6 +63,7 @@ class TickPublisher:
         self._on_plant_exit = on_plant_exit
         self._layout = plant.facts.layout
         self.published = collections.Counter()  # messages sent, by resolved topic name
+        self.refused = collections.Counter()  # publishes the middleware refused, by topic
         pub = node.create_publisher
         self._joints = pub(JointState, 'joint_states', STATE_QOS)
         self._valves = pub(JointState, 'valves', STATE_QOS)
@@ -154,7 +157,14 @@ class TickPublisher:
 
     def _send(self, publisher, msg):
         started = time.monotonic()
-        publisher.publish(msg)
+        try:
+            publisher.publish(msg)
+        except RCLError:
+            # Fast DDS refuses a write whose history stays full of samples a reliable
+            # reader has not acknowledged: count it and go on with the next tick (a thread
+            # that died here left the node running and publishing nothing).
+            self.refused[publisher.topic_name] += 1
+            return
         took = time.monotonic() - started
         if took > self.slowest_call[0]:
             self.slowest_call = (took, publisher.topic_name)

@@ -90,6 +90,11 @@ class ActuatorNode(Node):
             f'{self.plant.pid}; publish drive/frequency [Hz] and drive/amplitude [0..1]')
 
     @property
+    def refused(self):
+        """Publishes the middleware refused, by topic (the tick publisher counts them)."""
+        return self._ticks.refused
+
+    @property
     def published(self):
         """Return the messages sent, by resolved topic name."""
         return self._ticks.published
@@ -262,8 +267,9 @@ class ActuatorNode(Node):
         col = facts.layout.column
         wall, sim_t = rec[col('commit_wall')], rec[col('t')]
         dropped, lost = int(shared.get('dropped')), self.plant.lost
-        last = self._window or (shared.get('wall_origin'), 0.0, 0, 0)
-        self._window = (wall, sim_t, dropped, lost)
+        refused = sum(self._ticks.refused.values())
+        last = self._window or (shared.get('wall_origin'), 0.0, 0, 0, 0)
+        self._window = (wall, sim_t, dropped, lost, refused)
         latencies, compute, peaks, (slowest, slowest_topic) = self._ticks.take_window()
         if slowest > SLOW_PUBLISH_S:
             self.get_logger().warning(f'a publish on {slowest_topic} took {slowest * 1e3:.0f} ms '
@@ -276,7 +282,7 @@ class ActuatorNode(Node):
         level, text = msgs.diagnostic_level(
             healthy=rec[col('healthy')] == 1.0, error='drive stopped, call ~/reset',
             dropped_in_window=dropped - last[2], lost_in_window=lost - last[3],
-            plant_load=load[0],
+            refused_in_window=refused - last[4], plant_load=load[0],
             mass_balance_error=balance, mass_balance_limit=facts.mass_balance_limit,
             peaks=peaks, rating=facts.pressure_rating_pa, faults=self._faults_text())
         p50, p99, top = (np.percentile(latencies, [50, 99, 100]) * 1e3 if len(latencies)
@@ -287,6 +293,7 @@ class ActuatorNode(Node):
                   'ticks': int(rec[col('tick')]), 'overruns': int(shared.get('overruns')),
                   'dropped_ticks': dropped, 'dropped_ticks_window': dropped - last[2],
                   'lost_messages': lost, 'lost_messages_window': lost - last[3],
+                  'publish_refused': refused, 'publish_refused_window': refused - last[4],
                   'publish_latency_p50_ms': f'{p50:.3f}',
                   'publish_latency_p99_ms': f'{p99:.3f}',
                   'publish_latency_max_ms': f'{top:.3f}',
@@ -334,8 +341,9 @@ def main(args=None):
     """Run the actuator node until Ctrl-C or SIGTERM; exit 1 if its plant process died."""
     node = run_node(ActuatorNode, args)
     counts = ', '.join(f'{t} {n}' for t, n in sorted(node.published.items()))
-    print(f'actuator_node: published {counts}; plant lost {node.plant.lost} records',
-          file=sys.stderr)
+    refused = ', '.join(f'{t} {n}' for t, n in sorted(node.refused.items()))
+    print(f'actuator_node: published {counts}; plant lost {node.plant.lost} records'
+          + (f'; refused by the middleware: {refused}' if refused else ''), file=sys.stderr)
     exit_process(node.exit_code)
 
 
