@@ -36,6 +36,7 @@ setup(
     name=package_name,
     version='0.1.0',
     packages=find_packages(exclude=['test', 'test.*']),
+    package_data={'hybrid_actuator_sim.nodes': ['*.xml']},  # the Fast DDS profile
     data_files=DATA_FILES,
     install_requires=['setuptools', 'numpy', 'scipy', 'PyYAML'],
     extras_require={

@@ -21,6 +21,7 @@ from rclpy.signals import SignalHandlerOptions
 from rclpy.task import Future
 
 from ._declare import declare
+from ._fastdds import use_patient_shared_memory
 
 __all__ = ['EXECUTORS', 'StartupError', 'check_params_files', 'run_node', 'exit_process']
 
@@ -114,6 +115,7 @@ def run_node(make_node, args=None):
     except StartupError as exc:
         _refuse(exc)
     stop, arm = _catch_signals()
+    dds_left_alone = use_patient_shared_memory()
     try:
         rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     except Exception as exc:  # rcl's RCLError: the arguments, as rcl reads them
@@ -124,6 +126,9 @@ def run_node(make_node, args=None):
             node = make_node()
         except StartupError as exc:
             _refuse(exc)
+        node.get_logger().debug(f'Fast DDS: your configuration ({dds_left_alone})'
+                                if dds_left_alone else
+                                'Fast DDS: the patient shared-memory profile (nodes/_fastdds.py)')
         if not node.has_parameter('executor'):
             declare(node, 'executor', 'events', "rclpy executor: 'events' (the "
                     "EventsExecutor, less CPU per message) or 'single' (the default one)",
