@@ -41,9 +41,12 @@ def _wait_recording(log_path, timeout=20.0):
     raise AssertionError(f'recorder did not start: {log_path.read_text()}')
 
 
-def _record(tmp, seconds, commands=(), recorder_args=(), kill_recorder=False):
+def _record(tmp, seconds, commands=(), recorder_args=(), kill_recorder=False, stops=()):
     """
     Run recorder + node for ``seconds`` wall, publishing ``commands`` [(delay, topic, v)].
+
+    ``stops`` [(delay, 'recorder' or 'node', seconds)] stop that process with SIGSTOP for
+    that long, as a host that does not schedule it would.
 
     Returns ({topic: messages the node published}, recorder exit code, node log, recorder
     log).
@@ -60,10 +63,20 @@ def _record(tmp, seconds, commands=(), recorder_args=(), kill_recorder=False):
                 for topic in ('drive/frequency', 'drive/amplitude'):  # recorder and node
                     probe.wait_for_subscribers(topic, Float64, count=2, timeout=30.0)
                 probe.wait_for_recorder(rec_log)
+                pids = {'recorder': rec.pid, 'node': node.pid}
+                events = [(delay, probe.publish, (topic, Float64(data=value)))
+                          for delay, topic, value in commands]
+                for delay, name, length in stops:
+                    events += [(delay, os.kill, (pids[name], signal.SIGSTOP)),
+                               (delay + length, os.kill, (pids[name], signal.SIGCONT))]
                 start = time.monotonic()
-                for delay, topic, value in commands:
-                    probe.spin(max(0.0, start + delay - time.monotonic()))
-                    probe.publish(topic, Float64(data=value))
+                try:
+                    for delay, act, args in sorted(events, key=lambda e: e[0]):
+                        probe.spin(max(0.0, start + delay - time.monotonic()))
+                        act(*args)
+                finally:
+                    for pid in pids.values():  # never leave a process stopped
+                        os.kill(pid, signal.SIGCONT)
                 probe.spin(max(0.0, start + seconds - time.monotonic()))
             assert node.returncode == 0
             time.sleep(1.0)  # let the last messages reach the recorder
@@ -280,25 +293,50 @@ def _decompress(chunk):
 
 
 @pytest.mark.slow
-def test_twenty_seconds_at_1khz_loses_no_message(tmp_path):
+def test_twenty_seconds_with_both_processes_stopped_go_on_and_count_their_losses(
+        tmp_path, monkeypatch):
     """
-    Twenty seconds in the suite; benchmarks/node_scenario.py records 60 s and longer.
+    Twenty seconds at 1 kHz; the recorder, then the node, stopped (SIGSTOP) for 3 s.
 
-    A recorder that the host stops is benchmarks/recorder_stall.py's: a stop can stall
-    Fast DDS's shared-memory stream for good, at random, so it is measured, not tested.
+    - The recorder's stop outlasts the state topics' 1 s send history (nodes/_topics.py):
+      the node drops about 2 s of samples the recorder has not acknowledged. The recorder
+      counts the ticks its log misses from the stamps, per stamped topic, in its summary
+      and in the log's ``recorder`` record: exactly the log's gaps. Both nodes run with
+      the patient shared-memory profile (HYBRID_ACTUATOR_SIM_PATIENT_SHM=1,
+      nodes/_fastdds.py): the recorder's port outlasts the stop, so the stream goes on to
+      the node's last tick (with Fast DDS's 1 s it died in 2 of 6 trials). Its own pause
+      is not a silence.
+    - The node's stop: the plant runs on in its own process (a 5 s ring), and the node
+      sends those ticks late, in order, as fast as it can; a burst faster than the
+      recorder can take loses part of it, counted likewise. The recorder sees 3 s of
+      silence from a matched publisher, and says so (the catch-up can be a second one).
+
+    benchmarks/node_scenario.py records 60 s and longer; benchmarks/recorder_stall.py
+    counts, over many trials, how often a stop stalled the stream.
     """
+    monkeypatch.setenv('HYBRID_ACTUATOR_SIM_PATIENT_SHM', '1')  # ros_env() passes it on
     published, code, _, rec_log = _record(tmp_path, 20.0, [(0.5, 'drive/amplitude', 0.3),
-                                                           (0.6, 'drive/frequency', 200.0)])
+                                                           (0.6, 'drive/frequency', 200.0)],
+                                          stops=[(5.0, 'recorder', 3.0), (12.0, 'node', 3.0)])
     assert code == 0
+    silences = rec_log.count('no message for')
+    assert silences >= 1, rec_log
+    assert 'messages again after' in rec_log
+    assert f'fell silent {silences} time(s)' in rec_log
     path = str(tmp_path / 'run.mcap')
     counts, log = _message_counts(path), load_log(path)
-    # 20 s at 1 kHz, wall-clock paced: on a busy machine the node may drop ticks (it says
-    # so in /diagnostics); what is tested here is that the recorder drops none.
+    record = log.record('recorder')
+    assert record['silences'] == str(silences)
     assert published['/joint_states'] > 15_000
     for topic in STATE_TOPICS:
         stamps = _tick_stamps(log, topic)
-        assert set(np.diff(stamps)) == {1_000_000}, topic
-        assert counts[topic] == _expected(published[topic], stamps[0]), topic
+        missing = int(np.sum(np.diff(stamps) // 1_000_000 - 1))
+        assert stamps[-1] == published[topic] * 1_000_000, topic  # to the last tick
+        assert missing > 1_000, topic  # the recorder's stop, less the 1 s history
+        if topic != '/trace':  # no header: not counted
+            assert record[f'missing.{topic}'] == str(missing), topic
+    assert re.search(r'ticks missing from the log: .*/joint_states '
+                     f'{record["missing./joint_states"]}', rec_log)
     # commands are transient-local: every change from the first tick on.
     assert _tick_stamps(log, '/commands')[0] == 1_000_000
     assert counts['/drive/amplitude'] == 1 and counts['/drive/frequency'] == 1

@@ -2,13 +2,20 @@
 The QoS of actuator_node's output topics, chosen per topic, shared by node and recorder.
 
 - **State topics** (joint_states, valves, pressure/*, trace): reliable and volatile, with
-  5000 samples (5 s at 1 kHz) of send history for a reader that lags: a recorder stopped
-  for 1.5 s catches up on every sample (with 1000 it lost about 470), unless Fast DDS's
-  shared-memory stream stalls for good, which a stop can make it do at random (README,
-  "Known gaps"). A subscriber gets
-  current samples from its match on: ``ros2 topic echo`` (which copies the publisher's
-  QoS), PlotJuggler and a controller see now, not seconds ago, and nothing old floods in.
-  A recorder gets every sample from its match on (1-2 s after the node starts, here).
+  1000 samples (1 s at 1 kHz) of send history for a reader that lags. A reader that lags
+  further loses the oldest; a recorder counts them from the stamps (:mod:`._losses`).
+  Not more: while a reliable reader does not acknowledge, Fast DDS's writer keeps a
+  per-reader record of every unacknowledged sample in a vector, and every publish shifts
+  or grows it (seen in py-spy: ``ReaderProxy::add_change``, ``change_has_been_removed``),
+  so a publish costs in proportion to the history. A recorder stopped for 3 s took the
+  node to a median 13.9 CPU seconds in a 17 s run with 5000 (6.1-14.5), against 5.9
+  (5.6-6.9) with 1000, and its stream stalled in 3 of 6 trials, against none (both with
+  the patient profile; ``benchmarks/recorder_stall_results.txt``, 2026-12-21). A
+  controller paused in a debugger, or a stuck ``ros2 topic echo``, would do the same.
+  A subscriber gets current samples from its match on: ``ros2 topic echo`` (which copies
+  the publisher's QoS), PlotJuggler and a controller see now, not seconds ago, and
+  nothing old floods in. A recorder gets every sample from its match on (1-2 s after the
+  node starts, here).
 - **commands**: reliable and transient-local, the last 100 changes. It is the complete
   record of what the device ran, on change and stamped with the tick that applied each, so
   a recorder started with the node holds every command from the first tick although it
@@ -23,7 +30,7 @@ __all__ = ['STATE_TOPICS', 'STATE_QOS', 'COMMANDS_QOS']
 #: The actuator's state topics (relative names), all published with STATE_QOS.
 STATE_TOPICS = ('joint_states', 'valves', 'pressure/chamber', 'pressure/manifold',
                 'pressure/return', 'pressure/accumulator', 'trace')
-STATE_QOS = QoSProfile(depth=5000, history=HistoryPolicy.KEEP_LAST,
+STATE_QOS = QoSProfile(depth=1000, history=HistoryPolicy.KEEP_LAST,
                        reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.VOLATILE)
 COMMANDS_QOS = QoSProfile(depth=100, history=HistoryPolicy.KEEP_LAST,

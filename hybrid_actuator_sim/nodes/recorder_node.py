@@ -7,6 +7,10 @@ reception time, publish time the header stamp where the type has a header. Topic
 actuator are subscribed at once with their known types; any other configured topic is
 picked up with its type as soon as it appears in the graph. The actuator node's parameters
 go in as the metadata record ``hybrid_actuator_sim`` (:mod:`._run_record`).
+
+What the log misses is counted as it happens (:mod:`._losses`): ticks missing from the
+stamped state topics, and state topics that fell silent with their publisher matched, in
+warnings, the closing summary and the metadata record ``recorder``.
 """
 
 import datetime
@@ -19,9 +23,10 @@ from rclpy.node import Node
 from ..logs.schemas import has_header, message_definition
 from ..logs.writer import COMPRESSIONS, McapLogWriter, header_stamp_ns
 from ._declare import declare
+from ._losses import RECORD as LOSS_RECORD, LossWatch
 from ._run_record import RunRecord
 from ._spin import StartupError, exit_process, run_node
-from ._topics import COMMANDS_QOS, STATE_QOS
+from ._topics import COMMANDS_QOS, STATE_QOS, STATE_TOPICS
 
 __all__ = ['ACTUATOR_TOPICS', 'RecorderNode', 'main']
 
@@ -108,7 +113,11 @@ class RecorderNode(Node):
             if name in ACTUATOR_TOPICS:
                 self._subscribe(resolved, ACTUATOR_TOPICS[name],
                                 COMMANDS_QOS if name == 'commands' else QOS)
+        self.losses = LossWatch(self.get_logger(), {  # callbacks run only once we are built
+            r: self._subs[r] for r, name in self._wanted.items()
+            if name in STATE_TOPICS and self._subs.get(r)}, DISCOVERY_PERIOD_S)
         self.create_timer(DISCOVERY_PERIOD_S, self._on_discovery)
+        self.create_timer(DISCOVERY_PERIOD_S, self.losses.check)
         self.run_record = RunRecord(self, self.writer, target, wait_s)
         self.get_logger().info(f'recording {len(self._wanted)} topics to {self.output}')
 
@@ -135,14 +144,17 @@ class RecorderNode(Node):
         now = time.time_ns()
         if not self.writer.counts.get(topic):  # tells the operator (and tests) data flows
             self.get_logger().info(f'first message on {topic}')
-        self.writer.write(topic, data, now, header_stamp_ns(data) if stamped else now)
+        stamp = header_stamp_ns(data) if stamped else None
+        self.losses.received(topic, now, stamp)
+        self.writer.write(topic, data, now, now if stamp is None else stamp)
 
     def close(self):
         """Finish the file (summary and index); safe to call twice. Return a summary."""
         self.run_record.write()  # the state at the end, if the parameters changed
+        self.writer.set_metadata(LOSS_RECORD, self.losses.record())
         self.writer.finish()
         counts = ', '.join(f'{t} {n}' for t, n in sorted(self.writer.counts.items()))
-        self.summary = f'wrote {", ".join(self.writer.paths)}: {counts}'
+        self.summary = f'wrote {", ".join(self.writer.paths)}: {counts}{self.losses.summary()}'
         return self.summary
 
 
