@@ -417,9 +417,10 @@ def test_dropped_ticks_say_whether_the_plant_or_its_host_is_slow():
 
 def test_publishes_the_middleware_refused_warn_only_in_their_second():
     """
-    A write that Fast DDS refuses (its history full of samples a reliable reader has not
-    acknowledged) is counted by the tick publisher, which goes on; the second it happens
-    in is a WARN naming the count, and the next second is OK again.
+    A second with publishes the middleware refused is a WARN naming the count.
+
+    Fast DDS refuses a write whose history stays full of samples a reliable reader has not
+    acknowledged; the tick publisher counts it and goes on. The next second is OK again.
     """
     from hybrid_actuator_sim.nodes._messages import OK, WARN, diagnostic_level
     common = dict(healthy=True, error='', dropped_in_window=0, mass_balance_error=0.0,

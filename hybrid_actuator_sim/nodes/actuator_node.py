@@ -91,7 +91,7 @@ class ActuatorNode(Node):
 
     @property
     def refused(self):
-        """Publishes the middleware refused, by topic (the tick publisher counts them)."""
+        """Return the publishes the middleware refused, by topic (the tick publisher's count)."""
         return self._ticks.refused
 
     @property
