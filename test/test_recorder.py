@@ -18,7 +18,7 @@ from std_msgs.msg import Float64  # noqa: E402
 from hybrid_actuator_sim.cli import report as report_cli  # noqa: E402
 from hybrid_actuator_sim.logs.reader import (is_complete, read_messages,  # noqa: E402
                                              recover_messages)
-from hybrid_actuator_sim.logs.report import load_log, summarize  # noqa: E402
+from hybrid_actuator_sim.logs.report import format_summary, load_log, summarize  # noqa: E402
 from hybrid_actuator_sim.model import load_preset  # noqa: E402
 from hybrid_actuator_sim.simulator import ActuatorSimulator  # noqa: E402
 
@@ -210,6 +210,7 @@ def test_report_summary_csv_and_plots(split_run, tmp_path, capsys):
                             'joint_states,trace', '--plots', str(tmp_path / 'plots')]) == 0
     out = capsys.readouterr().out
     assert 'segments (from commands' in out and '600 Hz' in out
+    assert 'missed: nothing' in out  # the recorder's own count, from the last file
     with open(tmp_path / 'csv' / 'joint_states.csv', newline='') as fh:
         rows = list(csv.reader(fh))
     assert rows[0][:3] == ['t', 'output_shaft_position', 'output_shaft_velocity']
@@ -337,6 +338,9 @@ def test_twenty_seconds_with_both_processes_stopped_go_on_and_count_their_losses
             assert record[f'missing.{topic}'] == str(missing), topic
     assert re.search(r'ticks missing from the log: .*/joint_states '
                      f'{record["missing./joint_states"]}', rec_log)
+    review = format_summary(summarize(log))  # and the report says so
+    assert f'{record["missing./joint_states"]} ticks on /joint_states' in review
+    assert f'{silences} silence(s) of a matched publisher' in review
     # commands are transient-local: every change from the first tick on.
     assert _tick_stamps(log, '/commands')[0] == 1_000_000
     assert counts['/drive/amplitude'] == 1 and counts['/drive/frequency'] == 1

@@ -24,6 +24,7 @@ def summarize(log, segs=None):
     sh = shaft(log)
     segs = segments(log, sh) if segs is None else segs
     return dict(path=log.path, complete=log.complete, record=run_record(log),
+                losses=log.record('recorder'),  # what the recorder counted as missed
                 duration_s=float(sh.t[-1] - sh.t[0]) if len(sh.t) > 1 else 0.0,
                 counts={name: len(t) for name, t in log.topics.items() if len(t)},
                 stroke_m=sh.stroke_m if np.isfinite(sh.stroke_m) else None,
@@ -31,6 +32,21 @@ def summarize(log, segs=None):
                 faults=[{'t': t, 'parameter': name, 'value': value}
                         for t, name, value in fault_timeline(log)],
                 peak_pressures_pa=peak_pressures(log))
+
+
+def _losses_line(losses):
+    """Return the line of what the recorder counted as missed (its ``recorder`` record)."""
+    if losses is None:
+        return 'missed: not counted (the log has no recorder record)'
+    missing = {k[len('missing.'):]: int(v) for k, v in losses.items()
+               if k.startswith('missing.') and int(v)}
+    silences = int(losses.get('silences', 0))
+    if not missing and not silences:
+        return 'missed: nothing (ticks of the stamped state topics, per the recorder)'
+    parts = [f'{n} ticks on {t}' for t, n in missing.items()]
+    if silences:
+        parts.append(f'{silences} silence(s) of a matched publisher')
+    return 'missed, per the recorder: ' + ', '.join(parts)
 
 
 def _seconds(value):
@@ -49,6 +65,7 @@ def format_summary(s):
                     f'{r["clock_mode"]}; hybrid_actuator_sim {r["version"]}; '
                     f'{len(r["parameters"])} parameters (the hybrid_actuator_sim record)'
                  if r else 'made by: unknown (the log has no hybrid_actuator_sim record)')
+    lines.insert(3, _losses_line(s.get('losses')))
     lines += [f'  {t:28} {n}' for t, n in s['counts'].items()]
     lines.append('segments (from commands; velocity: mean over whole pumping cycles while '
                  'moving):')
