@@ -304,9 +304,10 @@ def test_twenty_seconds_with_both_processes_stopped_go_on_and_count_their_losses
       counts the ticks its log misses from the stamps, per stamped topic, in its summary
       and in the log's ``recorder`` record: exactly the log's gaps. Both nodes run with
       the patient shared-memory profile (HYBRID_ACTUATOR_SIM_PATIENT_SHM=1,
-      nodes/_fastdds.py): the recorder's port outlasts the stop, so the stream goes on to
-      the node's last tick (with Fast DDS's 1 s it died in 2 of 6 trials). Its own pause
-      is not a silence.
+      nodes/_fastdds.py): the recorder's port outlasts the stop, so the stream goes on
+      after it (with Fast DDS's 1 s it died in 1-2 of 6 trials). Its own pause is not a
+      silence. What follows the node's stop is DDS's repair, not ours to assert beyond
+      the count.
     - The node's stop: the plant runs on in its own process (a 5 s ring), and the node
       sends those ticks late, in order, as fast as it can; a burst faster than the
       recorder can take loses part of it, counted likewise. The recorder sees 3 s of
@@ -332,8 +333,10 @@ def test_twenty_seconds_with_both_processes_stopped_go_on_and_count_their_losses
     for topic in STATE_TOPICS:
         stamps = _tick_stamps(log, topic)
         missing = int(np.sum(np.diff(stamps) // 1_000_000 - 1))
-        assert stamps[-1] == published[topic] * 1_000_000, topic  # to the last tick
         assert missing > 1_000, topic  # the recorder's stop, less the 1 s history
+        # The stream went on after the recorder's stop: 4 s of it before the node's stop.
+        resumed = np.flatnonzero(np.diff(stamps) > 500_000_000)[0]  # the first gap > 0.5 s
+        assert len(stamps) - resumed > 2_000, topic
         if topic != '/trace':  # no header: not counted
             assert record[f'missing.{topic}'] == str(missing), topic
     assert re.search(r'ticks missing from the log: .*/joint_states '

@@ -35,7 +35,7 @@ from . import _messages as msgs
 from ._topics import COMMANDS_QOS, STATE_QOS
 from ._wire import OutputsMessage, TraceMessage
 
-__all__ = ['TickPublisher', 'PRESSURE_TOPICS']
+__all__ = ['TickPublisher', 'PRESSURE_TOPICS', 'FLUSH_PUBLISH_S']
 
 #: pressure/<name> topic names and the Outputs field each carries.
 PRESSURE_TOPICS = {'chamber': 'P_ch', 'manifold': 'P_h', 'return': 'P_l',
@@ -44,6 +44,7 @@ WAIT_SLICE_S = 0.1  # wall seconds between looks at the stop flag while the plan
 LATENCY_BIN_S = 1e-4  # resolution of the whole run's latency quantiles [s]
 LATENCY_BINS = 10_000  # up to 1 s; anything longer counts in the last bin
 FLUSH_ACK_S = 1.0  # wall seconds the last messages may take to be acknowledged at exit
+FLUSH_PUBLISH_S = 5.0  # wall seconds the exit may spend publishing what the plant committed
 
 
 class TickPublisher:
@@ -64,6 +65,8 @@ class TickPublisher:
         self._layout = plant.facts.layout
         self.published = collections.Counter()  # messages sent, by resolved topic name
         self.refused = collections.Counter()  # publishes the middleware refused, by topic
+        self.unsent_at_exit = 0  # records the exit had no time left to publish
+        self._pending = ()  # records taken but not yet published when the thread stopped
         pub = node.create_publisher
         self._joints = pub(JointState, 'joint_states', STATE_QOS)
         self._valves = pub(JointState, 'valves', STATE_QOS)
@@ -105,12 +108,21 @@ class TickPublisher:
 
     def flush(self):
         """
-        Publish every record the plant committed and the thread did not take.
+        Publish every record the plant committed that the thread did not publish.
 
-        Then wait (up to FLUSH_ACK_S in all) until the reliable subscribers acknowledged
-        them, so the last ticks reach a recorder before the node's participant is gone.
+        Within FLUSH_PUBLISH_S: where the middleware makes each publish slow (a dead
+        shared-memory port being rebuilt), the rest is counted in ``unsent_at_exit``, and
+        the node still stops. Then wait (up to FLUSH_ACK_S in all) until the reliable
+        subscribers acknowledged them, so the last ticks reach a recorder before the
+        node's participant is gone.
         """
-        self._publish_all()
+        deadline = time.monotonic() + FLUSH_PUBLISH_S
+        records = [*self._pending, *self.plant.take()]
+        for k, record in enumerate(records):
+            if time.monotonic() > deadline:
+                self.unsent_at_exit = len(records) - k
+                break
+            self._publish(record)
         end = time.monotonic() + FLUSH_ACK_S
         for pub in (self._joints, self._valves, self._commands_pub, self._trace_pub,
                     *self._pressures.values()):
@@ -152,7 +164,11 @@ class TickPublisher:
                 return
 
     def _publish_all(self):
-        for record in self.plant.take():
+        records = self.plant.take()
+        for k, record in enumerate(records):
+            if self._stop.is_set():  # the exit publishes the rest, within its time
+                self._pending = records[k:]
+                return
             self._publish(record)
 
     def _send(self, publisher, msg):

@@ -29,7 +29,7 @@ from ._declare import declare, declare_physics
 from ._faults import PlantFaultParameters
 from ._sensors import SensorFaultParameters, declare_sensors
 from ._spin import exit_process, run_node
-from ._tick_publisher import TickPublisher
+from ._tick_publisher import FLUSH_PUBLISH_S, TickPublisher
 
 __all__ = ['ActuatorNode', 'main']
 
@@ -88,6 +88,11 @@ class ActuatorNode(Node):
             f'{self._preset}: {facts.method} at {facts.step_s:g} s, lumps {facts.lumps}, '
             f'{1.0 / facts.tick_s:g} Hz, clock {self._clock_mode}, plant process '
             f'{self.plant.pid}; publish drive/frequency [Hz] and drive/amplitude [0..1]')
+
+    @property
+    def unsent_at_exit(self):
+        """Return how many committed records the exit had no time left to publish."""
+        return self._ticks.unsent_at_exit
 
     @property
     def refused(self):
@@ -342,8 +347,11 @@ def main(args=None):
     node = run_node(ActuatorNode, args)
     counts = ', '.join(f'{t} {n}' for t, n in sorted(node.published.items()))
     refused = ', '.join(f'{t} {n}' for t, n in sorted(node.refused.items()))
+    unsent = node.unsent_at_exit
     print(f'actuator_node: published {counts}; plant lost {node.plant.lost} records'
-          + (f'; refused by the middleware: {refused}' if refused else ''), file=sys.stderr)
+          + (f'; refused by the middleware: {refused}' if refused else '')
+          + (f'; {unsent} records not published: the middleware held the exit past '
+             f'{FLUSH_PUBLISH_S:g} s' if unsent else ''), file=sys.stderr)
     exit_process(node.exit_code)
 
 
