@@ -34,17 +34,14 @@ os.environ.setdefault('ROS_DOMAIN_ID', str(150 + os.getpid() % 50))
 from hybrid_actuator_sim.logs.columns import load_log  # noqa: E402
 from ros_helpers import BIN, REPO, running  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from node_scenario import _cpu_seconds  # noqa: E402
+
 STOP_AT_S = 6.0  # after the node starts: the recorder has matched and is recording
 #: The environment of each arm; ros_helpers.running passes it to both nodes.
 ARMS = {'shipped': {}, 'patient': {'HYBRID_ACTUATOR_SIM_PATIENT_SHM': '1'},
         'udp': {'FASTDDS_BUILTIN_TRANSPORTS': 'UDPv4'},
         'profile': {'FASTDDS_DEFAULT_PROFILES_FILE': None}}  # --profile FILE
-
-
-def _cpu_s(pid):
-    """User + system CPU seconds of a running process, from /proc."""
-    fields = open(f'/proc/{pid}/stat').read().rsplit(')', 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
 
 
 def trial(out, stop_s, after_s, arm):
@@ -65,7 +62,7 @@ def trial(out, stop_s, after_s, arm):
                 time.sleep(stop_s)
                 os.kill(rec.pid, signal.SIGCONT)
                 time.sleep(after_s)
-                cpu = (_cpu_s(rec.pid), _cpu_s(node.pid))
+                cpu = (_cpu_seconds(rec.pid), _cpu_seconds(node.pid))
         finally:
             os.kill(rec.pid, signal.SIGCONT)
         time.sleep(1.0)
