@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from hybrid_actuator_sim.analysis import run_sweep
-from hybrid_actuator_sim.model import input_gains, load_preset
+from hybrid_actuator_sim.integrators import make_integrator
+from hybrid_actuator_sim.model import Commands, derive, initial_state, input_gains, load_preset
 
 from conftest import ONE_LUMP, simulate
 
@@ -83,3 +84,32 @@ def test_velocity_falls_monotonically_with_load():
     v = [r['mean_velocity_m_s'] for r in rows]
     assert v[0] > 0.1
     assert all(a > b for a, b in zip(v, v[1:]))
+
+
+@pytest.mark.parametrize('method, step_s', [('rk4', 1e-6), ('staggered', None)])
+@pytest.mark.parametrize('mu, moves', [(0.8, False), (0.6, True)])
+def test_a_pressed_seal_holds_its_share_of_the_hydraulic_force(method, step_s, mu, moves):
+    """
+    With ``seal_friction_coefficient`` mu, the seal holds F_s + mu |F_p| at rest.
+
+    Drive off, no load, the discharge side (port, tube, exit lumps and P_h) raised by dP
+    at rest, so the force across the piston is F_p = dP A_o = 50 N. The seal then holds
+    F_s + mu F_p: with F_s = 13.36 N, mu 0.8 holds 53.4 N > 50 N and the shaft stays put;
+    mu 0.6 holds 43.4 N < 50 N and it moves.
+    """
+    p = load_preset('pmn_pt', **ONE_LUMP, seal_friction_coefficient=mu)
+    d = derive(p)
+    lay = d.layout
+    y0 = initial_state(d)
+    dP = 50.0 / d.A_o
+    for seg in ('port', 'tube', 'exit'):
+        y0[lay.P[seg]] += dP
+    y0[lay.P_h] += dP
+    integ = make_integrator(p, method, Commands.make(600.0, 0.0), step_s, lumps='preset', y0=y0)
+    t, y = integ.advance(5e-3, record_every=1)
+    assert integ.status == 'running', integ.message
+    travel = y[-1, 0, lay.x_L] - y0[lay.x_L]
+    if moves:
+        assert travel > 1e-6
+    else:
+        assert abs(travel) < 1e-9

@@ -281,9 +281,9 @@ def _event_bound(sim, commands):
     Return the highest driving-side pressure [Pa] a command can lead to, from the state now.
 
     The largest of: the sealed-chamber pressure at the drive in effect after it; for a
-    pushing load, the pressure that lifts it off the retracted stop, P_b + (F + F_s)/A_o
-    (held there, the shaft cannot relieve the pump below that); and the load's
-    :func:`stepped_load_peak` from the present state.
+    pushing load, the pressure that lifts it off the retracted stop,
+    P_b + (F + F_s)/((1 - mu_seal) A_o) (held there, the shaft cannot relieve the pump
+    below that); and the load's :func:`stepped_load_peak` from the present state.
     """
     d, out, now = sim.derived, sim.outputs(), sim.command_values()
     frequency = commands.get('frequency', now['frequency_hz'])
@@ -291,7 +291,8 @@ def _event_bound(sim, commands):
     bound = sealed_chamber_pressure(d, frequency, amplitude, d.P_b) if frequency > 0 else d.P_b
     force = commands.get('force', now['external_force_n'])
     if force > 0.0:
-        bound = max(bound, d.P_b + (force + d.F_s) / d.A_o, stepped_load_peak(
+        lift_off = d.P_b + (force + d.F_s) / ((1.0 - d.mu_seal) * d.A_o)
+        bound = max(bound, lift_off, stepped_load_peak(
             d, force, out.P_h, out.shaft_velocity, out.shaft_position + d.x_L0,
             d.m_L0 + now['load_mass_kg'], out.P_l))
     return bound

@@ -538,10 +538,16 @@ def _shaft(d, h):
     sees the motion, so the displacement flow q_in is exact.
     """
     damping = Code(f' - {_lit(d.c_L)} * v_L' if d.c_L else '')  # c_L v_L, when there is one
+    F_s, F_d, seal = d.F_s, d.F_d, Code('')
+    if d.mu_seal:  # §7.3 candidate: the seal's friction grows with the force across it
+        F_s, F_d = Code(f'({_lit(d.F_s)} + F_seal)'), Code(f'({_lit(d.F_d)} + F_seal)')
+        seal = fragment('F_seal = {mu} * abs(F_p)', mu=d.mu_seal)
     return fragment(
         '''
         # §3.5 shaft with Karnopp stiction, on the step's state.
-        F = (P_h - P{p3}) * {A_o} - F_ext
+        F_p = (P_h - P{p3}) * {A_o}
+        F = F_p - F_ext
+        {seal}
         if -{v_min} < v_L < {v_min}:
             if F > {F_s}:
                 v_L += inv_mass * (F - {F_s}{damping})
@@ -565,8 +571,8 @@ def _shaft(d, h):
             x_new = {x_lo}
             v_L = 0.0
         q_in = {A_o_over_h} * (x_new - x_L)  # the displacement flow of this step
-        ''', acting=True, p3=d.segment_first[3], A_o=d.A_o, v_min=d.v_min, F_s=d.F_s,
-        F_d=d.F_d, damping=damping, h=h, x_hi=d.L_o - d.x_L0, x_lo=d.x_L0,
+        ''', acting=True, p3=d.segment_first[3], A_o=d.A_o, v_min=d.v_min, F_s=F_s,
+        F_d=F_d, seal=seal, damping=damping, h=h, x_hi=d.L_o - d.x_L0, x_lo=d.x_L0,
         A_o_over_h=d.A_o / h)
 
 

@@ -56,6 +56,7 @@ class Derived:
     F_d: float
     v_min: float
     c_L: float
+    mu_seal: float  # seal friction per unit of hydraulic force across the piston, 1
     # reeds and ports (§3.6-3.7)
     omega_r: float
     zeta_r: float
@@ -180,7 +181,7 @@ def derive(p):
         A_o=A_o, L_o=p.cylinder_length, x_L0=p.dead_length,
         stroke=p.cylinder_length - 2.0 * p.dead_length, m_L0=p.shaft_mass,
         F_s=p.static_friction, F_d=p.dynamic_friction, v_min=p.stiction_velocity,
-        c_L=p.viscous_friction,
+        c_L=p.viscous_friction, mu_seal=p.seal_friction_coefficient,
         omega_r=_reed_frequency(p), zeta_r=p.reed_damping, r_min=p.reed_min_opening,
         P_open=p.reed_open_pressure, A_port=A_port, L_port=p.port_length,
         L_port_out=p.discharge_inertance_length, A_t=A_t, L_t=p.tube_length,

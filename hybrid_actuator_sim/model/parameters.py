@@ -97,6 +97,9 @@ class ActuatorParameters:
     stiction_velocity: float = _p(1e-3, 'm/s', 'v_min', 'Karnopp stick velocity band')
     viscous_friction: float = _p(0.0, 'N s/m', 'c_L', 'viscous friction coefficient',
                                  low_open=False)
+    seal_friction_coefficient: float = _p(
+        0.0, '1', 'mu_seal', 'share of the hydraulic force across the piston seal that it '
+        'adds to F_s and F_d (MODEL.md §7.3 candidate; 0: none)', high=0.9, low_open=False)
     # §3.7-3.9 lines, ports, accumulator
     port_diameter: float = _p(0.15 * INCH, 'm', 'D_port', 'reed port diameter')
     port_length: float = _p(0.5 * INCH, 'm', 'L_port', 'reed port length')

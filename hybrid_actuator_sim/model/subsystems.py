@@ -80,9 +80,14 @@ def shaft(v_L, P_h, P_l1, F_ext, m_L, d):
 
     ``F = (P_h - P_l1) A_o - F_ext``; while |v_L| < v_min the friction cancels F up to
     +-F_s (zero acceleration, velocity kept as in the original), else it is F_d sign(v_L).
+    A lip seal pressed by the pressure across it (``mu_seal`` > 0) adds mu_seal |F_p| to
+    both, F_p = (P_h - P_l1) A_o the hydraulic force.
     """
-    F = (P_h - P_l1) * d.A_o - F_ext
-    F_f = np.where(np.abs(v_L) < d.v_min, np.clip(F, -d.F_s, d.F_s), d.F_d * np.sign(v_L))
+    F_p = (P_h - P_l1) * d.A_o
+    F = F_p - F_ext
+    F_seal = d.mu_seal * np.abs(F_p)
+    F_s, F_d = d.F_s + F_seal, d.F_d + F_seal
+    F_f = np.where(np.abs(v_L) < d.v_min, np.clip(F, -F_s, F_s), F_d * np.sign(v_L))
     return (F - F_f - d.c_L * v_L) / (d.m_L0 + m_L)
 
 
