@@ -3,7 +3,8 @@ What each candidate mechanism does to the PMN-PT hardware description's residual
 
 The one description (``pmn_pt_hardware``) misses the 300 V / 400 V ratio and the blocked
 force (README, "Hardware presets"). MODEL.md §7.3 lists candidates: an amplifier current
-limit, preload, seat leakage. Each is applied on top of the fitted set, one at a time, and
+limit, preload, seat leakage; a seal whose friction grows with the pressure across it
+(``seal_friction_coefficient``). Each is applied on top of the fitted set, one at a time, and
 the four anchors the fit uses are re-run at their measured frequency (no refit):
 
 - 400 V, 300 psi, 800 Hz, no load (measured 330.2 mm/s);
@@ -41,6 +42,8 @@ CANDIDATES = [
     ('shaft mass x 3', {'shaft_mass': ('x', 3.0)}, Faults()),
     ('accumulator gas x 10 stiffer', {'gas_stiffness_ratio': ('x', 10.0)}, Faults()),
     ('stack preload spring 1 MN/m', {'preload_stiffness': 1e6}, Faults()),
+    ('stack modulus x 0.5 (soft path)', {'active_modulus': ('x', 0.5)}, Faults()),
+    ('stack modulus x 0.25', {'active_modulus': ('x', 0.25)}, Faults()),
     ('piston seal leak 0.5 mm', {}, Faults(piston_leak_diameter=0.5e-3)),
     ('piston seal leak 0.8 mm', {}, Faults(piston_leak_diameter=0.8e-3)),
     ('piston seal leak 1.2 mm', {}, Faults(piston_leak_diameter=1.2e-3)),
@@ -49,6 +52,9 @@ CANDIDATES = [
     ('intake reed seat leak 0.6 mm', {},
      Faults(intake_reed='leaky', reed_leak_diameter=0.6e-3)),
     ('amplifier limited to 0.8', {}, Faults(amplifier='limited', amplifier_limit=0.8)),
+    ('pressed seal, mu 0.3', {'seal_friction_coefficient': 0.3}, Faults()),
+    ('pressed seal, mu 0.5', {'seal_friction_coefficient': 0.5}, Faults()),
+    ('pressed seal, mu 0.7', {'seal_friction_coefficient': 0.7}, Faults()),
 ]
 
 

@@ -17,38 +17,38 @@ from hybrid_actuator_sim.analysis.hardware import ANCHORS, HARDWARE_PRESETS, anc
 from hybrid_actuator_sim.model import load_preset
 from hybrid_actuator_sim.model.parameters import INPUT_FIELDS, amplifier_overrides
 
-_RATIO = ('the model is sub-linear in amplitude: its 300 V / 400 V ratio is 0.87 against '
+_RATIO = ('the model is sub-linear in amplitude: its 300 V / 400 V ratio is 0.84 against '
           "the prototype's 0.68, and no candidate mechanism brings it below 0.82 without "
           'losing another anchor (benchmarks/hardware_mechanisms.py)')
-_FLAT = ('the PMN-PT curves are flat, within 3 % over 600-850 Hz (400 V) and 550-800 Hz '
-         '(300 V), both with their maximum near 690 Hz: the model does not move the peak '
+_FLAT = ('the PMN-PT curves are flat, within 3 % over 600-800 Hz (400 V) and 550-750 Hz '
+         '(300 V), with their maxima near 690 and 660 Hz: the model does not move the peak '
          'with the voltage as the table does (the text says it "remains almost unchanged")')
 _BROAD = ('the curve is broad and its maximum sits where the joint fit left it, not where '
           'the one measured condition puts it: the fit places the velocities')
-_STALL = ('the model holds 2-6x the stall pressure the prototypes did; only a leak at '
-          'pressure lowers it (a 1.2 mm piston-seal leak: PMN-PT 79 N) and it costs the '
-          'no-load peaks (benchmarks/hardware_mechanisms.py)')
+_STALL = ('the model holds 2-25x the stall force the prototypes did. A seal pressed by the '
+          'pressure across it (pmn_pt_hardware: mu 0.29) takes PMN-PT from 185 to 122 N; a '
+          'leak at pressure lowers it too (1.2 mm: 79 N) but costs the no-load peaks; the '
+          'Terfenol-D load lines are nearly flat from 1.4 to 8.2 kg '
+          '(benchmarks/hardware_mechanisms.py)')
 #: (preset, condition, quantity) -> why the one description misses it (README, "Hardware
 #: presets": the mechanisms tried and what each did to the residuals).
 KNOWN_MISSES = {
-    ('pmn_pt_hardware', '400 V, 300 psi', 'velocity'): _RATIO,
     ('pmn_pt_hardware', '300 V, 300 psi', 'velocity'): _RATIO,
     ('pmn_pt_hardware', '400 V, 300 psi', 'frequency_hz'): _FLAT,
-    ('pmn_pt_hardware', '300 V, 300 psi', 'frequency_hz'): _FLAT,
     ('pmn_pt_hardware', '400 V, 200 psi, 0.54 kg fixture', 'force'): _STALL,
     ('pmn_pt_hardware', '400 V, 100 psi', 'trend_hz'): (
         'the trend has the right direction (the 100 psi peak is below the 300 psi one) but '
-        'sits at 340 Hz, 160 Hz below the measured 500-600 Hz'),
+        'sits at 363 Hz, 137 Hz below the measured 500-600 Hz'),
     ('terfenol_51mm_hardware', 'LVC623, 100 psi', 'frequency_hz'): (
         'the LVC623 curve has a local peak of 72 mm/s at 300 Hz and rises on to 92 mm/s at '
         '700-750 Hz'),
     ('terfenol_51mm_hardware', 'LVC5050, 200 psi', 'frequency_hz'): _BROAD,
-    ('terfenol_51mm_hardware', 'LVC623, 100 psi', 'force'): _STALL,
+    ('terfenol_51mm_hardware', 'LVC5050, 200 psi', 'force'): _STALL,
     ('terfenol_102mm_hardware', 'LVC623, 100 psi', 'frequency_hz'): _BROAD,
     ('terfenol_102mm_hardware', 'LVC5050, 200 psi', 'velocity'): (
         '+11.7 %: the joint fit trades it against the LVC623 peak, -8.8 %'),
     ('terfenol_102mm_hardware', 'LVC5050, 200 psi', 'frequency_hz'): _BROAD,
-    ('terfenol_102mm_hardware', 'LVC623, 100 psi', 'force'): _STALL,
+    ('terfenol_102mm_hardware', 'LVC5050, 200 psi', 'force'): _STALL,
 }
 
 

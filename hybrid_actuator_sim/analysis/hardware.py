@@ -8,8 +8,8 @@ pressure a working input (entrained air, MODEL.md §7.3) and the amplifier swapp
 
 - a peak: the steady no-load (or fixture-loaded) velocity over frequency, its maximum and
   where it sits (targets ±10 % and ±75 Hz);
-- a blocked force: the load line through two hung masses at the condition, extrapolated
-  to zero velocity (MODEL.md §6; target ±15 %);
+- a blocked force: the least-squares load line through the test's hung masses at the
+  condition, extrapolated to zero velocity (MODEL.md §6; target ±15 %);
 - a bias trend: the peak frequency at a lower bias, below the one at the test bias and
   within 100 Hz of the measured band.
 
@@ -80,16 +80,22 @@ _PMN_300 = Condition('400 V, 300 psi', 1.0, _BIAS[300])
 _PMN_FIXTURE = Condition('400 V, 200 psi, 0.54 kg fixture', 1.0, _BIAS[200], 0.54)
 
 
-def _terfenol(rod, f623, v623, f5050, v5050):
+#: The graduated weights of the Terfenol-D load tests [kg] (dissertation §2.4.2).
+TERFENOL_LOADS_KG = (1.4, 2.5, 3.6, 5.9, 8.2)
+
+
+def _terfenol(rod, f623, v623, f5050, v5050, f_load):
     lvc623 = Condition('LVC623, 100 psi', 1.0, _BIAS[100], amplifier=f'terfenol_{rod}_lvc623')
+    lvc5050 = Condition('LVC5050, 200 psi', 1.0, _BIAS[200], amplifier=f'terfenol_{rod}_lvc5050')
     return [
         Anchor('peak', lvc623, v623, f623,
                note='measured at 50 and 100 psi; the model at 100 psi'),
-        Anchor('peak', Condition('LVC5050, 200 psi', 1.0, _BIAS[200],
-                                 amplifier=f'terfenol_{rod}_lvc5050'), v5050, f5050,
+        Anchor('peak', lvc5050, v5050, f5050,
                note='measured at 100 and 200 psi; the model at 200 psi'),
-        Anchor('blocked', lvc623, force_n=89.0, frequency_hz=f623, loads_kg=(0.0, 4.5362),
-               note='hung masses 1.4-8.2 kg; the model with LVC623 at 100 psi at its peak'),
+        Anchor('blocked', lvc5050, force_n=89.0, frequency_hz=f_load, loads_kg=TERFENOL_LOADS_KG,
+               note=f'the load tests: LVC5050, the line through the five hung masses at '
+                    f'{f_load:g} Hz (Figures 2.14-2.15); their bias is not given, the model '
+                    'at 200 psi'),
     ]
 
 
@@ -106,8 +112,8 @@ ANCHORS = {
                above='400 V, 300 psi',
                note='peak at 500-600 Hz at 100 psi, 600-800 Hz at 300 psi'),
     ],
-    'terfenol_51mm_hardware': _terfenol('51mm', 325.0, 0.084, 500.0, 0.098),
-    'terfenol_102mm_hardware': _terfenol('102mm', 350.0, 0.088, 525.0, 0.090),
+    'terfenol_51mm_hardware': _terfenol('51mm', 325.0, 0.084, 500.0, 0.098, 350.0),
+    'terfenol_102mm_hardware': _terfenol('102mm', 350.0, 0.088, 525.0, 0.090, 525.0),
 }
 HARDWARE_PRESETS = tuple(ANCHORS)
 
