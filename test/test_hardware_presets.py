@@ -27,7 +27,7 @@ _BROAD = ('the curve is broad and its maximum sits where the joint fit left it, 
           'the one measured condition puts it: the fit places the velocities')
 _STALL = ('the model holds 2-25x the stall force the prototypes did. A seal pressed by the '
           'pressure across it (pmn_pt_hardware: mu 0.29) takes PMN-PT from 185 to 122 N; a '
-          'leak at pressure lowers it too (1.2 mm: 79 N) but costs the no-load peaks; the '
+          'leak at pressure lowers it too (1.2 mm: 59 N) but costs the no-load peaks; the '
           'Terfenol-D load lines are nearly flat from 1.4 to 8.2 kg '
           '(benchmarks/hardware_mechanisms.py)')
 #: (preset, condition, quantity) -> why the one description misses it (README, "Hardware
