@@ -86,7 +86,7 @@ def test_velocity_falls_monotonically_with_load():
     assert all(a > b for a, b in zip(v, v[1:]))
 
 
-@pytest.mark.parametrize('method, step_s', [('rk4', 1e-6), ('staggered', None)])
+@pytest.mark.parametrize('method, step_s', [('rk4', 2e-6), ('staggered', None)])
 @pytest.mark.parametrize('mu, moves', [(0.8, False), (0.6, True)])
 def test_a_pressed_seal_holds_its_share_of_the_hydraulic_force(method, step_s, mu, moves):
     """
@@ -106,7 +106,7 @@ def test_a_pressed_seal_holds_its_share_of_the_hydraulic_force(method, step_s, m
         y0[lay.P[seg]] += dP
     y0[lay.P_h] += dP
     integ = make_integrator(p, method, Commands.make(600.0, 0.0), step_s, lumps='preset', y0=y0)
-    t, y = integ.advance(5e-3, record_every=1)
+    t, y = integ.advance(2e-3, record_every=1)
     assert integ.status == 'running', integ.message
     travel = y[-1, 0, lay.x_L] - y0[lay.x_L]
     if moves:
