@@ -17,9 +17,10 @@ from hybrid_actuator_sim.analysis.hardware import ANCHORS, HARDWARE_PRESETS, anc
 from hybrid_actuator_sim.model import load_preset
 from hybrid_actuator_sim.model.parameters import INPUT_FIELDS, amplifier_overrides
 
-_RATIO = ('the model is sub-linear in amplitude: its 300 V / 400 V ratio is 0.84 against '
-          "the prototype's 0.68, and no candidate mechanism brings it below 0.82 without "
-          'losing another anchor (benchmarks/hardware_mechanisms.py)')
+_RATIO = ('the 300 V peak: the model delivers 0.97 of the ideal displacement flow at 300 V, '
+          '600 Hz, where the prototype delivered 0.87 (and 0.63 against 0.72 at 400 V, '
+          '800 Hz); its peak ratio is 0.84 against 0.68, and no candidate mechanism brings '
+          'it below 0.82 without losing another anchor (benchmarks/hardware_mechanisms.py)')
 _FLAT = ('the PMN-PT curves are flat, within 3 % over 600-800 Hz (400 V) and 550-750 Hz '
          '(300 V), with their maxima near 690 and 660 Hz: the model does not move the peak '
          'with the voltage as the table does (the text says it "remains almost unchanged")')
