@@ -32,15 +32,11 @@ from ros_helpers import BIN, REPO, running  # noqa: E402
 
 KILL_AT_S = 6.0  # after the node starts: the first recorder has matched and is recording
 SECOND_S = 14.0  # how long the second recorder records
-_VARIABLES = ('FASTDDS_DEFAULT_PROFILES_FILE', 'HYBRID_ACTUATOR_SIM_PATIENT_SHM')
 
 
-def trial(folder, arm, env, kill=True):
-    """Run one trial; return the joint_states the second recorder holds."""
+def trial(folder, arm, kill=True):
+    """Run one trial in the environment as it is; return the second recorder's joint_states."""
     folder = tempfile.mkdtemp(dir=folder)  # a recorder refuses to overwrite a log
-    for name in _VARIABLES:
-        os.environ.pop(name, None)
-    os.environ.update(env)
     recorder = os.path.join(BIN, 'recorder_node')
     with running(os.path.join(BIN, 'actuator_node'), '--params-file',
                  os.path.join(REPO, 'config', 'actuator.yaml'),
@@ -74,7 +70,10 @@ def main(argv=None):
                 '30s': {'HYBRID_ACTUATOR_SIM_PATIENT_SHM': '1'}}
         for k in range(args.trials):
             for arm, env in arms.items():
-                n = trial(folder, arm, env, kill=arm != 'clean')
+                for name in (name for other in arms.values() for name in other):
+                    os.environ.pop(name, None)  # only this arm's choice is in force
+                os.environ.update(env)
+                n = trial(folder, arm, kill=arm != 'clean')
                 print(f'{arm:8} trial {k + 1}: the second recorder holds {n} joint_states',
                       flush=True)
     return 0
