@@ -22,6 +22,9 @@
       amplitude: 0.0          # fraction of the rated drive
     load:
       mass: 0.0               # kg, hung load
-    # Any physical parameter can be overridden here, e.g.
-    # physics:
-    #   reed_damping: 0.71
+    # Any physical parameter can be overridden here.
+    physics:
+      # A stuck shaft stays put, as hardware does: MODEL.md §3.5's original keeps a
+      # stuck shaft's small velocity, and it creeps to a stop with the drive off
+      # (README, "A stuck shaft is held"). 'original' restores it.
+      stick_model: hold

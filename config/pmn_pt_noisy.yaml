@@ -31,6 +31,9 @@
       manifold_pressure: {type: gaussian_quantized, stddev: 8750.0, precision: 1709.0}
       return_pressure: {type: gaussian_quantized, stddev: 8750.0, precision: 1709.0}
       accumulator_pressure: {type: gaussian_quantized, stddev: 8750.0, precision: 1709.0}
-    # Any physical parameter can be overridden here, e.g.
-    # physics:
-    #   reed_damping: 0.71
+    # Any physical parameter can be overridden here.
+    physics:
+      # A stuck shaft stays put, as hardware does: MODEL.md §3.5's original keeps a
+      # stuck shaft's small velocity, and it creeps to a stop with the drive off
+      # (README, "A stuck shaft is held"). 'original' restores it.
+      stick_model: hold

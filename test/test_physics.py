@@ -6,6 +6,7 @@ import pytest
 from hybrid_actuator_sim.analysis import run_sweep
 from hybrid_actuator_sim.integrators import make_integrator
 from hybrid_actuator_sim.model import Commands, derive, initial_state, input_gains, load_preset
+from hybrid_actuator_sim.simulator import ActuatorSimulator
 
 from conftest import ONE_LUMP, simulate
 
@@ -113,3 +114,63 @@ def test_a_pressed_seal_holds_its_share_of_the_hydraulic_force(method, step_s, m
         assert travel > 1e-6
     else:
         assert abs(travel) < 1e-9
+
+
+@pytest.mark.parametrize('method, step_s', [('rk4', 2e-6), ('staggered', None)])
+@pytest.mark.parametrize('stick_model', ['original', 'hold'])
+def test_a_stuck_shaft_creeps_in_the_original_and_stays_put_when_held(method, step_s,
+                                                                      stick_model):
+    """
+    MODEL.md §3.5's band: with |v_L| < v_min and |F| <= F_s the acceleration is zero.
+
+    Drive off, every volume at the rest pressure (F = 0), the shaft at mid-stroke moving at
+    v0 = v_min / 2. The original keeps v0: the friction cancels F, and F stays far inside
+    +-F_s (the pump's reeds, which need no preload, pass the oil the driving side draws at a
+    few hundred Pa: F_p about 0.04 N against F_s = 13.4 N). So it creeps on, x = v0 t, as
+    it does with the drive switched off after pumping. With ``stick_model: hold`` the
+    stuck shaft is at rest after its first step: it moves at most v0 h.
+    """
+    p = load_preset('pmn_pt', **ONE_LUMP, stick_model=stick_model)
+    d = derive(p)
+    lay = d.layout
+    y0 = initial_state(d)
+    v0, duration = 0.5 * d.v_min, 0.02
+    y0[lay.x_L] = d.x_L0 + 0.5 * d.stroke
+    y0[lay.v_L] = v0
+    integ = make_integrator(p, method, Commands.make(600.0, 0.0), step_s, lumps='preset', y0=y0)
+    t, y = integ.advance(duration, record_every=1)
+    assert integ.status == 'running', integ.message
+    travel = y[-1, 0, lay.x_L] - y0[lay.x_L]
+    if stick_model == 'original':
+        assert travel == pytest.approx(v0 * t[-1], rel=1e-3)
+    else:
+        assert 0.0 <= travel <= v0 * integ.h * (1 + 1e-9)
+        assert y[-1, 0, lay.v_L] == 0.0
+
+
+def test_with_the_drive_switched_off_a_held_shaft_stays_where_it_stopped():
+    """
+    The node's configs run ``stick_model: hold``: pump, switch off, and the shaft stays.
+
+    600 Hz full drive for 0.15 s (the shaft mid-stroke, moving at about 20 mm/s), then the
+    drive off with the return valve shut, through the simulator the node runs. Friction
+    (F_d = 4.5 N on 0.07 kg) stops the shaft within milliseconds, and F_s holds it: over
+    the next 10 s it must not move at all. The original reading of the band (previous
+    test) creeps here at 0.8 mm/s all the way to the far stop.
+    """
+    sim = ActuatorSimulator(load_preset('pmn_pt', stick_model='hold'))
+    sim.set_frequency(600.0)
+    sim.set_amplitude(1.0)
+    for _ in range(150):
+        sim.tick()
+    moving = sim.outputs().shaft_velocity
+    sim.set_amplitude(0.0)
+    sim.set_frequency(0.0)
+    for _ in range(100):
+        sim.tick()
+    stopped = sim.outputs().shaft_position
+    for _ in range(10000):
+        sim.tick()
+    assert abs(moving) > 5 * sim.derived.v_min
+    assert sim.outputs().shaft_position == stopped
+    assert sim.outputs().shaft_velocity == 0.0

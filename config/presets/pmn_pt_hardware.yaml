@@ -105,6 +105,7 @@ provenance:
     (raise --max-evaluations)'
   - 'the residual did not improve: the chosen parameters do not move the model towards the data'
 parameters:
+  stick_model: hold              # a stuck shaft stays put (README, "A stuck shaft is held")
   free_strain: 0.001475
   chamber_length: 0.00254
   bias_pressure: 2068500.0

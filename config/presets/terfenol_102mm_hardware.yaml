@@ -76,6 +76,7 @@ provenance:
     residual: 0.04603451668090974
   warnings: []
 parameters:
+  stick_model: hold              # a stuck shaft stays put (README, "A stuck shaft is held")
   bias_pressure: 689500.0
   realtime_step: 5.0e-06
   air_fraction: 0.04114840803259752

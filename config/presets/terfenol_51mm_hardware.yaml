@@ -79,6 +79,7 @@ provenance:
     (raise --max-evaluations)'
   - 'the residual did not improve: the chosen parameters do not move the model towards the data'
 parameters:
+  stick_model: hold              # a stuck shaft stays put (README, "A stuck shaft is held")
   bias_pressure: 689500.0
   realtime_step: 5.0e-06
   air_fraction: 0.009308049848829153

@@ -539,6 +539,11 @@ def _shaft(d, h):
     """
     damping = Code(f' - {_lit(d.c_L)} * v_L' if d.c_L else '')  # c_L v_L, when there is one
     F_s, F_d, seal = d.F_s, d.F_d, Code('')
+    hold = fragment(
+        '''
+        else:  # stuck, and stick_model 'hold': the shaft is held at rest
+            v_L = 0.0
+        ''') if d.stick_hold else Code('')
     if d.mu_seal:  # §7.3 candidate: the seal's friction grows with the force across it
         F_s, F_d = Code(f'({_lit(d.F_s)} + F_seal)'), Code(f'({_lit(d.F_d)} + F_seal)')
         seal = fragment('F_seal = {mu} * abs(F_p)', mu=d.mu_seal)
@@ -553,6 +558,7 @@ def _shaft(d, h):
                 v_L += inv_mass * (F - {F_s}{damping})
             elif F < -{F_s}:
                 v_L += inv_mass * (F + {F_s}{damping})
+            {hold}
         else:
             F_f = {F_d} if v_L > 0.0 else -{F_d}
             v_new = v_L + inv_mass * (F - F_f{damping})
@@ -572,7 +578,7 @@ def _shaft(d, h):
             v_L = 0.0
         q_in = {A_o_over_h} * (x_new - x_L)  # the displacement flow of this step
         ''', acting=True, p3=d.segment_first[3], A_o=d.A_o, v_min=d.v_min, F_s=F_s,
-        F_d=F_d, seal=seal, damping=damping, h=h, x_hi=d.L_o - d.x_L0, x_lo=d.x_L0,
+        F_d=F_d, seal=seal, hold=hold, damping=damping, h=h, x_hi=d.L_o - d.x_L0, x_lo=d.x_L0,
         A_o_over_h=d.A_o / h)
 
 

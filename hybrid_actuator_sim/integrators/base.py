@@ -210,7 +210,7 @@ class FixedStepIntegrator:
         held = held_commands(self.y, phase_end, self.commands.amplitude, self._G_ac,
                              self._G_dc, self.d, c_v=self.valve_opening, spool=self.spool)
         y = self._step_impl(self.y, self.h, held)
-        apply_constraints(y, self.d)
+        apply_constraints(y, self.d, self._F_ext)
         self.y = y
         c = self.commands.return_valve
         self.valve_opening = c + (self.valve_opening - c) * self._valve_decay

@@ -57,6 +57,7 @@ class Derived:
     v_min: float
     c_L: float
     mu_seal: float  # seal friction per unit of hydraulic force across the piston, 1
+    stick_hold: bool  # a stuck shaft is held at rest (stick_model 'hold'), else it creeps
     # reeds and ports (§3.6-3.7)
     omega_r: float
     zeta_r: float
@@ -182,6 +183,7 @@ def derive(p):
         stroke=p.cylinder_length - 2.0 * p.dead_length, m_L0=p.shaft_mass,
         F_s=p.static_friction, F_d=p.dynamic_friction, v_min=p.stiction_velocity,
         c_L=p.viscous_friction, mu_seal=p.seal_friction_coefficient,
+        stick_hold=p.stick_model == 'hold',
         omega_r=_reed_frequency(p), zeta_r=p.reed_damping, r_min=p.reed_min_opening,
         P_open=p.reed_open_pressure, A_port=A_port, L_port=p.port_length,
         L_port_out=p.discharge_inertance_length, A_t=A_t, L_t=p.tube_length,

@@ -123,7 +123,7 @@ def rhs(y, held, F_ext, m_L, d):
     return dy
 
 
-def apply_constraints(y, d):
+def apply_constraints(y, d, F_ext=0.0):
     """
     Apply MODEL.md §5's post-step clamps to ``y`` in place, in the reference order.
 
@@ -132,8 +132,16 @@ def apply_constraints(y, d):
     2. Reed openings clipped to [0, 1].
     3. A reed at or below r_min is shut: its port flow is set to zero.
     4. A reed rate pushing past a limit is zeroed.
+
+    With ``stick_model: hold`` a stuck shaft (:func:`subsystems.stuck`, under the external
+    force ``F_ext`` [N]) is first held at rest, v_L = 0.
     """
     lay = d.layout
+    if d.stick_hold:
+        P_h, P_l1 = (np.maximum(y[..., i], d.P_floor)  # acting pressures, as rhs sees them
+                     for i in (lay.P_h, lay.P_lines.start + d.segment_first[3]))
+        held = sub.stuck(y[..., lay.v_L], P_h, P_l1, F_ext, d)
+        y[..., lay.v_L] = np.where(held, 0.0, y[..., lay.v_L])
     x_L = y[..., lay.x_L]
     lo, hi = d.x_L0, d.L_o - d.x_L0
     at_stop = (x_L <= lo) | (x_L >= hi)

@@ -17,6 +17,7 @@ __all__ = [
     'INCH',
     'INPUT_FIELDS',
     'PSI',
+    'STICK_MODELS',
     'LBF',
     'parameter_info',
     'preset_names',
@@ -33,6 +34,8 @@ PSI = 6895.0  # Pa, as in the original code
 LBF = 0.454 * 9.81  # N, as in the original code
 
 _INF = math.inf
+#: The Karnopp band's two readings (MODEL.md §3.5): the original's, and a stuck shaft held.
+STICK_MODELS = ('original', 'hold')
 
 
 def _p(default, unit, symbol, description, low=0.0, high=_INF, low_open=True, kind=float):
@@ -97,6 +100,10 @@ class ActuatorParameters:
     stiction_velocity: float = _p(1e-3, 'm/s', 'v_min', 'Karnopp stick velocity band')
     viscous_friction: float = _p(0.0, 'N s/m', 'c_L', 'viscous friction coefficient',
                                  low_open=False)
+    stick_model: str = _p('original', '', 'stick', "the Karnopp band (MODEL.md §3.5): "
+                          "'original' keeps a stuck shaft's velocity, as the original code "
+                          "(below v_min it creeps on with no friction); 'hold' holds a stuck "
+                          'shaft at rest, v_L = 0', kind=str)
     seal_friction_coefficient: float = _p(
         0.0, '1', 'mu_seal', 'share of the hydraulic force across the piston seal that it '
         'adds to F_s and F_d (MODEL.md §7.3 candidate; 0: none)', high=0.9, low_open=False)
@@ -197,6 +204,9 @@ class ActuatorParameters:
         if self.input_model not in ('polynomial', 'second_order'):
             raise ValueError(f"input_model = {self.input_model!r}: allowed 'polynomial' or "
                              "'second_order'")
+        if self.stick_model not in STICK_MODELS:
+            raise ValueError(f'stick_model = {self.stick_model!r}: allowed '
+                             f"{' or '.join(repr(m) for m in STICK_MODELS)}")
         if self.rod_diameter >= self.cylinder_bore:
             raise ValueError(f'rod_diameter = {self.rod_diameter} m: must be below '
                              f'cylinder_bore = {self.cylinder_bore} m')

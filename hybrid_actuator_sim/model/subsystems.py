@@ -16,7 +16,9 @@ __all__ = [
     'pump_piston',
     'chamber',
     'driving_side',
+    'shaft_forces',
     'shaft',
+    'stuck',
     'reed_command',
     'reed',
     'discharge_flow',
@@ -74,21 +76,43 @@ def driving_side(P_h, x_L, v_L, Q_h, d):
     return d.oil.modulus(P_h) * (Q_h - d.A_o * v_L) / (d.A_o * x_L)
 
 
+def shaft_forces(P_h, P_l1, F_ext, d):
+    """
+    Return (F, F_s, F_d) on the output shaft [N] (MODEL.md §3.5).
+
+    ``F = (P_h - P_l1) A_o - F_ext``. A lip seal pressed by the pressure across it
+    (``mu_seal`` > 0) adds mu_seal |F_p| to the static and dynamic friction, F_p =
+    (P_h - P_l1) A_o the hydraulic force.
+    """
+    F_p = (P_h - P_l1) * d.A_o
+    F_seal = d.mu_seal * np.abs(F_p)
+    return F_p - F_ext, d.F_s + F_seal, d.F_d + F_seal
+
+
 def shaft(v_L, P_h, P_l1, F_ext, m_L, d):
     """
     Return dv_L/dt of the output shaft with Karnopp stiction (MODEL.md §3.5).
 
-    ``F = (P_h - P_l1) A_o - F_ext``; while |v_L| < v_min the friction cancels F up to
-    +-F_s (zero acceleration, velocity kept as in the original), else it is F_d sign(v_L).
-    A lip seal pressed by the pressure across it (``mu_seal`` > 0) adds mu_seal |F_p| to
-    both, F_p = (P_h - P_l1) A_o the hydraulic force.
+    While |v_L| < v_min the friction cancels F up to +-F_s (zero acceleration, velocity
+    kept as in the original; :func:`stuck` is what ``stick_model: hold`` zeroes after the
+    step), else it is F_d sign(v_L) (:func:`shaft_forces`).
     """
-    F_p = (P_h - P_l1) * d.A_o
-    F = F_p - F_ext
-    F_seal = d.mu_seal * np.abs(F_p)
-    F_s, F_d = d.F_s + F_seal, d.F_d + F_seal
+    F, F_s, F_d = shaft_forces(P_h, P_l1, F_ext, d)
     F_f = np.where(np.abs(v_L) < d.v_min, np.clip(F, -F_s, F_s), F_d * np.sign(v_L))
     return (F - F_f - d.c_L * v_L) / (d.m_L0 + m_L)
+
+
+def stuck(v_L, P_h, P_l1, F_ext, d):
+    """
+    Return where the shaft is stuck: inside the Karnopp band with |F| <= F_s (§3.5).
+
+    There the friction holds the shaft. The original keeps its small velocity, so a shaft
+    that entered the band moving creeps on with no friction at all, up to v_min for as
+    long as F stays inside +-F_s: with the drive off it runs to a stop. ``stick_model:
+    hold`` sets v_L = 0 there after each step.
+    """
+    F, F_s, _ = shaft_forces(P_h, P_l1, F_ext, d)
+    return (np.abs(v_L) < d.v_min) & (np.abs(F) <= F_s)
 
 
 def reed_command(dP, d):
