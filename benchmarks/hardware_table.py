@@ -75,6 +75,7 @@ def main(argv=None):
     ap.add_argument('presets', nargs='*', default=list(HARDWARE_PRESETS))
     ap.add_argument('--plots', default=DOCS, help='folder for hardware_<prototype>.png')
     args = ap.parse_args(argv)
+    os.makedirs(args.plots, exist_ok=True)  # before the first (slow) preset, not after it
     print('| preset | anchor | condition | measured | model | error | within target |')
     print('|---|---|---|---|---|---|---|')
     misses = 0
