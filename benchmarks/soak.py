@@ -4,19 +4,23 @@ Soak: minutes of simulated time in the states a controller leaves the actuator i
 For every shipped preset (or those given) and every case of
 ``hybrid_actuator_sim.analysis.soak.CASES`` (parked at the far stop under full drive,
 pushed back to the retracted stop, pushed and pulled above the blocked force, a seeded
-random command sequence), ROS-free and as fast as the kernel runs. Prints the oil
-mass-balance error, the lowest acting pressure against the cavitation floor, the peak and
-settled driving-side pressure against the bound (what the case's commands can lead to:
-the sealed-chamber pressure, a held load's lift-off, a stepped load's peak) and the
-rating, the pump piston's drift and whether everything stayed finite. Usage::
+random command sequence that ends at rest), ROS-free and as fast as the kernel runs.
+Prints the oil mass-balance error, the lowest acting pressure against the cavitation
+floor, the peak and settled driving-side pressure against the bound (what the case's
+commands can lead to: the sealed-chamber pressure, a held load's lift-off, a stepped
+load's peak) and the rating, the pump piston's and the shaft's drift and whether
+everything stayed finite.
+Usage::
 
     python benchmarks/soak.py [SECONDS] [PRESET ...] [--jobs N] [--cases a,b]
 
 Default: 600 s per case, every shipped preset, one process per core. Targets: mass balance
 within 1e-6; nothing below the floor; P_h settled at or below the bound and its drift
-within 1 % of it; a case that ends at rest back at the rest pressure
-(``rest_equilibrium``) within 1 % of that bound; the piston drift under 1 um; everything
-finite.
+within 1 % of it; a case that ends at rest (the retracted case, and the random sequence
+for its last quarter) back at the rest pressure (``rest_equilibrium``) within 1 % of that
+bound; the pump piston's and the shaft's drift under 1 um; everything finite. Drifts are
+between the two halves of the final state: the last two quarters, or the random
+sequence's last two eighths.
 """
 
 import argparse
@@ -53,7 +57,8 @@ def main(argv=None):
     print(f'{"preset":34} {"case":22} {"mass bal.":>10} {"min P":>8} {"floor":>8} '
           f'{"peak P_h":>8} {"settled":>8} {"equil.":>8} {"bound":>8} {"rating":>7} '
           f'{"drift P_h":>9} '
-          f'{"x_p drift":>9} {"ok":>3} {"RTF":>5}   [pressures MPa]')
+          f'{"x_p drift":>9} {"x_L drift":>9} {"rest off":>9} {"ok":>3} {"RTF":>5}   '
+          '[pressures MPa; rest off: settled less equil., Pa]')
     worst = 0.0
     with ProcessPoolExecutor(args.jobs) as pool:
         for preset, r in pool.map(_one, jobs):
@@ -64,6 +69,8 @@ def main(argv=None):
                   f'{r["equilibrium"] / 1e6:8.3f} '
                   f'{r["pressure_bound"] / 1e6:8.3f} {r["rating"] / 1e6:7.2f} '
                   f'{r["P_h_drift"] / 1e6:9.5f} {r["piston_drift"] * 1e6:8.3f}u '
+                  f'{r["shaft_drift"] * 1e6:8.3f}u '
+                  f'{r["P_h_settled"] - r["equilibrium"]:9.3g} '
                   f'{"yes" if r["finite"] else "NO":>3} '
                   f'{r["duration_s"] / r["wall_s"]:5.2f}', flush=True)
     print(f'worst mass-balance error: {worst:.2e}')

@@ -37,6 +37,9 @@ DRIVE_HZ = 600.0
 #: The largest pushing load of each case that pushes, as a fraction of the blocked force.
 PUSH_FRACTION = {'retracted_stop_pushed': 0.5, 'push_above_blocked': 2.0,
                  'random_commands': 0.8}
+#: Where each case's final state begins, as a fraction of its duration (default 0.5): its
+#: settling is judged over the two halves of the rest of the run.
+SETTLE_FROM = {'random_commands': 0.75}
 
 
 def sealed_chamber_pressure(d, frequency_hz, amplitude, P_start=0.0):
@@ -142,16 +145,21 @@ def _timeline(case, d, duration_s, seed):
         # side and the tube cavitate, the column separates, and the stop then holds.
         return [(0.0, dict(drive, force=-d.P_rated * d.A_o))]
     if case == 'random_commands':
+        # Random commands, then at rest for the last quarter (drive off, no load, valve
+        # open): whatever the sequence did, the oil must be back at P_b, the pump piston
+        # and the shaft where the rest leaves them, and still (rest_equilibrium).
         rng = np.random.default_rng(seed)
         events, t = [], 0.0
-        while t < duration_s:
+        at_rest = SETTLE_FROM[case] * duration_s
+        while t < at_rest:
             events.append((t, dict(frequency=float(rng.choice([0.0, 200.0, 400.0, 600.0,
                                                                800.0, 1000.0])),
                                    amplitude=float(rng.uniform(0.0, 1.0)),
                                    force=float(rng.uniform(-push, push)),
                                    return_valve=float(rng.choice([0.0, 0.0, 0.3, 1.0])))))
             t += float(rng.uniform(0.2, 2.0))
-        return events
+        return events + [(at_rest, dict(frequency=0.0, amplitude=0.0, force=0.0,
+                                        return_valve=1.0))]
     raise ValueError(f'case = {case!r}: allowed {", ".join(CASES)}')
 
 
@@ -180,15 +188,17 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
     [Pa] (the largest ``_event_bound`` of the case's commands: what each can lead to
     from the state it was given in),
     ``equilibrium`` [Pa] (:func:`rest_equilibrium`, NaN where the pump holds the state),
-    ``P_h_settled`` and ``P_acc_settled`` [Pa] (means over the last quarter),
-    ``P_h_drift`` [Pa] (last quarter's mean less the third quarter's), ``piston_drift`` [m]
-    (the same for x_p), ``finite``, ``healthy`` and ``wall_s``.
+    ``P_h_settled`` and ``P_acc_settled`` [Pa] (means over the last settling window: the
+    last quarter, or the last eighth where the final state begins at 3/4, SETTLE_FROM),
+    ``P_h_drift`` [Pa] (that mean less the window's before it), ``piston_drift`` and
+    ``shaft_drift`` [m] (the same for x_p and x_L), ``finite``, ``healthy`` and ``wall_s``.
     """
     sim = ActuatorSimulator(params, trace_rate_hz=trace_rate_hz)
     events = _timeline(case, sim.derived, duration_s, seed)
     n_ticks = int(round(duration_s / sim.tick_s))
-    quarter = n_ticks // 4
-    sums = {'P_h': [0.0, 0.0], 'P_acc': [0.0, 0.0], 'x_p': [0.0, 0.0]}  # 3rd, last quarter
+    start = int(round(SETTLE_FROM.get(case, 0.5) * n_ticks))
+    half = (n_ticks - start) // 2  # the settling windows: [start, start + half), the rest
+    sums = {'P_h': [0.0, 0.0], 'P_acc': [0.0, 0.0], 'x_p': [0.0, 0.0], 'x_L': [0.0, 0.0]}
     min_p, peak_h, finite = math.inf, -math.inf, True
     tic = time.perf_counter()
     k_event = 0
@@ -205,14 +215,15 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
             finite &= bool(np.all(np.isfinite(rows)))
             min_p = min(min_p, float(pressures.min()))
             peak_h = max(peak_h, float(rows[:, 4].max()))
-        window = (k - 2 * quarter) // quarter  # 0: third quarter, 1: last
+        window = (k - start) // half  # 0: the first settling window, 1: the last
         if window in (0, 1):
             out = sim.outputs()
             sums['P_h'][window] += out.P_h
             sums['P_acc'][window] += out.P_acc
             sums['x_p'][window] += out.piston_position
+            sums['x_L'][window] += out.shaft_position
     wall = time.perf_counter() - tic
-    mean = {key: [v / max(quarter, 1) for v in pair] for key, pair in sums.items()}
+    mean = {key: [v / max(half, 1) for v in pair] for key, pair in sums.items()}
     d = sim.derived
     return dict(
         case=case, duration_s=duration_s, mass_balance_error=sim.mass_balance_error,
@@ -220,7 +231,8 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
         pressure_bound=bound,
         equilibrium=rest_equilibrium(case, d), P_h_settled=mean['P_h'][1],
         P_acc_settled=mean['P_acc'][1], P_h_drift=mean['P_h'][1] - mean['P_h'][0],
-        piston_drift=mean['x_p'][1] - mean['x_p'][0], finite=finite and sim.healthy,
+        piston_drift=mean['x_p'][1] - mean['x_p'][0],
+        shaft_drift=mean['x_L'][1] - mean['x_L'][0], finite=finite and sim.healthy,
         healthy=sim.healthy, wall_s=wall)
 
 
@@ -228,9 +240,11 @@ def rest_equilibrium(case, d):
     """
     Return the pressure [Pa] every volume settles at in a case that ends at rest (else NaN).
 
-    ``retracted_stop_pushed`` ends with the drive off (no voltage: the stack is back at its
-    rest length), the return valve open and the shaft on the retracted stop. That is the
-    geometry of the rest state (MODEL.md §3.10), with one pressure P everywhere (the valve
+    ``retracted_stop_pushed`` and ``random_commands`` end with the drive off (no voltage:
+    the stack is back at its rest length), no load and the return valve open, the shaft on
+    the retracted stop or where it stopped: the two sides of the output piston hold
+    A_o L_o between them wherever it is. That is the geometry of the rest state (MODEL.md
+    §3.10), with one pressure P everywhere (the valve
     joins the driving side to the accumulator, the reeds open for any pressure difference,
     the piston sits at its static balance). The oil is what it was at rest, so
     sum V_i D(P) + A_acc^2 P / K_acc = sum V_i D(P_b): with D rising in P and the
@@ -241,7 +255,7 @@ def rest_equilibrium(case, d):
     reed balance instead, where the discharge reed passes no net oil over a cycle: the
     drift criterion, bounded by :func:`sealed_chamber_pressure`.
     """
-    return d.P_b if case == 'retracted_stop_pushed' else math.nan
+    return d.P_b if case in ('retracted_stop_pushed', 'random_commands') else math.nan
 
 
 def stop_equilibrium(params, stop, step_s=None, lumps='realtime', duration_s=1.0,
