@@ -14,13 +14,21 @@ the four anchors the fit uses are re-run at their measured frequency (no refit):
 
 It prints each residual, the 300 V / 400 V ratio (measured 0.677) and the blocked force of
 the load line through the last two. Leaks and the amplifier limit are the real-time
-method's faults (docs/FAULTS.md) used as mechanisms. Usage::
+method's faults (docs/FAULTS.md) used as mechanisms.
+
+For a Terfenol-D hardware preset it runs that preset's whole anchor table instead
+(``analysis.hardware.anchor_table``: each amplifier's peak and its frequency over the
+frequency grid, the blocked force through the five hung masses), for TERFENOL_CANDIDATES.
+Both rods stalled at the same 89 N, and the dissertation built the second prototype with
+"improved seals to reduce leakage": a leak across the output piston is the candidate there.
+Usage::
 
     python benchmarks/hardware_mechanisms.py [PRESET]
 """
 
 import sys
 
+from hybrid_actuator_sim.analysis.hardware import anchor_table
 from hybrid_actuator_sim.analysis.metrics import blocked_force, steady_velocity
 from hybrid_actuator_sim.integrators import make_integrator
 from hybrid_actuator_sim.model import Commands, load_preset
@@ -58,6 +66,36 @@ CANDIDATES = [
 ]
 
 
+#: label -> faults, on a Terfenol-D hardware description (its whole anchor table)
+TERFENOL_CANDIDATES = [
+    ('the fitted set', Faults()),
+    ('piston seal leak 0.6 mm', Faults(piston_leak_diameter=0.6e-3)),
+    ('piston seal leak 1.0 mm', Faults(piston_leak_diameter=1.0e-3)),
+    ('piston seal leak 1.3 mm', Faults(piston_leak_diameter=1.3e-3)),
+    ('piston seal leak 1.5 mm', Faults(piston_leak_diameter=1.5e-3)),
+    ('discharge reed seat leak 0.3 mm', Faults(discharge_reed='leaky',
+                                               reed_leak_diameter=0.3e-3)),
+]
+
+
+def terfenol_main(preset):
+    """Print the anchor table's errors for each of TERFENOL_CANDIDATES on ``preset``."""
+    header = None
+    for label, faults in TERFENOL_CANDIDATES:
+        rows, _ = anchor_table(preset, faults=faults)
+        if header is None:
+            what = {'velocity': 'v', 'frequency_hz': 'f', 'force': 'F_block'}
+            header = [f'{r["anchor"].condition.label.split(",")[0]} {what[r["quantity"]]}'
+                      for r in rows]
+            print(f'{preset}: errors against MODEL.md §6 (velocity and force relative, '
+                  'frequency in Hz); * outside the target')
+            print(f'{"mechanism":34} ' + ' '.join(f'{h:>15}' for h in header))
+        cells = [(f'{r["error"]:+.1%}' if r['quantity'] != 'frequency_hz'
+                  else f'{r["error"]:+.0f} Hz') + ('' if r['ok'] else '*') for r in rows]
+        print(f'{label:34} ' + ' '.join(f'{c:>15}' for c in cells), flush=True)
+    return 0
+
+
 def velocity(params, faults, f, amplitude, bias, load_kg, cycles=30):
     """Return the steady velocity [m/s] from rest (as the calibration fits it)."""
     integ = make_integrator(params.with_overrides(bias_pressure=bias), 'staggered',
@@ -70,6 +108,8 @@ def velocity(params, faults, f, amplitude, bias, load_kg, cycles=30):
 
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0].startswith('terfenol'):
+        return terfenol_main(argv[0])
     base = load_preset(argv[0] if argv else 'pmn_pt_hardware')
     print(f'{"mechanism":34} {"400V":>7} {"300V":>7} {"fixture":>7} {"3.2 kg":>7} '
           f'{"ratio":>6} {"F_block":>8}   [residuals against MODEL.md §6]')

@@ -269,13 +269,15 @@ def _amplifier(row, line, path):
     return name
 
 
-def _run(params, f, a, m, F, cycles, bias=math.nan, amplifier=''):
+def _run(params, f, a, m, F, cycles, bias=math.nan, amplifier='', faults=None):
     """Return (steady velocity [m/s], peak manifold pressure [Pa]) of one run from rest."""
     if math.isfinite(bias):
         params = params.with_overrides(bias_pressure=bias)
     if amplifier:
         params = params.with_overrides(**amplifier_overrides(amplifier))
     integ = make_integrator(params, 'staggered', Commands.make(f, a, m, F))
+    if faults is not None and faults.active():
+        integ.set_faults(faults)
     d = integ.d
     t, y = integ.advance(cycles / f, record_every=1)
     if integ.status != 'running':
@@ -284,11 +286,15 @@ def _run(params, f, a, m, F, cycles, bias=math.nan, amplifier=''):
     return v, float(y[:, 0, d.layout.P_h].max())
 
 
-def simulate_point(params, point, cycles=30):
-    """Return (steady velocity [m/s], peak manifold pressure [Pa]) at a measured point."""
+def simulate_point(params, point, cycles=30, faults=None):
+    """
+    Return (steady velocity [m/s], peak manifold pressure [Pa]) at a measured point.
+
+    ``faults`` (a Faults, optional) runs it with physical faults set: a mechanism to try.
+    """
     return run_point(PointRun(params, point.frequency_hz, point.amplitude, point.load_kg,
                               point.force_n, cycles, bias_pressure_pa=point.bias_pressure_pa,
-                              amplifier=point.amplifier))
+                              amplifier=point.amplifier, faults=faults))
 
 
 @dataclass(frozen=True)
@@ -304,6 +310,7 @@ class PointRun:
     trial: str = ''  # the fitted values of this trial, for an error message
     bias_pressure_pa: float = math.nan  # the test's bias; NaN: the set's own
     amplifier: str = ''  # the test's amplifier: a preset's input model; '': the set's own
+    faults: object = None  # physical faults to run with (a Faults), if any
 
     def describe(self):
         """Name the run and the trial's parameters for an error message."""
@@ -317,7 +324,7 @@ class PointRun:
 def run_point(run):
     """Return (steady velocity [m/s], peak manifold pressure [Pa]) of a :class:`PointRun`."""
     return _run(run.params, run.frequency_hz, run.amplitude, run.load_kg, run.force_n,
-                run.cycles, run.bias_pressure_pa, run.amplifier)
+                run.cycles, run.bias_pressure_pa, run.amplifier, run.faults)
 
 
 def _point_runs(params, points, cycles, peak_delta_hz, trial=''):

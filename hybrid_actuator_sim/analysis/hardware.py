@@ -118,9 +118,9 @@ ANCHORS = {
 HARDWARE_PRESETS = tuple(ANCHORS)
 
 
-def velocity_curve(params, condition, frequencies_hz=FREQUENCIES_HZ, cycles=30):
+def velocity_curve(params, condition, frequencies_hz=FREQUENCIES_HZ, cycles=30, faults=None):
     """Return steady velocities [m/s] over ``frequencies_hz`` at ``condition``."""
-    return np.array([simulate_point(params, condition.point(f), cycles)[0]
+    return np.array([simulate_point(params, condition.point(f), cycles, faults)[0]
                      for f in frequencies_hz])
 
 
@@ -136,18 +136,22 @@ def _peak(frequencies, v):
     return v[i], frequencies[i]
 
 
-def _blocked(params, condition, frequency_hz, loads_kg, cycles=30):
+def _blocked(params, condition, frequency_hz, loads_kg, cycles=30, faults=None):
     """Return the blocked force [N]: the load line through the hung masses, at v = 0."""
-    v = [simulate_point(params, condition.point(frequency_hz, m), cycles)[0] for m in loads_kg]
+    v = [simulate_point(params, condition.point(frequency_hz, m), cycles, faults)[0]
+         for m in loads_kg]
     try:
         return blocked_force(loads_kg, v)
     except ValueError:  # the line does not fall with load: nothing blocks it
         return math.inf
 
 
-def anchor_table(preset, params=None):
+def anchor_table(preset, params=None, faults=None):
     """
     Return (rows, curves) for a hardware preset: each anchor measured against the model.
+
+    ``params`` replaces the preset's parameter set, and ``faults`` (a Faults) adds physical
+    faults to every run: both for trying a mechanism on the description.
 
     A row: ``anchor``, ``quantity`` ('velocity', 'frequency_hz', 'force' or 'trend_hz'),
     ``measured``, ``model``, ``error`` (relative for velocity and force, Hz otherwise) and
@@ -158,7 +162,7 @@ def anchor_table(preset, params=None):
 
     def curve(cond):
         if cond.label not in curves:
-            curves[cond.label] = velocity_curve(params, cond)
+            curves[cond.label] = velocity_curve(params, cond, faults=faults)
             peaks[cond.label] = _peak(np.array(FREQUENCIES_HZ), curves[cond.label])
         return peaks[cond.label]
 
@@ -175,7 +179,8 @@ def anchor_table(preset, params=None):
                 row(a, 'frequency_hz', a.frequency_hz, f, False)
         elif a.kind == 'blocked':
             f = a.frequency_hz if math.isfinite(a.frequency_hz) else curve(a.condition)[1]
-            row(a, 'force', a.force_n, _blocked(params, a.condition, f, a.loads_kg), True)
+            row(a, 'force', a.force_n,
+                _blocked(params, a.condition, f, a.loads_kg, faults=faults), True)
         else:  # trend: the peak in the band, and below the higher bias's peak
             f = curve(a.condition)[1]
             above = next(c for c in (b.condition for b in ANCHORS[preset])
