@@ -92,12 +92,22 @@ def reference(presets, refresh):
                          step_s=rk4_step_s(params), preset=name)
         results[name] = {str(r['frequency_hz']): [r['mean_velocity_m_s'],
                                                   r['peak_chamber_pressure_pa']] for r in rows}
-        # A preset's entries under older keys are stale: replaced by this one.
-        cached = {k: v for k, v in cached.items() if v['preset'] != name}
-        cached[key] = {'preset': name, 'figures': results[name]}
-        with open(CACHE, 'w', encoding='utf-8') as fh:
-            json.dump({'results': cached}, fh, indent=1)
+        _store(key, name, results[name])
     return results
+
+
+def _store(key, name, figures):
+    """Add one preset's reference to the cache file, read afresh (runs may overlap)."""
+    cache = {}
+    if os.path.exists(CACHE):
+        with open(CACHE, encoding='utf-8') as fh:
+            cache = json.load(fh).get('results', {})
+    # A preset's entries under older keys are stale: replaced by this one.
+    cache = {k: v for k, v in cache.items() if v.get('preset') != name}
+    cache[key] = {'preset': name, 'figures': figures}
+    with open(CACHE + '.tmp', 'w', encoding='utf-8') as fh:
+        json.dump({'results': cache}, fh, indent=1)
+    os.replace(CACHE + '.tmp', CACHE)
 
 
 def fast_run(run, f):
