@@ -241,10 +241,10 @@ def rest_equilibrium(case, d):
     Return the pressure [Pa] every volume settles at in a case that ends at rest (else NaN).
 
     ``retracted_stop_pushed`` and ``random_commands`` end with the drive off (no voltage:
-    the stack is back at its rest length), no load and the return valve open, the shaft on
-    the retracted stop or where it stopped: the two sides of the output piston hold
-    A_o L_o between them wherever it is. That is the geometry of the rest state (MODEL.md
-    §3.10), with one pressure P everywhere (the valve
+    the stack is back at its rest length), the return valve open and the shaft at rest: on
+    the retracted stop, which takes the pushing load, or with no load where it stopped. The
+    two sides of the output piston hold A_o L_o between them wherever it is. That is the
+    geometry of the rest state (MODEL.md §3.10), with one pressure P everywhere (the valve
     joins the driving side to the accumulator, the reeds open for any pressure difference,
     the piston sits at its static balance). The oil is what it was at rest, so
     sum V_i D(P) + A_acc^2 P / K_acc = sum V_i D(P_b): with D rising in P and the
