@@ -202,6 +202,8 @@ def main():
     parser.add_argument('-p', dest='node_params', action='append', default=[],
                         metavar='NAME:=VALUE', help='a further actuator_node parameter')
     args = parser.parse_args()
+    # A SIGTERM (a timeout, a kill) runs the finally blocks too, so no node is left behind.
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(128 + signal.SIGTERM))
     configs = args.configs or [os.path.join(REPO, 'config', 'actuator.yaml')]
     presets = preset_names() if args.presets is None else \
         [p for p in args.presets.split(',') if p]
