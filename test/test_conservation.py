@@ -61,10 +61,10 @@ def test_a_long_run_makes_no_oil_and_settles(soak_runs, preset, case):
       last two eighths of the random sequence, which ends at rest for its last quarter)
       the mean driving-side pressure moves by less than 1 % of the sealed-chamber
       pressure, and neither the pump piston nor the shaft drifts (their means move less
-      than 1 um). A case that ends at rest (drive off, no load, valve open) is back at the
-      rest pressure P_b, driving side and accumulator, within 10 Pa (``rest_equilibrium``:
-      the oil is what it was at rest; 10 Pa is 0.05 mm^3 of oil in pmn_pt's accumulator,
-      and both presets reach 0.02 Pa).
+      than 1 um). A case that ends at rest (drive off, valve open, the shaft still) is back
+      at the rest pressure P_b, driving side and accumulator, within 10 Pa
+      (``rest_equilibrium``: the oil is what it was at rest; 10 Pa is 0.05 mm^3 of oil in
+      pmn_pt's accumulator, and pmn_pt's cases reach 0.02 Pa).
     """
     r = soak_runs[preset, case]
     assert r['finite']
