@@ -17,7 +17,6 @@ __all__ = [
     'INCH',
     'INPUT_FIELDS',
     'PSI',
-    'STICK_MODELS',
     'LBF',
     'parameter_info',
     'preset_names',
@@ -34,15 +33,18 @@ PSI = 6895.0  # Pa, as in the original code
 LBF = 0.454 * 9.81  # N, as in the original code
 
 _INF = math.inf
-#: The Karnopp band's two readings (MODEL.md §3.5): the original's, and a stuck shaft held.
-STICK_MODELS = ('original', 'hold')
 
 
-def _p(default, unit, symbol, description, low=0.0, high=_INF, low_open=True, kind=float):
-    """Declare a parameter field with its unit, symbol and allowed range [low, high]."""
+def _p(default, unit, symbol, description, low=0.0, high=_INF, low_open=True, kind=float,
+       choices=()):
+    """
+    Declare a parameter field with its unit, symbol and allowed range [low, high].
+
+    A string field lists its allowed values in ``choices`` (empty: any string).
+    """
     return field(default=default, metadata={
         'unit': unit, 'symbol': symbol, 'description': description,
-        'low': low, 'high': high, 'low_open': low_open, 'kind': kind})
+        'low': low, 'high': high, 'low_open': low_open, 'kind': kind, 'choices': choices})
 
 
 @dataclass(frozen=True)
@@ -60,7 +62,8 @@ class ActuatorParameters:
     free_strain: float = _p(1200e-6, '1', 'eps_free', 'free strain at the rated drive')
     input_lag: float = _p(10e-6, 's', 'tau', 'time constant of the input first-order lag')
     input_model: str = _p('polynomial', '', 'G', "input response: 'polynomial' or "
-                          "'second_order'", kind=str)
+                          "'second_order'", kind=str,
+                          choices=('polynomial', 'second_order'))
     input_polynomial: tuple = _p(
         (7.831e-13, -1.179e-9, 4.972e-7, 4.297e-5, 0.9877), '1', 'G(f)',
         'input gain polynomial in f [Hz], highest power first (G_ac = G_dc)', kind=tuple)
@@ -103,7 +106,7 @@ class ActuatorParameters:
     stick_model: str = _p('original', '', 'stick', "the Karnopp band (MODEL.md §3.5): "
                           "'original' keeps a stuck shaft's velocity, as the original code "
                           "(below v_min it creeps on with no friction); 'hold' holds a stuck "
-                          'shaft at rest, v_L = 0', kind=str)
+                          'shaft at rest, v_L = 0', kind=str, choices=('original', 'hold'))
     seal_friction_coefficient: float = _p(
         0.0, '1', 'mu_seal', 'share of the hydraulic force across the piston seal that it '
         'adds to F_s and F_d (MODEL.md §7.3 candidate; 0: none)', high=0.9, low_open=False)
@@ -201,12 +204,6 @@ class ActuatorParameters:
     def __post_init__(self):
         for f in fields(self):
             _validate(f, getattr(self, f.name))
-        if self.input_model not in ('polynomial', 'second_order'):
-            raise ValueError(f"input_model = {self.input_model!r}: allowed 'polynomial' or "
-                             "'second_order'")
-        if self.stick_model not in STICK_MODELS:
-            raise ValueError(f'stick_model = {self.stick_model!r}: allowed '
-                             f"{' or '.join(repr(m) for m in STICK_MODELS)}")
         if self.rod_diameter >= self.cylinder_bore:
             raise ValueError(f'rod_diameter = {self.rod_diameter} m: must be below '
                              f'cylinder_bore = {self.cylinder_bore} m')
@@ -248,6 +245,9 @@ def _validate(f, value):
     if kind is str:
         if not isinstance(value, str):
             raise ValueError(f'{f.name} = {value!r}: must be a string')
+        if meta['choices'] and value not in meta['choices']:
+            raise ValueError(f'{f.name} = {value!r}: allowed '
+                             f"{' or '.join(repr(c) for c in meta['choices'])}")
         return
     if kind is tuple:
         if (not isinstance(value, tuple) or not value
