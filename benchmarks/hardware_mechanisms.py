@@ -28,10 +28,10 @@ Usage::
 
 import sys
 
-from hybrid_actuator_sim.analysis.hardware import anchor_table
-from hybrid_actuator_sim.analysis.metrics import blocked_force, steady_velocity
-from hybrid_actuator_sim.integrators import make_integrator
-from hybrid_actuator_sim.model import Commands, load_preset
+from hybrid_actuator_sim.analysis.calibration import MeasuredPoint, simulate_point
+from hybrid_actuator_sim.analysis.hardware import ANCHORS as HARDWARE_ANCHORS, anchor_table
+from hybrid_actuator_sim.analysis.metrics import blocked_force
+from hybrid_actuator_sim.model import load_preset
 from hybrid_actuator_sim.model.faults import Faults
 from hybrid_actuator_sim.model.parameters import PSI
 
@@ -97,19 +97,15 @@ def terfenol_main(preset):
 
 
 def velocity(params, faults, f, amplitude, bias, load_kg, cycles=30):
-    """Return the steady velocity [m/s] from rest (as the calibration fits it)."""
-    integ = make_integrator(params.with_overrides(bias_pressure=bias), 'staggered',
-                            Commands.make(f, amplitude, load_kg))
-    if faults.active():
-        integ.set_faults(faults)
-    t, y = integ.advance(cycles / f, record_every=1)
-    return steady_velocity(t, y[:, 0, integ.d.layout.x_L])
+    """Return the steady velocity [m/s] from rest, as the calibration fits it."""
+    point = MeasuredPoint(f, amplitude, 0.0, load_kg=load_kg, bias_pressure_pa=bias)
+    return simulate_point(params, point, cycles, faults)[0]
 
 
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
-    if argv and argv[0].startswith('terfenol'):
-        return terfenol_main(argv[0])
+    if argv and argv[0] in HARDWARE_ANCHORS and argv[0] != 'pmn_pt_hardware':
+        return terfenol_main(argv[0])  # a Terfenol-D description: its whole anchor table
     base = load_preset(argv[0] if argv else 'pmn_pt_hardware')
     print(f'{"mechanism":34} {"400V":>7} {"300V":>7} {"fixture":>7} {"3.2 kg":>7} '
           f'{"ratio":>6} {"F_block":>8}   [residuals against MODEL.md §6]')
