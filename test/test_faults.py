@@ -161,6 +161,33 @@ def test_a_piston_leak_lets_a_hung_load_sink_at_the_orifice_rate():
     assert abs(_sink(Faults())[0]) < 0.05 * abs(v)  # a sound seal holds the load
 
 
+def test_a_worn_seal_is_the_same_orifice_as_the_sets_piston_bypass():
+    """
+    The fault and ``piston_bypass_diameter`` are one orifice past the piston: areas add.
+
+    A worn seal of diameter a on a sound piston runs bit for bit as a set whose bypass is
+    a; a worn seal a on a bypass b as a bypass of sqrt(a^2 + b^2) (round-off apart), since
+    two orifices in parallel between the same volumes pass C_d (A_a + A_b) sqrt(2 dP/rho0).
+    """
+    def run(bypass, worn):
+        sim = ActuatorSimulator(load_preset('pmn_pt', piston_bypass_diameter=bypass))
+        sim.set_faults(Faults(piston_leak_diameter=worn))
+        sim.set_amplitude(1.0)
+        sim.set_frequency(600.0)
+        sim.set_load_mass(2.0)
+        states = []
+        for _ in range(100):
+            sim.tick()
+            states.append(sim.integrator.y[0].copy())
+        return np.vstack(states)
+
+    worn_only = run(0.0, 0.4e-3)
+    assert np.array_equal(worn_only, run(0.4e-3, 0.0))
+    both = run(0.3e-3, 0.4e-3)
+    assert np.allclose(both, run(0.5e-3, 0.0), rtol=1e-9, atol=1e-12)
+    assert not np.allclose(both, worn_only, rtol=1e-3)
+
+
 def test_a_leaky_discharge_reed_lets_the_load_sink_through_the_pump():
     """
     A leaky discharge reed lets the load sink through the pump.

@@ -470,7 +470,7 @@ def _fixed_lump_flows(d, h):
         ''', flows=Code(_acting(_lines(lines))))
 
 
-def _leak(q, G, diameter, d, h, stiffness):
+def _leak(q, G, gain, h, stiffness):
     """
     Return one §7.4 leak orifice's flow ``q`` [m^3/s] at the local dP, implicit in its ends.
 
@@ -483,17 +483,29 @@ def _leak(q, G, diameter, d, h, stiffness):
         '''
         {orifice}
         {q} /= 1.0 + {h} * {G} * ({stiffness})
-        ''', orifice=_orifice(q, G, Code('1.0'), orifice_gain(diameter, d.rho0),
-                              LEAK_TRANSITION_PA), q=q, G=G, h=h, stiffness=stiffness)
+        ''', orifice=_orifice(q, G, Code('1.0'), gain, LEAK_TRANSITION_PA), q=q, G=G,
+        h=h, stiffness=stiffness)
+
+
+def _piston_leak_gain(d, faults):
+    """
+    Return the orifice gain past the output piston: its bypass and a worn seal together.
+
+    The set's ``piston_bypass_diameter`` (§7.3 candidate) and the §7.4
+    fault's orifice lie in parallel between the same two volumes: their areas add.
+    """
+    worn = faults.piston_leak_diameter
+    return d.bp_gain + (orifice_gain(worn, d.rho0) if worn else 0.0)
 
 
 def _leaks(d, h, faults):
     """
-    §7.4 leaks (docs/FAULTS.md): past a chipped reed, or through a worn piston seal.
+    §7.4 leaks (docs/FAULTS.md): past a chipped reed, or past the output piston.
 
     A reed leak adds its mass flow to the reed's (m_out_d, m_in_d: what the drift moves),
     so the chamber, the port and the accumulator see it as they see the reed's. The piston
-    leak moves content from the driving side to the first driven-side lump.
+    leak (the set's bypass, a worn seal, or both) moves content from the driving side to
+    the first driven-side lump.
     """
     lines = []
     p0, p3 = d.segment_first[0], d.segment_first[3]
@@ -501,31 +513,34 @@ def _leaks(d, h, faults):
     if faults.discharge_reed == 'leaky':
         k_port = d.beta / (d.A_port * float(d.lump_length[p0]))
         lines += [fragment('dP = P_ch - P{p0}', acting=True, p0=p0),
-                  _leak('q_lo', 'G_lo', faults.reed_leak_diameter, d, h, k_ch + k_port),
+                  _leak('q_lo', 'G_lo', orifice_gain(faults.reed_leak_diameter, d.rho0), h,
+                        k_ch + k_port),
                   fragment('m_out_d += {rho0} * q_lo  # §7.4 past the leaky discharge reed',
                            rho0=d.rho0)]
     if faults.intake_reed == 'leaky':
         k_acc = d.K_acc / (d.A_acc * d.A_acc)
         lines += [fragment('dP = P_acc - P_ch', acting=True),
-                  _leak('q_li', 'G_li', faults.reed_leak_diameter, d, h, k_ch + k_acc),
+                  _leak('q_li', 'G_li', orifice_gain(faults.reed_leak_diameter, d.rho0), h,
+                        k_ch + k_acc),
                   fragment('m_in_d += {rho0} * q_li  # §7.4 past the leaky intake reed',
                            rho0=d.rho0)]
-    if faults.piston_leak_diameter:
+    piston_gain = _piston_leak_gain(d, faults)
+    if piston_gain:
         stiffness = Code(f'{_lit(d.beta / d.A_o)} / x_L + '
                          f'{_lit(d.beta * d.n_return / d.A_o)} / ({_lit(d.L_o)} - x_L)')
-        lines += [fragment('dP = P_h - P{p3}  # §7.4 through the worn piston seal',
+        lines += [fragment('dP = P_h - P{p3}  # past the output piston (bypass, worn seal)',
                            acting=True, p3=p3),
-                  _leak('q_pl', 'G_pl', faults.piston_leak_diameter, d, h, stiffness)]
+                  _leak('q_pl', 'G_pl', piston_gain, h, stiffness)]
     return _lines(lines)
 
 
 def _piston_leak_drift(d, h, faults):
     """Move the piston leak's content from the driving side to the first driven-side lump."""
-    if not faults.piston_leak_diameter:
+    if not _piston_leak_gain(d, faults):
         return Code('')
     return fragment(
         '''
-        D_h -= {h} * q_pl / ({A_o} * x_L)  # §7.4 the piston leak, out of the driving side
+        D_h -= {h} * q_pl / ({A_o} * x_L)  # the piston leak, out of the driving side
         D{p3} += {h} * q_pl / ({A_o} * L_ret)  # ... into the first driven-side lump
         ''', h=h, A_o=d.A_o, p3=d.segment_first[3])
 

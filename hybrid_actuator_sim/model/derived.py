@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 
+from .faults import LEAK_TRANSITION_PA, orifice_gain
 from .oil import oil_law
 from .parameters import ActuatorParameters
 from .state import StateLayout, layout_for
@@ -58,6 +59,8 @@ class Derived:
     c_L: float
     mu_seal: float  # seal friction per unit of hydraulic force across the piston, 1
     stick_hold: bool  # a stuck shaft is held at rest (stick_model 'hold'), else it creeps
+    bp_gain: float  # C_d A_bp sqrt(2/rho0) of the leakage past the output piston (0: none)
+    bp_p_cr: float  # its laminar-turbulent transition, Pa (a leak orifice's, §7.4)
     # reeds and ports (§3.6-3.7)
     omega_r: float
     zeta_r: float
@@ -184,6 +187,8 @@ def derive(p):
         F_s=p.static_friction, F_d=p.dynamic_friction, v_min=p.stiction_velocity,
         c_L=p.viscous_friction, mu_seal=p.seal_friction_coefficient,
         stick_hold=p.stick_model == 'hold',
+        bp_gain=orifice_gain(p.piston_bypass_diameter, p.oil_density),
+        bp_p_cr=LEAK_TRANSITION_PA,
         omega_r=_reed_frequency(p), zeta_r=p.reed_damping, r_min=p.reed_min_opening,
         P_open=p.reed_open_pressure, A_port=A_port, L_port=p.port_length,
         L_port_out=p.discharge_inertance_length, A_t=A_t, L_t=p.tube_length,

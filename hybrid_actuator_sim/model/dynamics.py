@@ -103,7 +103,12 @@ def rhs(y, held, F_ext, m_L, d):
     dy[..., lay.v_p] = sub.pump_piston(V, x_p, v_p, P_ch, d)  # §3.2
     dy[..., lay.P_ch] = sub.chamber(P_ch, x_p, v_p, m_out, m_in, d)  # §3.3
     Q_rv = sub.return_valve_flow(P_h, P_acc, held.c_v, d)  # §7.1 (0 while closed)
-    dy[..., lay.P_h] = sub.driving_side(P_h, x_L, v_L, Q_to_h - Q_rv, d)  # §3.4
+    Q_h = Q_to_h - Q_rv
+    Q_return = d.A_o * v_L  # the driven side's inflow: what the piston displaces ...
+    if d.bp_gain:  # ... and the leakage past it (§7.3 candidate)
+        Q_bp = sub.piston_bypass_flow(P_h, P[..., first[3]], d)
+        Q_h, Q_return = Q_h - Q_bp, Q_return + Q_bp
+    dy[..., lay.P_h] = sub.driving_side(P_h, x_L, v_L, Q_h, d)  # §3.4
     dy[..., lay.x_L] = v_L
     dy[..., lay.v_L] = sub.shaft(v_L, P_h, P[..., first[3]], F_ext, m_L, d)  # §3.5
     dy[..., lay.r_out] = rdot_out
@@ -112,7 +117,7 @@ def rhs(y, held, F_ext, m_L, d):
     dy[..., lay.rdot_in] = sub.reed(r_in, rdot_in, held.r_c_in, d)
     dy[..., lay.m_out] = sub.discharge_flow(m_out, r_out, P_ch, P_port1, d)  # §3.7
     dy[..., lay.m_in] = sub.intake_flow(m_in, r_in, P_acc, P_ch, d)
-    Q_in = (m_out / sub.density(P_port1, d), Q[..., last[0]], Q[..., last[1]], d.A_o * v_L)
+    Q_in = (m_out / sub.density(P_port1, d), Q[..., last[0]], Q[..., last[1]], Q_return)
     P_end = (P[..., first[1]], P[..., first[2]], exit_end, return_end)
     dy[..., lay.P_lines], dy[..., lay.Q_lines] = sub.line_lumps(
         P, Q, Q_in, P_end, d.L_o - x_L, d)  # §3.8

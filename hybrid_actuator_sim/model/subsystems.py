@@ -26,6 +26,7 @@ __all__ = [
     'line_lumps',
     'accumulator',
     'orifice_flow',
+    'piston_bypass_flow',
     'return_valve_flow',
     'spool_openings',
     'directional_valve_flows',
@@ -208,6 +209,18 @@ def return_valve_flow(P_h, P_acc, c_v, d):
     dP = P_h - P_acc.
     """
     return orifice_flow(d.rv_gain, c_v, P_h - P_acc, d.rv_p_cr)
+
+
+def piston_bypass_flow(P_h, P_l1, d):
+    """
+    Return the flow past the output piston Q_bp [m^3/s], driving side to driven side.
+
+    The §7.1 orifice law at the piston's bypass (``piston_bypass_diameter``), with a leak
+    orifice's transition pressure (§7.4): the seal leakage that stalls the Terfenol-D
+    prototype's shaft (README, "The Terfenol-D stall"). ``P_l1`` is the first driven-side
+    lump's pressure.
+    """
+    return orifice_flow(d.bp_gain, 1.0, P_h - P_l1, d.bp_p_cr)
 
 
 def spool_openings(spool):
