@@ -77,6 +77,8 @@ provenance:
   warnings: []
 parameters:
   stick_model: hold              # a stuck shaft stays put (README, "A stuck shaft is held")
+  piston_bypass_diameter: 1.45e-3  # the leak past the output piston, shared by both rods' pump: their
+                                  # 89 N stall (README, "The Terfenol-D stall")
   bias_pressure: 689500.0
   realtime_step: 5.0e-06
   air_fraction: 0.04114840803259752
