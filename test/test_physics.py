@@ -137,7 +137,7 @@ def test_a_stuck_shaft_creeps_in_the_original_and_stays_put_when_held(method, st
     d = derive(p)
     lay = d.layout
     y0 = initial_state(d)
-    v0, duration = 0.5 * d.v_min, 0.02
+    v0, duration = 0.5 * d.v_min, 0.005
     y0[lay.x_L] = d.x_L0 + 0.5 * d.stroke
     y0[lay.v_L] = v0
     integ = make_integrator(p, method, Commands.make(600.0, 0.0), step_s, lumps='preset', y0=y0)

@@ -61,20 +61,22 @@ def test_converges_to_rk4_with_the_same_lumps(pmn):
     assert fast[1] == pytest.approx(ref[1], rel=0.01)
 
 
-#: (preset, frequency [Hz], cycles from rest) where the real-time method meets RK4 at 1 us.
+#: (preset, frequency [Hz], cycles from rest, RK4 step [s]) where the real-time method meets
+#: RK4. RK4 at 2 us is within 0.13 % of its 1 us velocity on the first two (0.09 and 0.13 %),
+#: in half the time; the third, 0.75 % off at 2 us, keeps 1 us.
 AGREEMENT_CASES = [
-    ('pmn_pt',                600.0, 10),
-    ('terfenol_51mm_lvc623',  300.0, 6),
+    ('pmn_pt',                600.0, 10, 2e-6),
+    ('terfenol_51mm_lvc623',  300.0, 6, 2e-6),
     # 20 cycles from rest as in the benchmark: +0.3 % at 6.25 us, +1.1 % at 8 us.
-    ('terfenol_102mm_lvc623', 700.0, 20),
+    ('terfenol_102mm_lvc623', 700.0, 20, 1e-6),
 ]
 
 
 def agreement_figures(key):
-    """Return (mean velocity, peak chamber pressure) of ((name, f, cycles), method)."""
-    (name, f, cycles), method = key
+    """Return (mean velocity, peak chamber pressure) of ((name, f, cycles, h_rk4), method)."""
+    (name, f, cycles, h_rk4), method = key
     if method == 'rk4':
-        return figures(*simulate(load_preset(name), 'rk4', cycles / f, 1e-6, frequency_hz=f))
+        return figures(*simulate(load_preset(name), 'rk4', cycles / f, h_rk4, frequency_hz=f))
     h = step_of(name)
     return figures(*simulate(realtime(name, h), 'staggered', cycles / f, h, frequency_hz=f))
 

@@ -22,7 +22,7 @@ def _retract(method, step_s, lumps):
 
 @pytest.mark.parametrize('method, step_s, lumps', [
     ('staggered', 1e-5, 'realtime'),
-    ('rk4',       2e-6, 'preset'),
+    ('rk4',       5e-6, 'preset'),  # stable with the reeds shut: -0.1098 m/s, as staggered
 ])
 def test_open_valve_retracts_a_hung_load_at_the_orifice_rate(method, step_s, lumps):
     d, t, y = _retract(method, step_s, lumps)
