@@ -1,4 +1,6 @@
 # Written by hybrid-actuator-calibrate (see provenance); SI units.
+# 2026-12-21: piston_bypass_diameter was set by hand after that fit, under
+# "parameters" below (README, "The Terfenol-D stall"): the provenance is the fit's.
 name: terfenol_102mm_hardware
 description: >-
   One hardware description of the Terfenol-D pump (first prototype), 102 mm rod, with its
