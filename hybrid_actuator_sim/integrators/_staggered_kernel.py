@@ -472,12 +472,13 @@ def _fixed_lump_flows(d, h):
 
 def _leak(q, G, gain, h, stiffness):
     """
-    Return one §7.4 leak orifice's flow ``q`` [m^3/s] at the local dP, implicit in its ends.
+    Return one leak orifice's flow ``q`` [m^3/s] at the local dP, implicit in its ends.
 
-    The §7.1 orifice law, linearised about dP (slope G): the flow's own pressure change over
-    the step, h G (k1 + k2) q with k = dP/dV of each end volume (``stiffness``: a number,
-    or the text of one), is taken implicitly, so a leak into a small volume (a port lump)
-    stays stable at h.
+    A §7.4 fault's or the piston bypass's (``gain``: C_d A sqrt(2/rho0)). The §7.1 orifice
+    law, linearised about dP (slope G): the flow's own pressure change over the step,
+    h G (k1 + k2) q with k = dP/dV of each end volume (``stiffness``: a number, or the text
+    of one), is taken implicitly, so a leak into a small volume (a port lump) stays stable
+    at h.
     """
     return fragment(
         '''
@@ -491,8 +492,8 @@ def _piston_leak_gain(d, faults):
     """
     Return the orifice gain past the output piston: its bypass and a worn seal together.
 
-    The set's ``piston_bypass_diameter`` (§7.3 candidate) and the §7.4
-    fault's orifice lie in parallel between the same two volumes: their areas add.
+    The set's ``piston_bypass_diameter`` (a §7.3 candidate) and the §7.4 fault's orifice
+    lie in parallel between the same two volumes: their areas add.
     """
     worn = faults.piston_leak_diameter
     return d.bp_gain + (orifice_gain(worn, d.rho0) if worn else 0.0)
