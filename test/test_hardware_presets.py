@@ -26,11 +26,11 @@ _FLAT = ('the PMN-PT curves are flat, within 3 % over 600-800 Hz (400 V) and 550
          'with the voltage as the table does (the text says it "remains almost unchanged")')
 _BROAD = ('the curve is broad and its maximum sits where the joint fit left it, not where '
           'the one measured condition puts it: the fit places the velocities')
-_STALL = ('the model holds about twice the stall force the prototype did (122 against '
-          '62.7 N). A seal pressed by the pressure across it (mu 0.29) takes it from 185 N; a '
-          'leak past the piston lowers it too (1.2 mm: 59 N) but costs 17 points of the 400 V '
-          'peak without a refit; the second prototype was built with improved seals, so the '
-          'Terfenol-D pump\'s bypass is not carried over (benchmarks/hardware_mechanisms.py)')
+_STALL = ('the model holds 2-25x the stall force the prototypes did. A seal pressed by the '
+          'pressure across it (pmn_pt_hardware: mu 0.29) takes PMN-PT from 185 to 122 N; a '
+          'leak at pressure lowers it too (1.2 mm: 59 N) but costs the no-load peaks; the '
+          'Terfenol-D load lines are nearly flat from 1.4 to 8.2 kg '
+          '(benchmarks/hardware_mechanisms.py)')
 #: (preset, condition, quantity) -> why the one description misses it (README, "Hardware
 #: presets": the mechanisms tried and what each did to the residuals).
 KNOWN_MISSES = {
@@ -41,15 +41,15 @@ KNOWN_MISSES = {
         'the trend has the right direction (the 100 psi peak is below the 300 psi one) but '
         'sits at 363 Hz, 137 Hz below the measured 500-600 Hz'),
     ('terfenol_51mm_hardware', 'LVC623, 100 psi', 'frequency_hz'): (
-        'the LVC623 curve has a local peak of 67 mm/s at 350 Hz and rises on to 91 mm/s at '
-        '700 Hz'),
+        'the LVC623 curve has a local peak of 72 mm/s at 300 Hz and rises on to 92 mm/s at '
+        '700-750 Hz'),
     ('terfenol_51mm_hardware', 'LVC5050, 200 psi', 'frequency_hz'): _BROAD,
+    ('terfenol_51mm_hardware', 'LVC5050, 200 psi', 'force'): _STALL,
     ('terfenol_102mm_hardware', 'LVC623, 100 psi', 'frequency_hz'): _BROAD,
-    ('terfenol_102mm_hardware', 'LVC623, 100 psi', 'velocity'): (
-        '-12.4 %: the bypass the two rods share (1.45 mm, for their 89 N stall) costs this '
-        'rod 3.6 points of no-load flow, and the two amplifiers\' peaks err in opposite '
-        'directions (LVC5050 +7.8 %), so no common flow parameter wins it back'),
+    ('terfenol_102mm_hardware', 'LVC5050, 200 psi', 'velocity'): (
+        '+11.7 %: the joint fit trades it against the LVC623 peak, -8.8 %'),
     ('terfenol_102mm_hardware', 'LVC5050, 200 psi', 'frequency_hz'): _BROAD,
+    ('terfenol_102mm_hardware', 'LVC5050, 200 psi', 'force'): _STALL,
 }
 
 
