@@ -96,6 +96,29 @@ def test_agrees_with_rk4_within_the_real_time_tolerances(agreement_runs, case):
     assert fast[1] == pytest.approx(ref[1], rel=0.05)  # peak chamber pressure
 
 
+@pytest.mark.parametrize('frequency_hz', [100.0, 600.0])
+def test_a_stiff_piston_bypass_is_taken_at_the_steps_end_pressures(frequency_hz):
+    """
+    The 51 mm set's bypass (1.25 mm) evens its two sides out in about 2 us, under the step.
+
+    Its laminar conductance C_d A sqrt(2/rho0)/sqrt(p_cr) against the two end volumes'
+    stiffness beta_eff/V is a time constant of 2 us; the step is 5 us. Taken after the
+    step's other flows, at the pressures they left and with the ends' own beta_eff, the
+    real-time step agrees with the same method at 1 us (its lumps) within 2 % in mean
+    velocity from rest. Taken at the step's start with the rating's modulus, as the §7.4
+    leaks are, the 1.45 mm bypass of the first round was 19 % off at 100 Hz and 9 % at
+    600 Hz (26.7 against 22.5, 87.7 against 80.2 mm/s), converging at first order.
+    """
+    name = 'terfenol_51mm_hardware'
+    cycles = {100.0: 5, 600.0: 10}[frequency_hz]
+    h = step_of(name)
+    params = realtime(name, h)
+    assert params.piston_bypass_diameter == pytest.approx(1.25e-3)
+    v_rt, v_fine = (figures(*simulate(params, 'staggered', cycles / frequency_hz, step,
+                                      frequency_hz=frequency_hz))[0] for step in (h, 1e-6))
+    assert v_rt == pytest.approx(v_fine, rel=0.02)
+
+
 def _physical(d, y):
     lay = d.layout
     assert np.all(np.isfinite(y))

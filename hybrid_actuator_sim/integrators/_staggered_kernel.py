@@ -505,11 +505,11 @@ def _leaks(d, h, faults):
 
     A reed leak adds its mass flow to the reed's (m_out_d, m_in_d: what the drift moves),
     so the chamber, the port and the accumulator see it as they see the reed's. The piston
-    leak (the set's bypass, a worn seal, or both) moves content from the driving side to
-    the first driven-side lump.
+    leak (the set's bypass, a worn seal, or both) runs at the step's end instead
+    (:func:`_piston_leak_drift`).
     """
     lines = []
-    p0, p3 = d.segment_first[0], d.segment_first[3]
+    p0 = d.segment_first[0]
     k_ch = d.beta / d.V_ch
     if faults.discharge_reed == 'leaky':
         k_port = d.beta / (d.A_port * float(d.lump_length[p0]))
@@ -525,25 +525,42 @@ def _leaks(d, h, faults):
                         k_ch + k_acc),
                   fragment('m_in_d += {rho0} * q_li  # §7.4 past the leaky intake reed',
                            rho0=d.rho0)]
-    piston_gain = _piston_leak_gain(d, faults)
-    if piston_gain:
-        stiffness = Code(f'{_lit(d.beta / d.A_o)} / x_L + '
-                         f'{_lit(d.beta * d.n_return / d.A_o)} / ({_lit(d.L_o)} - x_L)')
-        lines += [fragment('dP = P_h - P{p3}  # past the output piston (bypass, worn seal)',
-                           acting=True, p3=p3),
-                  _leak('q_pl', 'G_pl', piston_gain, h, stiffness)]
     return _lines(lines)
 
 
 def _piston_leak_drift(d, h, faults):
-    """Move the piston leak's content from the driving side to the first driven-side lump."""
-    if not _piston_leak_gain(d, faults):
+    """
+    The leak past the output piston, at the step's end: after every other flow of the step.
+
+    A bypass of a millimetre evens out the driving side and the first driven-side lump in
+    about 2 us, shorter than the step. Taken from the step's start pressures, it would see
+    the pump's inflow, the displacement and the driven-side lump flow only one step late:
+    that lag stands across the piston as a pressure about h beta Q/V, as large as the
+    leak's own drop, and the shaft's force is wrong at first order. So the two pressures
+    are formed again from the contents those flows left, and the leak (implicit in its own
+    flow, ``_leak``) moves content between them: the shaft's next step sees the evened-out
+    difference.
+    """
+    gain = _piston_leak_gain(d, faults)
+    if not gain:
         return Code('')
+    # The two ends' stiffness dP/dV at their own pressures: with entrained air beta_eff is
+    # several times lower near the bias than at the rating, and a stiff leak passes
+    # dP / (h k) a step, so the rating's value would throttle it.
+    p3 = d.segment_first[3]
+    stiffness = Code(f'{d.oil.modulus_text("E_h")} / ({_lit(d.A_o)} * x_L) + '
+                     f'{d.oil.modulus_text(f"E{p3}")} * {_lit(d.n_return / d.A_o)} / '
+                     f'({_lit(d.L_o)} - x_L)')
     return fragment(
         '''
-        D_h -= {h} * q_pl / ({A_o} * x_L)  # the piston leak, out of the driving side
+        # Past the output piston (the set's bypass, a worn seal), at the step's end.
+        {end_pressures}
+        dP = E_h - E{p3}
+        {leak}
+        D_h -= {h} * q_pl / ({A_o} * x_L)  # out of the driving side ...
         D{p3} += {h} * q_pl / ({A_o} * L_ret)  # ... into the first driven-side lump
-        ''', h=h, A_o=d.A_o, p3=d.segment_first[3])
+        ''', end_pressures=_acting_from_content(['P_h', f'P{p3}'], d), p3=p3,
+        leak=_leak('q_pl', 'G_pl', gain, h, stiffness), h=h, A_o=d.A_o)
 
 
 def _shaft(d, h):

@@ -96,6 +96,10 @@ class PadeOil:
         """Return :meth:`pressure_lines`, for a content above the cavitation floor's."""
         return self.pressure_lines(target, content)
 
+    def modulus_text(self, pressure):
+        """Return the text of beta_eff at the pressure named ``pressure``: the constant."""
+        return _lit(self.beta)
+
     def density_series(self):
         """
         Return (s1, s2): rho0/rho(P) ~ 1 - s1 dp + s2 dp^2, dp = P - P_b.
@@ -204,6 +208,12 @@ class AeratedOil:
         return [f'u_oil = {_lit(self._v_b)} / {content} - {_lit(self._A0)}',
                 f'{target} = {_lit(2.0 * self._c)} / (u_oil + sqrt(u_oil * u_oil + '
                 f'{_lit(4.0 * self._k * self._c)})) - {_lit(P_ATM)}']
+
+    def modulus_text(self, pressure):
+        """Return the text of beta_eff at the pressure named ``pressure`` (:meth:`modulus`)."""
+        p = f'({pressure} + {_lit(P_ATM)})'
+        k, c = _lit(self._k), _lit(self._c)
+        return f'(({_lit(self._A0)} - {k} * {p}) * {p} + {c}) * {p} / ({k} * {p} * {p} + {c})'
 
     def density_series(self):
         """
