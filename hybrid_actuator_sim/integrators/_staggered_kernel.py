@@ -530,7 +530,7 @@ def _leaks(d, h, faults):
 
 def _piston_leak_drift(d, h, faults):
     """
-    The leak past the output piston, at the step's end: after every other flow of the step.
+    Take the leak past the output piston at the step's end, after every other flow.
 
     A bypass of a millimetre evens out the driving side and the first driven-side lump in
     about 2 us, shorter than the step. Taken from the step's start pressures, it would see
