@@ -26,11 +26,11 @@ _FLAT = ('the PMN-PT curves are flat, within 3 % over 600-800 Hz (400 V) and 550
          'with the voltage as the table does (the text says it "remains almost unchanged")')
 _BROAD = ('the curve is broad and its maximum sits where the joint fit left it, not where '
           'the one measured condition puts it: the fit places the velocities')
-_STALL = ('the model holds 2-25x the stall force the prototypes did. A seal pressed by the '
-          'pressure across it (pmn_pt_hardware: mu 0.29) takes PMN-PT from 185 to 122 N; a '
-          'leak at pressure lowers it too (1.2 mm: 59 N) but costs the no-load peaks; the '
-          'Terfenol-D load lines are nearly flat from 1.4 to 8.2 kg '
-          '(benchmarks/hardware_mechanisms.py)')
+_STALL = ('the model holds about twice the stall force the prototype did (122 against '
+          '62.7 N). A seal pressed by the pressure across it (mu 0.29) takes it from 185 N; a '
+          'leak past the piston lowers it too (1.2 mm: 59 N) but costs 17 points of the 400 V '
+          'peak, and a refit with the bypass free ends at 0.65 mm and still +65 %: the second '
+          'prototype was built with improved seals (benchmarks/hardware_mechanisms.py)')
 #: (preset, condition, quantity) -> why the one description misses it (README, "Hardware
 #: presets": the mechanisms tried and what each did to the residuals).
 KNOWN_MISSES = {
@@ -41,15 +41,15 @@ KNOWN_MISSES = {
         'the trend has the right direction (the 100 psi peak is below the 300 psi one) but '
         'sits at 363 Hz, 137 Hz below the measured 500-600 Hz'),
     ('terfenol_51mm_hardware', 'LVC623, 100 psi', 'frequency_hz'): (
-        'the LVC623 curve has a local peak of 72 mm/s at 300 Hz and rises on to 92 mm/s at '
-        '700-750 Hz'),
+        'the LVC623 curve has a local peak of 68 mm/s at 350 Hz and rises on to 91 mm/s at '
+        '700 Hz'),
     ('terfenol_51mm_hardware', 'LVC5050, 200 psi', 'frequency_hz'): _BROAD,
-    ('terfenol_51mm_hardware', 'LVC5050, 200 psi', 'force'): _STALL,
     ('terfenol_102mm_hardware', 'LVC623, 100 psi', 'frequency_hz'): _BROAD,
-    ('terfenol_102mm_hardware', 'LVC5050, 200 psi', 'velocity'): (
-        '+11.7 %: the joint fit trades it against the LVC623 peak, -8.8 %'),
+    ('terfenol_102mm_hardware', 'LVC623, 100 psi', 'velocity'): (
+        '-12.4 %: the bypass that gives this rod its 89 N stall (1.40 mm) costs it 3.6 '
+        'points of no-load flow, and its two amplifiers\' peaks err in opposite directions '
+        '(LVC5050 +6.3 %), so no common flow parameter wins it back'),
     ('terfenol_102mm_hardware', 'LVC5050, 200 psi', 'frequency_hz'): _BROAD,
-    ('terfenol_102mm_hardware', 'LVC5050, 200 psi', 'force'): _STALL,
 }
 
 

@@ -1,4 +1,6 @@
 # Written by hybrid-actuator-calibrate (see provenance); SI units.
+# 2026-12-21: piston_bypass_diameter was set by hand after that fit, under
+# "parameters" below (README, "The Terfenol-D stall"): the provenance is the fit's.
 name: terfenol_102mm_hardware
 description: >-
   One hardware description of the Terfenol-D pump (first prototype), 102 mm rod, with its
@@ -77,6 +79,8 @@ provenance:
   warnings: []
 parameters:
   stick_model: hold              # a stuck shaft stays put (README, "A stuck shaft is held")
+  piston_bypass_diameter: 1.40e-3  # the leak past the output piston: the 89 N stall
+                                 # (README, "The Terfenol-D stall")
   bias_pressure: 689500.0
   realtime_step: 5.0e-06
   air_fraction: 0.04114840803259752
