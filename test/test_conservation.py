@@ -143,8 +143,11 @@ def test_the_retracted_stops_pressure_spike_is_the_stepped_loads():
     The soak's peak (9.0 MPa, past the 6.9 MPa rating) is the trapped column's lossless
     overshoot from the state the load was stepped on in, to 1 %: the aerated oil's
     hardening spring, not a numerical artefact (a constant modulus would give 4.7 MPa).
+    Without the set's piston bypass, which lets part of the column through and so keeps the
+    peak below that lossless bound.
     """
-    r = run_case(load_preset('terfenol_102mm_hardware'), 'retracted_stop_pushed', 0.5)
+    params = load_preset('terfenol_102mm_hardware', piston_bypass_diameter=0.0)
+    r = run_case(params, 'retracted_stop_pushed', 0.5)
     assert r['pressure_bound'] > 8e6
     assert r['peak_P_h'] == pytest.approx(r['pressure_bound'], rel=0.01)
     assert abs(r['mass_balance_error']) < 1e-9

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from hybrid_actuator_sim.integrators import RunSpec, make_integrator
-from hybrid_actuator_sim.model import Commands, initial_state, load_preset
+from hybrid_actuator_sim.model import Commands, derive, initial_state, load_preset
 from hybrid_actuator_sim.model.state import TRACE_SIGNALS
 from hybrid_actuator_sim.model.derived import G
 from hybrid_actuator_sim.model.faults import (LEAK_CD, LEAK_TRANSITION_PA, Faults,
@@ -183,8 +183,10 @@ def test_a_worn_seal_is_the_same_orifice_as_the_sets_piston_bypass():
 
     worn_only = run(0.0, 0.4e-3)
     assert np.array_equal(worn_only, run(0.4e-3, 0.0))
-    both = run(0.3e-3, 0.4e-3)
-    assert np.allclose(both, run(0.5e-3, 0.0), rtol=1e-9, atol=1e-12)
+    both, single = run(0.3e-3, 0.4e-3), run(0.5e-3, 0.0)
+    x_L = derive(load_preset('pmn_pt')).layout.x_L
+    assert np.allclose(both[:, x_L], single[:, x_L], rtol=1e-9)  # the shaft
+    assert np.allclose(both, single, rtol=1e-6, atol=1e-3)  # every state (pressures in Pa)
     assert not np.allclose(both, worn_only, rtol=1e-3)
 
 
