@@ -48,7 +48,7 @@ KNOWN_MISSES = {
     ('terfenol_102mm_hardware', 'LVC623, 100 psi', 'velocity'): (
         '-12.4 %: the bypass that gives this rod its 89 N stall (1.40 mm) costs it 3.6 '
         'points of no-load flow, and its two amplifiers\' peaks err in opposite directions '
-        '(LVC5050 +6.2 %), so no common flow parameter wins it back'),
+        '(LVC5050 +6.3 %), so no common flow parameter wins it back'),
     ('terfenol_102mm_hardware', 'LVC5050, 200 psi', 'frequency_hz'): _BROAD,
 }
 

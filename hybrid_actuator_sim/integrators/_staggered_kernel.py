@@ -179,20 +179,9 @@ def _oil_volumes(d):
             + (['P_vp', 'P_vb'] if d.layout.has_directional_valve else []))
 
 
-def _carried(d, faults):
-    """
-    Return the pressure states a step carries into the next instead of forming them anew.
-
-    With a piston leak the step forms E_h and the first driven lump's E at its end
-    (:func:`_piston_leak_drift`), and moves them with the leak's content: the next step
-    starts from those, two square roots fewer.
-    """
-    return ['P_h', f'P{d.segment_first[3]}'] if _piston_leak_gain(d, faults) else []
-
-
-def _contents_to_pressures(d, h, faults):
+def _contents_to_pressures(d, h):
     """Start a step: the acting pressures E* (§5b) from the contents, and the accumulator's."""
-    fixed = [f'P{j}' for j in range(d.segment_first[3])] + _carried(d, faults)
+    fixed = [f'P{j}' for j in range(d.segment_first[3])]
     return fragment(
         '''
         # Pressures from the contents. Below the cavitation floor a content is short of
@@ -202,7 +191,7 @@ def _contents_to_pressures(d, h, faults):
         {fixed_lumps}
         ''', effective=_acting_from_content([n for n in _oil_volumes(d) if n not in fixed], d),
         acc=Code(_floored('P_acc', d.P_floor)),  # gas, not oil: it cannot run dry
-        fixed_lumps=_lines(_fixed_lump_effective(d, h, j) for j in range(d.segment_first[3])))
+        fixed_lumps=_lines(_fixed_lump_effective(d, h, j) for j in range(len(fixed))))
 
 
 def _fixed_lump_effective(d, h, j):
@@ -559,29 +548,19 @@ def _piston_leak_drift(d, h, faults):
     # several times lower near the bias than at the rating, and a stiff leak passes
     # dP / (h k) a step, so the rating's value would throttle it.
     p3 = d.segment_first[3]
-    stiffness = Code(f'beta_h / ({_lit(d.A_o)} * x_L) + beta_l * {_lit(d.n_return / d.A_o)} / '
+    stiffness = Code(f'{d.oil.modulus_text("E_h")} / ({_lit(d.A_o)} * x_L) + '
+                     f'{d.oil.modulus_text(f"E{p3}")} * {_lit(d.n_return / d.A_o)} / '
                      f'({_lit(d.L_o)} - x_L)')
     return fragment(
         '''
         # Past the output piston (the set's bypass, a worn seal), at the step's end.
         {end_pressures}
-        beta_h = {beta_h}
-        beta_l = {beta_l}
         dP = E_h - E{p3}
         {leak}
-        dD = {h} * q_pl / ({A_o} * x_L)  # out of the driving side ...
-        D_h -= dD
-        E_h -= beta_h * dD / D_h  # dP = beta dD / D: the next step starts here
-        if E_h < {floor}:
-            E_h = {floor}
-        dD = {h} * q_pl / ({A_o} * L_ret)  # ... into the first driven-side lump
-        D{p3} += dD
-        E{p3} += beta_l * dD / D{p3}
-        if E{p3} < {floor}:
-            E{p3} = {floor}
+        D_h -= {h} * q_pl / ({A_o} * x_L)  # out of the driving side ...
+        D{p3} += {h} * q_pl / ({A_o} * L_ret)  # ... into the first driven-side lump
         ''', end_pressures=_acting_from_content(['P_h', f'P{p3}'], d), p3=p3,
-        beta_h=Code(d.oil.modulus_text('E_h')), beta_l=Code(d.oil.modulus_text(f'E{p3}')),
-        leak=_leak('q_pl', 'G_pl', gain, h, stiffness), h=h, A_o=d.A_o, floor=d.P_floor)
+        leak=_leak('q_pl', 'G_pl', gain, h, stiffness), h=h, A_o=d.A_o)
 
 
 def _shaft(d, h):
@@ -989,7 +968,7 @@ def generate_kernel(d, h, reed_transition, faults=Faults()):
     state = Code(', '.join([f'P{j}' for j in range(n)] + [f'Q{j}' for j in range(n)]
                            + (['P_vp', 'P_vb'] if d.layout.has_directional_valve else [])))
     sections = [
-        _contents_to_pressures(d, h, faults), _held_commands(d, faults), _input_lag(d, h),
+        _contents_to_pressures(d, h), _held_commands(d, faults), _input_lag(d, h),
         _reeds(reed_transition, faults),
         _pump_piston(d, h), _discharge_port(d, h), _intake_path(d, h),
         _fixed_lump_flows(d, h), _leaks(d, h, faults), _shaft(d, h), _driven_side(d, h),
@@ -1013,7 +992,6 @@ def generate_kernel(d, h, reed_transition, faults=Faults()):
             try:
                 # Each volume's oil as its density ratio D = rho/rho0 (model/conservation.py).
                 {to_content}
-                {carried}
                 for k in range(1, n_steps + 1):
                     {step}
             except (OverflowError, ZeroDivisionError) as exc:
@@ -1027,7 +1005,6 @@ def generate_kernel(d, h, reed_transition, faults=Faults()):
                      r_out, rdot_out, r_in, rdot_in, {state}], phase, c_v, spool, k, ts, ys,
                     overflow)
         ''', state=state, to_content=_to_content(_oil_volumes(d), d), step=step,
-        carried=_acting_from_content(_carried(d, faults), d),
         from_content=_from_content(_oil_volumes(d), d)) + '\n'
     namespace = {'_sqrt': math.sqrt, '_cos': math.cos, '_ran_dry': _ran_dry}
     return source, namespace
