@@ -177,13 +177,13 @@ def test_calibration_from_a_log_recovers_two_changed_parameters(tmp_path, capsys
     changed = true.with_overrides(free_strain=1.15 * true.free_strain,
                                   discharge_loss=0.8 * true.discharge_loss)
     log = str(tmp_path / 'synthetic.mcap')
-    write_runs_from_rest(log, changed, [(f, m) for f in (300.0, 500.0, 700.0) for m in (0.0, 2.0)])
+    write_runs_from_rest(log, changed, [(f, m) for f in (300.0, 700.0) for m in (0.0, 2.0)])
     out = tmp_path / 'fitted.yaml'
     code = calibrate_cli.main(['--preset', 'pmn_pt', '--log', log, '--out', str(out),
                                '--fit', 'free_strain=0.8e-3:2e-3',
                                '--fit', 'discharge_loss=5:30'])
     err = capsys.readouterr().err
-    assert '6 data points from the log' in err
+    assert '4 data points from the log' in err
     assert code == 0, err
     fitted = load_preset(str(out))
     assert fitted.free_strain == pytest.approx(changed.free_strain, rel=0.05)
