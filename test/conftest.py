@@ -1,5 +1,6 @@
 """Shared helpers of the test suite: short runs of the model, ROS environment."""
 
+import math
 import multiprocessing
 import os
 from concurrent.futures import ProcessPoolExecutor
@@ -7,8 +8,9 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 import pytest
 
-from hybrid_actuator_sim.integrators import make_integrator
-from hybrid_actuator_sim.model import Commands, load_preset
+from hybrid_actuator_sim.integrators import RunSpec, make_integrator
+from hybrid_actuator_sim.model import Commands, initial_state, load_preset
+from hybrid_actuator_sim.model.faults import LEAK_CD, LEAK_TRANSITION_PA, Faults
 
 # ROS 2 tests talk over loopback only, on a domain of this run (ROS_NOTES.md).
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
@@ -20,6 +22,33 @@ LINT_PATHS = [os.path.join(REPO, p) for p in ('hybrid_actuator_sim', 'test', 'be
                                               'examples', 'launch', 'setup.py')]
 
 ONE_LUMP = dict(lumps_port=1, lumps_tube=1, lumps_exit=1, lumps_return=1)
+
+
+def sink(params, faults=Faults(), mass_kg=5.0, seconds=0.3):
+    """
+    Drive off, shaft mid-stroke, ``mass_kg`` hung: return (mean velocity [m/s], d).
+
+    The real-time method, over the last two thirds of the run: the load first settles on
+    the oil's compliance (a lightly damped ~75 Hz bounce of about a millimetre per second).
+    """
+    run = RunSpec.of(params, 'staggered')
+    d = run.derived
+    y0 = initial_state(d)
+    y0[d.layout.x_L] = 0.03  # m
+    integ = run.integrator(Commands.make(0.0, 0.0, mass_kg), y0=y0[None])
+    integ.set_faults(faults)
+    t, y = integ.advance(seconds, record_every=10)
+    assert integ.status == 'running', integ.message
+    late = t > seconds / 3
+    x = y[late, 0, d.layout.x_L]
+    return (x[-1] - x[0]) / (t[late][-1] - t[late][0]), d
+
+
+def leak_flow(diameter, dP, rho0):
+    """Return a leak's §7.1 orifice flow, C_d A sqrt(2/rho0) dP / (dP^2 + p_cr^2)^(1/4)."""
+    area = math.pi * diameter ** 2 / 4
+    return LEAK_CD * area * math.sqrt(2 / rho0) * dP / (dP ** 2 + LEAK_TRANSITION_PA ** 2) \
+        ** 0.25
 
 
 def simulate(params, method, duration_s, step_s, frequency_hz=600.0, amplitude=1.0,

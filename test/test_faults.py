@@ -4,18 +4,19 @@ The physical faults (docs/FAULTS.md), each against an expectation derived from t
 All run the real-time method, which models them; RK4 refuses them.
 """
 
-import math
-
 import numpy as np
 import pytest
 
-from hybrid_actuator_sim.integrators import RunSpec, make_integrator
-from hybrid_actuator_sim.model import Commands, derive, initial_state, load_preset
+from hybrid_actuator_sim.integrators import make_integrator
+from hybrid_actuator_sim.model import Commands, derive, load_preset
 from hybrid_actuator_sim.model.state import TRACE_SIGNALS
 from hybrid_actuator_sim.model.derived import G
-from hybrid_actuator_sim.model.faults import (LEAK_CD, LEAK_TRANSITION_PA, Faults,
-                                              orifice_gain)
+from hybrid_actuator_sim.model.faults import Faults, orifice_gain
 from hybrid_actuator_sim.simulator import ActuatorSimulator
+
+from conftest import leak_flow, sink
+
+PMN = load_preset('pmn_pt')  # the sink tests' set
 
 
 def _velocity(faults, frequency=600.0, amplitude=1.0, seconds=0.1, **set_):
@@ -118,33 +119,6 @@ def test_a_stuck_closed_intake_reed_starves_the_chamber():
     assert abs(creep) < 0.02 * healthy
 
 
-def _sink(faults, mass_kg=5.0, seconds=0.3):
-    """
-    Drive off, shaft mid-stroke, ``mass_kg`` hung: return (mean velocity [m/s], d).
-
-    Over the last two thirds of the run: the load first settles on the oil's compliance
-    (a lightly damped ~75 Hz bounce of about a millimetre per second).
-    """
-    run = RunSpec.of(load_preset('pmn_pt'), 'staggered')
-    d = run.derived
-    y0 = initial_state(d)
-    y0[d.layout.x_L] = 0.03  # m
-    integ = run.integrator(Commands.make(0.0, 0.0, mass_kg), y0=y0[None])
-    integ.set_faults(faults)
-    t, y = integ.advance(seconds, record_every=10)
-    assert integ.status == 'running', integ.message
-    late = t > seconds / 3
-    x = y[late, 0, d.layout.x_L]
-    return (x[-1] - x[0]) / (t[late][-1] - t[late][0]), d
-
-
-def _orifice_flow(diameter, dP, rho0):
-    """Return the §7.1 orifice law's flow, C_d A sqrt(2/rho0) dP / (dP^2 + p_cr^2)^(1/4)."""
-    area = math.pi * diameter ** 2 / 4
-    return LEAK_CD * area * math.sqrt(2 / rho0) * dP / (dP ** 2 + LEAK_TRANSITION_PA ** 2) \
-        ** 0.25
-
-
 def test_a_piston_leak_lets_a_hung_load_sink_at_the_orifice_rate():
     """
     A piston leak lets a hung load sink at the orifice rate.
@@ -154,11 +128,11 @@ def test_a_piston_leak_lets_a_hung_load_sink_at_the_orifice_rate():
     Q = C_d A sqrt(2/rho0) dP/(dP^2 + p_cr^2)^(1/4), and the shaft sinks at Q/A_o.
     """
     diameter = 0.3e-3
-    v, d = _sink(Faults(piston_leak_diameter=diameter))
+    v, d = sink(PMN, Faults(piston_leak_diameter=diameter))
     dP = (5.0 * G - d.F_d) / d.A_o
     assert v < 0
-    assert -v == pytest.approx(_orifice_flow(diameter, dP, d.rho0) / d.A_o, rel=0.15)
-    assert abs(_sink(Faults())[0]) < 0.05 * abs(v)  # a sound seal holds the load
+    assert -v == pytest.approx(leak_flow(diameter, dP, d.rho0) / d.A_o, rel=0.15)
+    assert abs(sink(PMN, Faults())[0]) < 0.05 * abs(v)  # a sound seal holds the load
 
 
 def test_a_worn_seal_is_the_same_orifice_as_the_sets_piston_bypass():
@@ -200,12 +174,12 @@ def test_a_leaky_discharge_reed_lets_the_load_sink_through_the_pump():
     so the shaft sinks at Q/A_o with the orifice law at dP = (m g - F_d)/A_o.
     """
     diameter = 0.3e-3
-    v, d = _sink(Faults(discharge_reed='leaky', reed_leak_diameter=diameter,
-                        intake_reed='stuck_open'))
+    v, d = sink(PMN, Faults(discharge_reed='leaky', reed_leak_diameter=diameter,
+                            intake_reed='stuck_open'))
     dP = (5.0 * G - d.F_d) / d.A_o
-    assert -v == pytest.approx(_orifice_flow(diameter, dP, d.rho0) / d.A_o, rel=0.15)
+    assert -v == pytest.approx(leak_flow(diameter, dP, d.rho0) / d.A_o, rel=0.15)
     # A sound intake reed seals the chamber: the leak alone lets nothing through.
-    assert abs(_sink(Faults(discharge_reed='leaky', reed_leak_diameter=diameter))[0]) \
+    assert abs(sink(PMN, Faults(discharge_reed='leaky', reed_leak_diameter=diameter))[0]) \
         < 0.05 * abs(v)
 
 

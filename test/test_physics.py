@@ -4,14 +4,13 @@ import numpy as np
 import pytest
 
 from hybrid_actuator_sim.analysis import run_sweep
-from hybrid_actuator_sim.integrators import RunSpec, make_integrator
+from hybrid_actuator_sim.integrators import make_integrator
 from hybrid_actuator_sim.model import Commands, derive, initial_state, input_gains, load_preset
 from hybrid_actuator_sim.model.derived import G
 from hybrid_actuator_sim.model.dynamics import held_commands, rhs
-from hybrid_actuator_sim.model.faults import LEAK_CD, LEAK_TRANSITION_PA
 from hybrid_actuator_sim.simulator import ActuatorSimulator
 
-from conftest import ONE_LUMP, simulate
+from conftest import ONE_LUMP, leak_flow, simulate, sink
 
 
 def test_low_frequency_flow_approaches_the_ideal_displacement_flow():
@@ -192,22 +191,12 @@ def test_a_hung_load_sinks_through_the_piston_bypass_at_the_orifice_rate():
     vacates, so the shaft sinks at -Q/A_o. Without the bypass it holds. (The real-time
     method; RK4's right-hand side is held to the same law below.)
     """
-    def sink(diameter):
-        run = RunSpec.of(load_preset('pmn_pt', piston_bypass_diameter=diameter), 'staggered')
-        y0 = initial_state(run.derived)
-        y0[run.derived.layout.x_L] = 0.03  # m
-        integ = run.integrator(Commands.make(0.0, 0.0, 5.0), y0=y0[None])
-        t, y = integ.advance(0.3, record_every=10)
-        assert integ.status == 'running', integ.message
-        late = t > 0.1  # past the load's first bounce on the oil's compliance
-        return np.polyfit(t[late], y[late, 0, run.derived.layout.x_L], 1)[0], run.derived
-
     diameter = 0.3e-3
-    v, d = sink(diameter)
+    v, d = sink(load_preset('pmn_pt', piston_bypass_diameter=diameter))
     dP = (5.0 * G - d.F_d) / d.A_o
     assert v < 0
-    assert -v == pytest.approx(_leak_flow(diameter, dP, d.rho0) / d.A_o, rel=0.05)
-    assert abs(sink(0.0)[0]) < 0.02 * abs(v)  # no bypass: the oil holds the load
+    assert -v == pytest.approx(leak_flow(diameter, dP, d.rho0) / d.A_o, rel=0.05)
+    assert abs(sink(load_preset('pmn_pt'))[0]) < 0.02 * abs(v)  # no bypass: it holds
 
 
 def test_the_reference_model_moves_the_bypass_flow_from_driving_to_driven_side():
@@ -229,16 +218,10 @@ def test_the_reference_model_moves_the_bypass_flow_from_driving_to_driven_side()
         y[lay.P_h] += dP
         rates.append(rhs(y, held_commands(y, 0.0, 0.0, 0.0, 0.0, d), 0.0, d.m_L0, d))
     l1 = lay.P_lines.start + d.segment_first[3]
-    Q = _leak_flow(0.5e-3, dP, d.rho0)
+    Q = leak_flow(0.5e-3, dP, d.rho0)
     change = rates[1] - rates[0]
     assert change[lay.P_h] == pytest.approx(-d.oil.modulus(y[lay.P_h]) * Q / (d.A_o * 0.03))
     V_l1 = d.lump_area[d.segment_first[3]] * (d.L_o - 0.03) / d.n_return
     assert change[l1] == pytest.approx(d.oil.modulus(y[l1]) * Q / V_l1)
     change[[lay.P_h, l1]] = 0.0
     assert not change.any()
-
-
-def _leak_flow(diameter, dP, rho0):
-    """Return the §7.1 orifice law's flow at a leak's transition pressure [m^3/s]."""
-    return LEAK_CD * np.pi * diameter ** 2 / 4 * np.sqrt(2 / rho0) * dP \
-        / (dP ** 2 + LEAK_TRANSITION_PA ** 2) ** 0.25
