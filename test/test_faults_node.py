@@ -29,6 +29,12 @@ NODE = os.path.join(BIN, 'actuator_node')
 CONFIG = os.path.join(REPO, 'config', 'actuator.yaml')
 SIGMA = 1e-4  # m, the shaft encoder's white noise in this test
 SEED = 7
+#: The tests' publish rate [Hz] and tick [s]. At 1 kHz a Python probe of four topics (or
+#: the recorder) beside the plant and the node oversubscribes two cores: it then falls a
+#: second behind and loses or misdates what the tests look at. The faults act the same at
+#: any rate, so the tests run at a quarter of the messages.
+RATE_HZ = 250.0
+TICK_S = 1.0 / RATE_HZ
 
 
 def _set(probe, name, value):
@@ -55,11 +61,12 @@ def test_noise_is_seeded_and_exact_and_a_sensor_fault_applies_at_run_time(tmp_pa
         probe.record('pressure/chamber', FluidPressure)
         probe.record('pressure/manifold', FluidPressure)
         probe.record('/diagnostics', DiagnosticArray)
-        with running(NODE, '--params-file', CONFIG, '-p', 'noise.shaft_position.type:=gaussian',
+        with running(NODE, '--params-file', CONFIG, '-p', f'publish_rate:={RATE_HZ}',
+                     '-p', 'noise.shaft_position.type:=gaussian',
                      '-p', f'noise.shaft_position.stddev:={SIGMA}', '-p', f'noise.seed:={SEED}',
                      log_path=tmp_path / 'node.log'):
-            probe.wait_for(lambda: len(probe.received['joint_states']) > 600, 30.0,
-                           '600 joint_states')
+            probe.wait_for(lambda: len(probe.received['joint_states']) > 150, 30.0,
+                           '150 joint_states')
             assert not _set(probe, 'fault.sensor.chamber_pressure', 'melted').successful
             result = _set(probe, 'fault.sensor.chamber_pressure', 'off')
             assert result.successful, result.reason
@@ -76,10 +83,10 @@ def test_noise_is_seeded_and_exact_and_a_sensor_fault_applies_at_run_time(tmp_pa
     # very draws an offline suite with the same seed makes, tick for tick.
     stamps = [stamp_s(m) for _, m in probe.received['joint_states']]
     readings = np.array([m.position[0] for _, m in probe.received['joint_states']])
-    ticks = np.round(np.array(stamps) / 1e-3).astype(int)
+    ticks = np.round(np.array(stamps) / TICK_S).astype(int)
     suite = SensorSuite(SensorConfig({'shaft_position': NoiseSpec(type='gaussian',
                                                                   stddev=SIGMA)}, SEED),
-                        1e-3, sensor_ranges(0.0611, 7e6))
+                        TICK_S, sensor_ranges(0.0611, 7e6))
     offline = [suite.measure({name: 0.0 for name in SENSORS})['shaft_position']
                for _ in range(ticks.max())]
     np.testing.assert_array_equal(readings, np.array(offline)[ticks - 1])
@@ -107,11 +114,13 @@ def test_a_physical_fault_set_at_run_time_acts_at_once_and_is_in_the_log(tmp_pat
     out = tmp_path / 'run.mcap'
     probe = Probe('faults_probe')
     try:
-        probe.record('joint_states', JointState)
+        # The diagnostics only (RATE_HZ): a recorder behind by a second would date the
+        # change, at the next shaft sample it received, a second late.
         probe.record('/diagnostics', DiagnosticArray)
         with running(os.path.join(BIN, 'recorder_node'), '-p', f'output:={out}',
                      log_path=tmp_path / 'recorder.log') as rec:
-            with running(NODE, '--params-file', CONFIG, '-p', 'drive.frequency:=600.0',
+            with running(NODE, '--params-file', CONFIG, '-p', f'publish_rate:={RATE_HZ}',
+                         '-p', 'drive.frequency:=600.0',
                          '-p', 'drive.amplitude:=1.0', log_path=tmp_path / 'node.log'):
                 probe.wait_for_recorder(tmp_path / 'recorder.log')
                 probe.spin(0.3)

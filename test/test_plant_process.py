@@ -52,10 +52,14 @@ def test_a_command_applies_at_the_first_tick_boundary_after_it_arrives(plant):
     Check the tick that first carries a command against the wall times of the write.
 
     The plant takes the command block when it starts a tick, which in wall mode is right
-    after it committed the tick before, at that tick's due time. So the first record
-    carrying the new command is tick k with: the boundary before it (tick k-1's due time)
-    is not before the command was written (else tick k-1 would have started after the
-    write, and carried it), and it is no later than one tick plus the wake-up slack after.
+    after it committed the tick before: at that tick's due time, or later when it ran late
+    (an overrun). So the first record carrying the new command is tick k with:
+    - tick k started (tick k-1's commit) after the command was written began, less the
+      clock's slack: else k would not be the first to carry it;
+    - tick k-1 started (tick k-2's commit) before the write ended: else k-1 would have
+      started after the write, and carried it;
+    - tick k-1 was due no later than one tick after the write: a due time is at most one
+      tick after the tick's start, as a commit is never before its due time.
     """
     plant.start()
 
@@ -70,9 +74,11 @@ def test_a_command_applies_at_the_first_tick_boundary_after_it_arrives(plant):
     ticks = records[:, col('tick')]
     assert np.array_equal(ticks, np.arange(ticks[0], ticks[0] + len(ticks)))  # every tick
     k = np.argmax(records[:, col('command_sequence')] > 0)
-    boundary = records[k - 1, col('due_wall')]  # tick k starts here
-    assert records[k - 1, col('commit_wall')] >= before - SLEEP_OVERSHOOT_S
-    assert before - SLEEP_OVERSHOOT_S <= boundary <= after + TICK_S + SLEEP_OVERSHOOT_S
+    assert k >= 2
+    commit = records[:, col('commit_wall')]
+    assert commit[k - 1] >= before - SLEEP_OVERSHOOT_S  # tick k starts here
+    assert commit[k - 2] <= after + SLEEP_OVERSHOOT_S  # tick k-1 started before the write
+    assert records[k - 1, col('due_wall')] <= after + TICK_S + SLEEP_OVERSHOOT_S
     commands = records[k, plant.facts.layout.slice('commands')]
     assert dict(zip(COMMAND_FIELDS, commands))['frequency_hz'] == 600.0
     assert records[k - 1, plant.facts.layout.slice('commands')][0] == 0.0
