@@ -3,10 +3,13 @@
 import math
 import re
 
+import numpy as np
 import pytest
+from scipy.linalg import expm
 
 from hybrid_actuator_sim.integrators import RunSpec
 from hybrid_actuator_sim.integrators import _staggered_kernel as gen
+from hybrid_actuator_sim.integrators.staggered import _reed_transition
 from hybrid_actuator_sim.integrators.show_kernel import main as show_kernel
 from hybrid_actuator_sim.model import Commands, load_preset
 
@@ -27,6 +30,23 @@ def test_the_printed_kernel_is_the_one_that_runs(name, capsys):
     exec(compile(source, 'printed', 'exec'), namespace)
     # Same bytecode, constants and names: the printed text compiles to the running loop.
     assert namespace['kernel'].__code__ == integ._kernel.__code__
+
+
+@pytest.mark.parametrize('zeta_r', [0.0, 0.05, 0.7, 1.0, 1.0 + 1e-9, 3.0])
+def test_the_reed_transition_is_the_matrix_exponential(zeta_r):
+    """
+    The closed form equals scipy's expm of A h, A = [[0, 1], [-w^2, -2 z w]] (MODEL.md §3.6).
+
+    Undamped, underdamped, critical and just above, and overdamped, at pmn_pt's reed
+    frequency and 10 us, and at ten times the step (an argument where the two branches'
+    cos and cosh differ from 1 by far more than round-off).
+    """
+    omega_r = RunSpec.of(load_preset('pmn_pt'), 'staggered').derived.omega_r
+    for h in (1e-5, 1e-4):
+        A = np.array([[0.0, 1.0], [-omega_r ** 2, -2.0 * zeta_r * omega_r]])
+        expected = expm(A * h).ravel()
+        got = np.array(_reed_transition(omega_r, zeta_r, h))
+        np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-12 * abs(expected).max())
 
 
 def test_show_kernel_refuses_an_unstable_layout_with_the_reason(capsys):

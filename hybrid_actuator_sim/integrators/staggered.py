@@ -31,7 +31,6 @@ of reed-timing error.
 import math
 
 import numpy as np
-from scipy.linalg import expm
 
 from ..model.derived import input_gains
 from ..model.faults import effective_derived
@@ -46,9 +45,25 @@ _TWO_PI = 2.0 * math.pi
 
 
 def _reed_transition(omega_r, zeta_r, h):
-    """Return the 2x2 transition of [r - r_c, dr/dt] over h (MODEL.md §3.6, exact)."""
-    A = np.array([[0.0, 1.0], [-omega_r ** 2, -2.0 * zeta_r * omega_r]])
-    return tuple(float(v) for v in expm(A * h).ravel())
+    """
+    Return the 2x2 transition exp(A h) of [r - r_c, dr/dt] over h (MODEL.md §3.6, exact).
+
+    In closed form, not scipy's expm: that import alone costs every node and plant start
+    0.4 s. A = [[0, 1], [-w^2, -2 z w]] = s I + N with s = -z w (half the trace) and N
+    traceless, N^2 = q I with q = (z^2 - 1) w^2. So exp(A h) = e^(s h) (c I + S N), with
+    c = cosh(sqrt(q) h) and S = sinh(sqrt(q) h) / sqrt(q) when overdamped, cos and sin
+    of sqrt(-q) h when underdamped, and c = 1, S = h at critical damping.
+    """
+    w, z = omega_r, zeta_r
+    s, q = -z * w, (z * z - 1.0) * w * w
+    if q > 0.0:
+        c, S = math.cosh(math.sqrt(q) * h), math.sinh(math.sqrt(q) * h) / math.sqrt(q)
+    elif q < 0.0:
+        c, S = math.cos(math.sqrt(-q) * h), math.sin(math.sqrt(-q) * h) / math.sqrt(-q)
+    else:
+        c, S = 1.0, h
+    e = math.exp(s * h)
+    return (e * (c + S * z * w), e * S, -e * S * w * w, e * (c - S * z * w))
 
 
 class Staggered(FixedStepIntegrator):
