@@ -1,9 +1,10 @@
 """
 Oil is never made or lost: the mass balance at the end stops and over long runs.
 
-The short versions (20 s of simulated time per case) of ``benchmarks/soak.py``. Each run
-is the device as a controller leaves it: parked at a stop under drive, pushed against the
-retracted stop, a force beyond what the pump can hold, a random command sequence.
+The short versions of ``benchmarks/soak.py``: 20 s of simulated time per case on pmn_pt,
+10 s on the other sets. Each run is the device as a controller leaves it: parked at a stop
+under drive, pushed against the retracted stop, a force beyond what the pump can hold, a
+random command sequence.
 """
 
 import math
@@ -22,29 +23,35 @@ from hybrid_actuator_sim.model.oil import P_ATM
 from conftest import map_in_processes
 
 SOAK_S = 20.0
+#: The other sets' cases run half as long: each costs twice pmn_pt's per simulated second
+#: (a 5 us step), and the three at 20 s were a quarter of a worker in the parallel pass.
+#: At 10 s they keep every check with the margins they had (balance 5e-13 at worst, back
+#: at rest within 0.002 Pa); benchmarks/soak.py runs them for 600 s.
+EXTRA_S = 10.0
 
 
 #: Every case on pmn_pt; on Terfenol-D (5 us) the two that reach the cavitation floor; with
 #: entrained air (MODEL.md §7.3: its content law) the random case, which visits the stops.
-#: benchmarks/soak.py runs every case for 600 s.
-SUITE_CASES = [('pmn_pt', case) for case in CASES] + [
-    ('terfenol_51mm_lvc623', 'retracted_stop_pushed'),
-    ('terfenol_51mm_lvc623', 'random_commands'),
-    ('pmn_pt_hardware', 'random_commands')]
+#: benchmarks/soak.py runs every case for 600 s. Each with its simulated seconds.
+SUITE_CASES = [('pmn_pt', case, SOAK_S) for case in CASES] + [
+    ('terfenol_51mm_lvc623', 'retracted_stop_pushed', EXTRA_S),
+    ('terfenol_51mm_lvc623', 'random_commands', EXTRA_S),
+    ('pmn_pt_hardware', 'random_commands', EXTRA_S)]
 
 
 @pytest.fixture(scope='module')
 def soak_runs():
     """Run every suite case once, two at a time: {(preset, case): run_case's result}."""
-    results = map_in_processes(run_case, [load_preset(p) for p, _ in SUITE_CASES],
-                               [case for _, case in SUITE_CASES], [SOAK_S] * len(SUITE_CASES))
-    return dict(zip(SUITE_CASES, results))
+    results = map_in_processes(run_case, [load_preset(p) for p, _, _ in SUITE_CASES],
+                               [case for _, case, _ in SUITE_CASES],
+                               [seconds for _, _, seconds in SUITE_CASES])
+    return {(p, case): r for (p, case, _), r in zip(SUITE_CASES, results)}
 
 
-@pytest.mark.parametrize('preset, case', SUITE_CASES)
+@pytest.mark.parametrize('preset, case', [(p, case) for p, case, _ in SUITE_CASES])
 def test_a_long_run_makes_no_oil_and_settles(soak_runs, preset, case):
     """
-    Mass balance, pressure bounds and drift over 20 s, against independent limits.
+    Mass balance, pressure bounds and drift over 20 s (10 s), against independent limits.
 
     - Mass: the circuit is closed, so its oil (model/conservation.py) stays what it was:
       relative error below 1e-9 (the method closes to round-off, about 1e-13).
