@@ -12,9 +12,15 @@ from hybrid_actuator_sim.integrators import RunSpec, make_integrator
 from hybrid_actuator_sim.model import Commands, initial_state, load_preset
 from hybrid_actuator_sim.model.faults import LEAK_CD, LEAK_TRANSITION_PA, Faults
 
-# ROS 2 tests talk over loopback only, on a domain of this run (ROS_NOTES.md).
+# ROS 2 tests talk over loopback only, on a domain of this run (ROS_NOTES.md), and each
+# pytest-xdist worker on one of its own: the parallel pass starts nodes on both workers
+# at once, and a probe must hear only its own test's node. Fast DDS's ports allow 0-232.
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ.setdefault('ROS_DOMAIN_ID', str(100 + os.getpid() % 100))
+_WORKER = os.environ.get('PYTEST_XDIST_WORKER', 'gw0')
+if _WORKER != 'gw0' and _WORKER[2:].isdigit():
+    os.environ['ROS_DOMAIN_ID'] = str((int(os.environ['ROS_DOMAIN_ID']) + 31 * int(_WORKER[2:]))
+                                      % 233)
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 #: What the ament linters check (explicit, so they never walk into .venv).

@@ -23,7 +23,9 @@ from std_msgs.msg import Float64  # noqa: E402
 
 from ros_helpers import BIN, REPO, Probe, ros_env, running, stamp_s  # noqa: E402
 
-pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
+#: The tests that run a node run alone (wall_clock, scripts/test.sh); those that only see a
+#: start refused, a recorder with no node, or a parser run beside the parallel pass.
+pytestmark = pytest.mark.ros
 NODE = os.path.join(BIN, 'actuator_node')
 RECORDER = os.path.join(BIN, 'recorder_node')
 CONFIG = os.path.join(REPO, 'config', 'actuator.yaml')
@@ -45,6 +47,7 @@ def _run_to_end(cmd, timeout=30.0):
     return done.returncode, done.stdout + done.stderr
 
 
+@pytest.mark.wall_clock
 def test_a_namespaced_node_reads_its_params_file_then_a_preset_override(probe, tmp_path):
     """The README's way to another preset: the one params file, then -p preset:=NAME."""
     config = tmp_path / 'actuator.yaml'
@@ -61,6 +64,7 @@ def test_a_namespaced_node_reads_its_params_file_then_a_preset_override(probe, t
     assert re.search(r'terfenol_51mm_lvc623: staggered at 6.25e-06 s, .*, 500 Hz', log), log
 
 
+@pytest.mark.wall_clock
 def test_integer_values_for_float_parameters_are_taken(probe, tmp_path):
     probe.record('joint_states', JointState)
     with running(NODE, '--params-file', CONFIG, '-p', 'publish_rate:=500',
@@ -115,6 +119,7 @@ def test_an_unwritable_output_is_one_line_and_exit_2(tmp_path, output):
     assert 'Traceback' not in out
 
 
+@pytest.mark.wall_clock
 def test_state_is_current_for_a_late_subscriber_and_commands_complete(probe, tmp_path):
     """
     Check the QoS per topic with subscribers that join 3 s after the node started.
@@ -137,6 +142,7 @@ def test_state_is_current_for_a_late_subscriber_and_commands_complete(probe, tmp
     assert stamp_s(probe.received['commands'][0][1]) == pytest.approx(1e-3)
 
 
+@pytest.mark.wall_clock
 def test_drive_parameters_are_start_values_and_commands_say_what_runs(probe, tmp_path):
     probe.record('commands', JointState, TRANSIENT_LOCAL)
     with running(NODE, '--params-file', CONFIG, log_path=tmp_path / 'node.log'):
@@ -149,6 +155,7 @@ def test_drive_parameters_are_start_values_and_commands_say_what_runs(probe, tmp
     assert got.values[0].double_value == 0.0  # the start value, as documented
 
 
+@pytest.mark.wall_clock
 def test_load_force_has_a_physical_range(probe, tmp_path):
     probe.record('commands', JointState, TRANSIENT_LOCAL)
     with running(NODE, '--params-file', CONFIG, log_path=tmp_path / 'node.log'):
@@ -162,6 +169,7 @@ def test_load_force_has_a_physical_range(probe, tmp_path):
         (tmp_path / 'node.log').read_text()
 
 
+@pytest.mark.wall_clock
 def test_a_double_ctrl_c_is_a_clean_exit(probe, tmp_path):
     probe.record('/diagnostics', DiagnosticArray)
     with running(NODE, '--params-file', CONFIG, log_path=tmp_path / 'node.log') as proc:
@@ -185,6 +193,7 @@ def test_the_command_tool_refuses_a_force_that_is_not_finite(value, capsys):
     assert f"argument --force: '{value}': must be finite" in capsys.readouterr().err
 
 
+@pytest.mark.wall_clock
 def test_a_bad_physics_override_is_refused_alone(probe, tmp_path):
     with running(NODE, '--params-file', CONFIG, '-p', 'physics.bulk_modulus:=-1.0', '-p',
                  'physics.reed_damping:=0.71', log_path=tmp_path / 'node.log'):
@@ -198,6 +207,7 @@ def test_a_bad_physics_override_is_refused_alone(probe, tmp_path):
     assert got.values[1].double_value > 0.0  # the preset's
 
 
+@pytest.mark.wall_clock
 def test_the_recorder_defaults_cover_every_topic_of_the_node(probe, tmp_path):
     from hybrid_actuator_sim.nodes.recorder_node import ACTUATOR_TOPICS
 

@@ -14,7 +14,9 @@ from sensor_msgs.msg import JointState  # noqa: E402
 
 from ros_helpers import BIN, REPO, Probe, running  # noqa: E402
 
-pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
+#: Not wall_clock: these run beside the parallel pass (scripts/test.sh). The installed node
+#: they start has only to publish, and each worker talks on a domain of its own (conftest).
+pytestmark = pytest.mark.ros
 PKG = 'hybrid_actuator_sim'
 _IGNORE = shutil.ignore_patterns('.venv', '.git', 'build', 'install', 'log', 'logs', 'plots',
                                  'csv', '__pycache__', '*.egg-info', '.pytest_cache', '*.mcap')
