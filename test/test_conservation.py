@@ -148,15 +148,20 @@ def test_the_retracted_stops_pressure_spike_is_the_stepped_loads():
     The 102 mm hardware set's retracted case: drive off and a push stepped on mid-stroke.
 
     The soak's peak (9.0 MPa, past the 6.9 MPa rating) is the trapped column's lossless
-    overshoot from the state the load was stepped on in, to 1 %: the aerated oil's
+    overshoot from the state the load was stepped on in, to 5 %: the aerated oil's
     hardening spring, not a numerical artefact (a constant modulus would give 4.7 MPa).
     Without the set's piston bypass, which lets part of the column through and so keeps the
     peak below that lossless bound.
+
+    Why 5 %: that state, after 0.3 s of pumping with slamming reeds, moves with the last
+    bit of the arithmetic. Sixteen one-ulp changes of the reed transition put the peak
+    between -3.2 % and +1.2 % of each run's own bound (friction and the valves take energy
+    out; a ringing driven side puts some in). The 1 % this held before was one trajectory.
     """
     params = load_preset('terfenol_102mm_hardware', piston_bypass_diameter=0.0)
     r = run_case(params, 'retracted_stop_pushed', 0.5)
     assert r['pressure_bound'] > 8e6
-    assert r['peak_P_h'] == pytest.approx(r['pressure_bound'], rel=0.01)
+    assert r['peak_P_h'] == pytest.approx(r['pressure_bound'], rel=0.05)
     assert abs(r['mass_balance_error']) < 1e-9
 
 
