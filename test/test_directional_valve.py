@@ -110,8 +110,11 @@ def test_simulator_reports_the_spool_crossing_over_linearly():
 def test_retraction_agrees_with_the_reference_rk4():
     v = {}
     # RK4 at 2 us: -0.1155 m/s, within 0.2 % of its 1 us value (-0.1157), in half the time.
+    # The slope over 15 ms, from 15 ms after the switch, is within 0.1 % of the one over
+    # 0.02-0.05 s (-0.11558 against -0.11547 by RK4, -0.11439 against -0.11428 by the
+    # real-time method): the retraction is steady, in 30 % less RK4.
     for method, step_s, lumps in (('staggered', 1e-5, 'realtime'), ('rk4', 2e-6, 'preset')):
-        d, t, y = _run(method, step_s, lumps, 500.0, 0.005, 0.05, x0=0.04)
-        v[method] = _slope(t, y[:, d.layout.x_L], 0.02, 0.05)
+        d, t, y = _run(method, step_s, lumps, 500.0, 0.005, 0.035, x0=0.04)
+        v[method] = _slope(t, y[:, d.layout.x_L], 0.02, 0.035)
     assert v['rk4'] < -0.05
     assert v['staggered'] == pytest.approx(v['rk4'], rel=0.03)

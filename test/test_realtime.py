@@ -67,8 +67,9 @@ def test_converges_to_rk4_with_the_same_lumps(pmn):
 AGREEMENT_CASES = [
     ('pmn_pt',                600.0, 10, 2e-6),
     ('terfenol_51mm_lvc623',  300.0, 6, 2e-6),
-    # 20 cycles from rest as in the benchmark: +0.3 % at 6.25 us, +1.1 % at 8 us.
-    ('terfenol_102mm_lvc623', 700.0, 20, 1e-6),
+    # 20 cycles from rest as in the benchmark: +0.3 % at 6.25 us, +1.1 % at 8 us; 10
+    # cycles, in half the RK4: +0.65 % in velocity, +0.37 % in peak chamber pressure.
+    ('terfenol_102mm_lvc623', 700.0, 10, 1e-6),
 ]
 
 
