@@ -92,6 +92,10 @@ def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
         t_cmd = stamp_s(probe.received['joint_states'][-1][1])
         probe.publish('drive/frequency', Float64(data=600.0))
         probe.wait_for(lambda: _shaft(probe, t_cmd)[1][-1] > 1e-4, 10.0, 'the shaft to move')
+        # The commands topic says when 600 Hz applied; its message can arrive after the
+        # state of that tick (topics are not ordered against each other).
+        probe.wait_for(lambda: any(m.position[0] == 600.0 for _, m in probe.received['commands']),
+                       10.0, 'the commands topic to show 600 Hz')
         # Every sample the probe got is the simulator's, run with the commands at the ticks
         # the node applied them (the commands topic): the node's physics is the model's.
         t, x = _shaft(probe, t_cmd)
