@@ -48,11 +48,12 @@ def _reed_transition(omega_r, zeta_r, h):
     """
     Return the 2x2 transition exp(A h) of [r - r_c, dr/dt] over h (MODEL.md §3.6, exact).
 
-    In closed form, not scipy's expm: that import alone costs every node and plant start
-    0.4 s. A = [[0, 1], [-w^2, -2 z w]] = s I + N with s = -z w (half the trace) and N
-    traceless, N^2 = q I with q = (z^2 - 1) w^2. So exp(A h) = e^(s h) (c I + S N), with
-    c = cosh(sqrt(q) h) and S = sinh(sqrt(q) h) / sqrt(q) when overdamped, cos and sin
-    of sqrt(-q) h when underdamped, and c = 1, S = h at critical damping.
+    In closed form, not scipy's expm: importing scipy.linalg was 0.38 s of every plant
+    process's start and 0.24 s of the node's. A = [[0, 1], [-w^2, -2 z w]] = s I + N with
+    s = -z w (half the trace) and N traceless, N^2 = q I with q = (z^2 - 1) w^2. So
+    exp(A h) = e^(s h) (c I + S N), with c = cosh(sqrt(q) h) and S = sinh(sqrt(q) h) /
+    sqrt(q) when overdamped, cos and sin of sqrt(-q) h when underdamped, and c = 1, S = h
+    at critical damping.
     """
     w, z = omega_r, zeta_r
     s, q = -z * w, (z * z - 1.0) * w * w
