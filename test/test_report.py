@@ -3,7 +3,9 @@ The offline review of a real recorded run: segments, velocity, markers, HTML, Fo
 
 One module fixture records the README's command sequence with the real nodes: pump at
 600 Hz, then a 20 N load, then drive off and return valve open. Every check reads that
-MCAP file back.
+MCAP file back, but two that need no node: the refusal of files that are not MCAP, and the
+browser's look at the HTML report of a node-format log written without ROS traffic
+(``write_runs_from_rest``). Those two run in the parallel pass (scripts/test.sh).
 """
 
 import csv
@@ -30,11 +32,14 @@ from hybrid_actuator_sim.logs.reader import read_messages  # noqa: E402
 from hybrid_actuator_sim.logs.report import summarize  # noqa: E402
 from hybrid_actuator_sim.model import load_preset  # noqa: E402
 from hybrid_actuator_sim.nodes._topics import COMMANDS_QOS  # noqa: E402
+from hybrid_actuator_sim.replay.write import write_runs_from_rest  # noqa: E402
 from hybrid_actuator_sim.simulator import ActuatorSimulator  # noqa: E402
 
 from ros_helpers import BIN, REPO, Probe, running  # noqa: E402
 
-pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
+pytestmark = pytest.mark.ros
+#: The tests that read the recorded run: they run alone, with the nodes (scripts/test.sh).
+recorded = pytest.mark.wall_clock
 NPM_CACHE = os.path.join(os.environ.get('XDG_CACHE_HOME', os.path.expanduser('~/.cache')),
                          'hybrid_actuator_sim', 'npm')
 DECODE_JS = os.path.join(REPO, 'test', 'foxglove', 'decode.cjs')
@@ -117,6 +122,7 @@ def _commands(path):
             for _, _, _, m in read_messages(path, ['/commands'])]
 
 
+@recorded
 def test_every_segment_with_its_true_span_and_stop_status(run, review):
     """
     Segments run from one applied command to the next; the shaft's place follows physics.
@@ -152,6 +158,7 @@ def test_every_segment_with_its_true_span_and_stop_status(run, review):
     assert s['stroke_m'] == pytest.approx(0.0711 - 2 * 0.005, abs=1e-4)  # 2.8 in - 2 x 5 mm
 
 
+@recorded
 def test_moving_velocity_is_the_simulators_mean_for_that_command(review):
     """The 600 Hz segment's whole-cycle mean while moving is the simulator's, within 3 %."""
     _, s = review
@@ -167,6 +174,7 @@ def test_moving_velocity_is_the_simulators_mean_for_that_command(review):
     assert pump['mean_velocity_m_s'] == pytest.approx(expected, rel=0.03)
 
 
+@recorded
 def test_markers_sit_at_the_command_stamps(run, review, tmp_path):
     path, _ = run
     log, s = review
@@ -187,6 +195,7 @@ def test_markers_sit_at_the_command_stamps(run, review, tmp_path):
     assert {round(float(x), 6) for x in shapes} >= {round(m['t'], 6) for m in marks}
 
 
+@recorded
 def test_cli_writes_plots_csv_and_a_decimated_trace(run, review, tmp_path, capsys):
     path, _ = run
     log, s = review
@@ -206,6 +215,7 @@ def test_cli_writes_plots_csv_and_a_decimated_trace(run, review, tmp_path, capsy
         assert sum(1 for _ in fh) - 1 == per_tick * s['counts']['/trace']
 
 
+@recorded
 def test_columns_equal_what_mcap_ros2_decodes(run, review):
     """The vectorised decoder against mcap_ros2's message-by-message one, every message."""
     path, _ = run
@@ -260,10 +270,12 @@ _CHROMIUM_FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-qui
 
 @pytest.mark.skipif(_chromium() is None, reason="Debian's chromium is not installed "
                     '(scripts/test.sh installs it where apt-get and root allow)')
-def test_html_report_loads_its_plots_in_a_real_browser(review, tmp_path):
-    log, _ = review
+def test_html_report_loads_its_plots_in_a_real_browser(tmp_path):
+    """The report of a node-format log (two runs from rest, no ROS traffic) in chromium."""
+    log_path = str(tmp_path / 'offline.mcap')
+    write_runs_from_rest(log_path, load_preset('pmn_pt'), [(600.0, 0.0), (300.0, 2.0)])
     page = tmp_path / 'report.html'
-    write_html(log, str(page))
+    write_html(load_log(log_path), str(page))
     assert 'cdn' not in page.read_text()[:2000].lower()  # nothing fetched: it opens offline
     common = [_chromium(), *_CHROMIUM_FLAGS, f'--user-data-dir={tmp_path / "profile"}']
     dom = subprocess.run([*common, '--dump-dom', page.as_uri()], capture_output=True,
@@ -275,6 +287,18 @@ def test_html_report_loads_its_plots_in_a_real_browser(review, tmp_path):
     subprocess.run([*common, '--window-size=1400,1500', f'--screenshot={shot}',
                     page.as_uri()], capture_output=True, timeout=120)
     assert shot.read_bytes()[:4] == b'\x89PNG' and shot.stat().st_size > 20000
+
+
+@recorded
+def test_the_recorded_runs_html_report_holds_its_plots_offline(review, tmp_path):
+    """The real run's page: Plotly inline (no CDN), a figure per plot, the segment table."""
+    log, summary = review
+    page = tmp_path / 'report.html'
+    write_html(log, str(page))
+    text = page.read_text()
+    assert 'cdn' not in text[:2000].lower()
+    assert 'Plotly.newPlot' in text or 'Plotly.react' in text
+    assert '600 Hz' in text and len(summary['segments']) >= 3
 
 
 def _foxglove(path):
@@ -290,6 +314,7 @@ _HAS_FOXGLOVE = shutil.which('node') is not None and os.path.isdir(
     os.path.join(NPM_CACHE, 'node_modules', '@foxglove', 'rosmsg2-serialization'))
 
 
+@recorded
 @pytest.mark.skipif(not _HAS_FOXGLOVE, reason='Node.js or the Foxglove npm packages are '
                     f'missing (scripts/test.sh installs them into {NPM_CACHE})')
 def test_foxglove_decodes_every_message_as_python_does(run, review):
@@ -342,6 +367,7 @@ def _old_style_copy(src, dst):
         w.finish()
 
 
+@recorded
 def test_fix_schemas_makes_an_old_log_readable_by_foxglove(run, tmp_path, capsys):
     path, _ = run
     old, fixed = str(tmp_path / 'old.mcap'), str(tmp_path / 'fixed.mcap')
@@ -376,6 +402,7 @@ def _layout_topics(node):
             yield from _layout_topics(item)
 
 
+@recorded
 def test_layouts_parse_and_name_the_nodes_topics(run):
     _, published = run
     with open(os.path.join(REPO, 'config', 'foxglove', 'hybrid_actuator.json')) as fh:
