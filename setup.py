@@ -59,7 +59,7 @@ setup(
     entry_points={
         'console_scripts': [
             'hybrid-actuator-sweep = hybrid_actuator_sim.cli.sweep:main',
-            'actuator_node = hybrid_actuator_sim.nodes.actuator_node:main',
+            'actuator_node = hybrid_actuator_sim.nodes.start_actuator:main',
             'recorder_node = hybrid_actuator_sim.nodes.recorder_node:main',
             'hybrid-actuator-report = hybrid_actuator_sim.cli.report:main',
             'hybrid-actuator-calibrate = hybrid_actuator_sim.cli.calibrate:main',

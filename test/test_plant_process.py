@@ -169,6 +169,34 @@ def test_a_plant_whose_parent_is_killed_exits():
         parent.wait(5)
 
 
+def test_a_spare_plant_is_taken_once_and_else_exits_quietly_with_its_parent():
+    """
+    The plant process actuator_node starts before its imports (plant/launch.py).
+
+    The first PlantProcess takes the spare (the same process runs the plant); the second
+    starts its own. A spare nobody takes reads end of file when its parent exits, and exits
+    without a word: a node that refuses its params file prints one line, not a traceback.
+    """
+    code = ('from hybrid_actuator_sim.model import load_preset;'
+            'from hybrid_actuator_sim.plant import PlantProcess, PlantSpec, launch;'
+            'launch.start_spare(); spare = launch._spare[0].pid;'
+            'spec = PlantSpec(load_preset("pmn_pt"), commands=%r);'
+            'first, second = PlantProcess(spec), PlantProcess(spec);'
+            'print(spare == first.pid, spare != second.pid); first.close(); second.close()'
+            % START)
+    done = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                          timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ['True', 'True']
+    untaken = ('import sys; from hybrid_actuator_sim.plant import launch;'
+               'launch.start_spare(); print(launch._spare[0].pid, flush=True); sys.exit(2)')
+    # run() returns once the spare too has closed the stderr it inherited: it has exited.
+    done = subprocess.run([sys.executable, '-c', untaken], capture_output=True, text=True,
+                          timeout=60)
+    assert done.returncode == 2 and done.stderr == ''
+    assert _gone_within(int(done.stdout), 5.0)
+
+
 @pytest.mark.parametrize('priority', [0, 10])
 def test_a_real_time_plant_keeps_the_cpus_out_of_deep_idle(priority):
     """

@@ -9,12 +9,12 @@ import os
 import pickle
 import select
 import subprocess
-import sys
 
 import numpy as np
 
 from ..model.faults import Faults
 from ..simulator import COMMAND_FIELDS
+from . import launch
 from .ring import STATUS, SharedTicks
 
 __all__ = ['PlantError', 'PlantProcess']
@@ -36,14 +36,7 @@ class PlantProcess:
 
     def __init__(self, spec):
         self.spec = spec
-        read_fd, write_fd = os.pipe()
-        try:
-            self._proc = subprocess.Popen(
-                [sys.executable, '-m', 'hybrid_actuator_sim.plant.process', str(write_fd)],
-                stdin=subprocess.PIPE, stdout=subprocess.PIPE, pass_fds=(write_fd,))
-        finally:
-            os.close(write_fd)  # only the plant holds it: its exit is our end of file
-        self._notify = read_fd
+        self._proc, self._notify = launch.take()  # the spare the node started early, or new
         try:
             pickle.dump(spec, self._proc.stdin)
             self._proc.stdin.flush()

@@ -217,7 +217,10 @@ def main():
     parent_pid = os.getppid()
     notify_fd = int(sys.argv[1])
     stdin, stdout = sys.stdin.buffer, sys.stdout.buffer
-    spec = pickle.load(stdin)
+    try:
+        spec = pickle.load(stdin)
+    except EOFError:  # a spare its node never took (plant/launch.py): the node is gone
+        return 0
     try:
         plant = _Plant(spec, notify_fd)
     except (ValueError, OverflowError) as exc:
