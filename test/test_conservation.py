@@ -32,23 +32,22 @@ EXTRA_S = 10.0
 
 #: Every case on pmn_pt; on Terfenol-D (5 us) the two that reach the cavitation floor; with
 #: entrained air (MODEL.md §7.3: its content law) the random case, which visits the stops.
-#: benchmarks/soak.py runs every case for 600 s. Each with its simulated seconds.
-SUITE_CASES = [('pmn_pt', case, SOAK_S) for case in CASES] + [
-    ('terfenol_51mm_lvc623', 'retracted_stop_pushed', EXTRA_S),
-    ('terfenol_51mm_lvc623', 'random_commands', EXTRA_S),
-    ('pmn_pt_hardware', 'random_commands', EXTRA_S)]
+#: benchmarks/soak.py runs every case for 600 s. {(preset, case): simulated seconds}.
+SUITE_CASES = {**{('pmn_pt', case): SOAK_S for case in CASES},
+               ('terfenol_51mm_lvc623', 'retracted_stop_pushed'): EXTRA_S,
+               ('terfenol_51mm_lvc623', 'random_commands'): EXTRA_S,
+               ('pmn_pt_hardware', 'random_commands'): EXTRA_S}
 
 
 @pytest.fixture(scope='module')
 def soak_runs():
     """Run every suite case once, two at a time: {(preset, case): run_case's result}."""
-    results = map_in_processes(run_case, [load_preset(p) for p, _, _ in SUITE_CASES],
-                               [case for _, case, _ in SUITE_CASES],
-                               [seconds for _, _, seconds in SUITE_CASES])
-    return {(p, case): r for (p, case, _), r in zip(SUITE_CASES, results)}
+    results = map_in_processes(run_case, [load_preset(p) for p, _ in SUITE_CASES],
+                               [case for _, case in SUITE_CASES], list(SUITE_CASES.values()))
+    return dict(zip(SUITE_CASES, results))
 
 
-@pytest.mark.parametrize('preset, case', [(p, case) for p, case, _ in SUITE_CASES])
+@pytest.mark.parametrize('preset, case', list(SUITE_CASES))
 def test_a_long_run_makes_no_oil_and_settles(soak_runs, preset, case):
     """
     Mass balance, pressure bounds and drift over 20 s (10 s), against independent limits.
