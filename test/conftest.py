@@ -17,8 +17,8 @@ from hybrid_actuator_sim.model.faults import LEAK_CD, LEAK_TRANSITION_PA, Faults
 # at once, and a probe must hear only its own test's node. Fast DDS's ports allow 0-232.
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ.setdefault('ROS_DOMAIN_ID', str(100 + os.getpid() % 100))
-_WORKER = os.environ.get('PYTEST_XDIST_WORKER', 'gw0')
-if _WORKER != 'gw0' and _WORKER[2:].isdigit():
+_WORKER = os.environ.get('PYTEST_XDIST_WORKER', '')  # gw0, gw1, ...: worker k adds 31 k
+if _WORKER[2:].isdigit():
     os.environ['ROS_DOMAIN_ID'] = str((int(os.environ['ROS_DOMAIN_ID']) + 31 * int(_WORKER[2:]))
                                       % 233)
 
