@@ -109,6 +109,46 @@ def test_the_recorder_never_overwrites_unless_asked(tmp_path):
     assert existing.read_bytes().startswith(b'\x89MCAP')  # overwrite:=true replaced it
 
 
+def test_a_stopped_recorder_first_writes_what_its_subscriptions_hold(tmp_path):
+    """
+    A recorder behind its stream when stopped still logs every message that reached it.
+
+    The recorder is built in this process and never spun, as one whose host gave it no CPU:
+    300 commands from a probe wait in its subscription (the probe's own subscription has
+    them all, so delivery is done). ``close()``, what a Ctrl-C runs, must write all 300 in
+    order; without the drain the log would hold none.
+    """
+    from rclpy.parameter import Parameter
+
+    from hybrid_actuator_sim.logs.reader import read_messages
+    from hybrid_actuator_sim.nodes.recorder_node import RecorderNode
+
+    out = tmp_path / 'held.mcap'
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    probe = Probe('drain_probe')
+    recorder = None
+    try:
+        recorder = RecorderNode(context=context, parameter_overrides=[
+            Parameter('output', value=str(out)), Parameter('topics', value=['drive/frequency']),
+            Parameter('wait_for_node', value=0.0)])
+        probe.record('/drive/frequency', Float64, TRANSIENT_LOCAL)
+        pub = probe.node.create_publisher(Float64, '/drive/frequency', TRANSIENT_LOCAL)
+        probe.wait_for(lambda: pub.get_subscription_count() >= 2, 20.0, 'both readers')
+        for i in range(300):
+            pub.publish(Float64(data=float(i)))
+        probe.wait_for(lambda: len(probe.received['/drive/frequency']) == 300, 20.0,
+                       "the probe's own copy of all 300")
+        recorder.close()
+    finally:
+        if recorder is not None:
+            recorder.destroy_node()
+        rclpy.shutdown(context=context)
+        probe.close()
+    values = [m.data for t, _, _, m in read_messages(str(out)) if t == '/drive/frequency']
+    assert values == [float(i) for i in range(300)]
+
+
 @pytest.mark.parametrize('output', ['/proc/x.mcap', 'a_file/x.mcap'])
 def test_an_unwritable_output_is_one_line_and_exit_2(tmp_path, output):
     (tmp_path / 'a_file').write_text('not a directory')

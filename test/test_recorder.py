@@ -30,6 +30,10 @@ RECORDER = os.path.join(BIN, 'recorder_node')
 CONFIG = os.path.join(REPO, 'config', 'actuator.yaml')
 STATE_TOPICS = ('/joint_states', '/valves', '/pressure/chamber', '/pressure/manifold',
                 '/pressure/return', '/pressure/accumulator', '/trace')  # trace: no header
+#: The node's rate where the rate is not the point: a quarter of the messages of 1 kHz, so
+#: a recorder at normal priority beside the node and plant (SCHED_FIFO) keeps up on a
+#: loaded host. The stall test runs at 1 kHz, where 3 s outlast the 1000-sample history.
+RATE_HZ = 250.0
 
 
 def _wait_recording(log_path, timeout=20.0):
@@ -41,9 +45,12 @@ def _wait_recording(log_path, timeout=20.0):
     raise AssertionError(f'recorder did not start: {log_path.read_text()}')
 
 
-def _record(tmp, seconds, commands=(), recorder_args=(), kill_recorder=False, stops=()):
+def _record(tmp, seconds, commands=(), recorder_args=(), kill_recorder=False, stops=(),
+            rate_hz=RATE_HZ):
     """
-    Run recorder + node for ``seconds`` wall, publishing ``commands`` [(delay, topic, v)].
+    Run recorder + node (at ``rate_hz``) for ``seconds`` wall, publishing ``commands``.
+
+    ``commands`` are [(delay [s], topic, value)].
 
     ``stops`` [(delay, 'recorder' or 'node', seconds)] stop that process with SIGSTOP for
     that long, as a host that does not schedule it would.
@@ -59,7 +66,8 @@ def _record(tmp, seconds, commands=(), recorder_args=(), kill_recorder=False, st
                      log_path=rec_log) as rec:
             _wait_recording(rec_log)
             time.sleep(1.0)  # discovery: the recorder's subscriptions match first
-            with running(NODE, '--params-file', CONFIG, log_path=node_log) as node:
+            with running(NODE, '--params-file', CONFIG, '-p', f'publish_rate:={rate_hz}',
+                         log_path=node_log) as node:
                 for topic in ('drive/frequency', 'drive/amplitude'):  # recorder and node
                     probe.wait_for_subscribers(topic, Float64, count=2, timeout=30.0)
                 probe.wait_for_recorder(rec_log)
@@ -111,16 +119,21 @@ def _stamps(path, topic):
             for t, _, _, m in read_messages(path, topics=[topic]) if t == topic]
 
 
-def _tick_stamps(log, topic):
+def _tick_ns(rate_hz):
+    return round(1e9 / rate_hz)
+
+
+def _tick_stamps(log, topic, tick_ns):
     """
     Return a topic's tick stamps [ns] from a columnar ``log``; trace's from its data.
 
     A trace message carries no header: its first sample's time [s] lies in the tick it
-    closes, so the tick's stamp is the next whole millisecond.
+    closes, so the tick's stamp is the end of the tick (``tick_ns`` long) holding it.
     """
     t = log.topics[topic]
     if topic == '/trace':
-        return (np.floor_divide(t['data'][:, 0], 1e-3).astype(np.int64) + 1) * 1_000_000
+        return (np.floor_divide(t['data'][:, 0], tick_ns * 1e-9).astype(np.int64) + 1) \
+            * tick_ns
     return t['header.stamp.sec'].astype(np.int64) * 1_000_000_000 + t['header.stamp.nanosec']
 
 
@@ -135,14 +148,15 @@ def _message_counts(path):
     return counts
 
 
-def _expected(published, first_stamp_ns):
+def _expected(published, first_stamp_ns, tick_ns=_tick_ns(RATE_HZ)):
     """
     Return how many of ``published`` ticks a recorder that matched at its first one holds.
 
     State topics are volatile (nodes/_topics.py): a recorder gets every tick from its
-    match on, 1-2 s after the node started. The node counts ticks from t = 1 ms.
+    match on, 1-2 s after the node started. The node counts ticks from its first tick's
+    end (``tick_ns``).
     """
-    return published - (round(first_stamp_ns / 1_000_000) - 1)
+    return published - (round(first_stamp_ns / tick_ns) - 1)
 
 
 def test_split_files_each_read_alone_and_lose_nothing(split_run):
@@ -153,7 +167,7 @@ def test_split_files_each_read_alone_and_lose_nothing(split_run):
         assert is_complete(f)
         stamps += _stamps(f, '/joint_states')
     steps = set(np.diff(stamps))
-    assert steps == {1_000_000}  # ns: every 1 kHz tick, none missing, none twice
+    assert steps == {_tick_ns(RATE_HZ)}  # every tick, none missing, none twice
     assert len(stamps) == _expected(published['/joint_states'], stamps[0])  # the node's count
     inputs = sum(1 for f in files for t, *_ in read_messages(f) if t.startswith('/drive/'))
     assert inputs == len(commands)
@@ -171,7 +185,7 @@ def test_every_reader_sees_identical_values(split_run):
     with open(path, 'rb') as fh:
         raw = [(msg.log_time, len(msg.data)) for _, ch, msg in make_reader(fh).iter_messages()
                if ch.topic == '/joint_states']
-    assert len(raw) == len(ours) > 1000
+    assert len(raw) == len(ours) > 0.5 * 1.5 * RATE_HZ  # half the ticks of one 1.5 s file
     with AnyReader([Path(path)], default_typestore=get_typestore(Stores.ROS2_KILTED)) as r:
         conns = [c for c in r.connections if c.topic == '/joint_states']
         theirs = [(c.topic, *(float(getattr(r.deserialize(d, c.msgtype), f)[0])
@@ -260,7 +274,7 @@ def test_killed_recorder_leaves_every_complete_chunk_recoverable(tmp_path):
     # a loaded host (counted in /diagnostics), not a message lost here: the count below
     # holds the recovered messages to those published.
     gaps = np.diff(stamps)
-    assert np.all(gaps > 0) and np.all(gaps % 1_000_000 == 0)
+    assert np.all(gaps > 0) and np.all(gaps % _tick_ns(RATE_HZ) == 0)
     # At most the last 32 KiB chunk is missing.
     assert len(stamps) > _expected(published['/joint_states'], stamps[0]) - 200
     s = summarize(load_log(path))  # the report reads it too
@@ -317,9 +331,11 @@ def test_twenty_seconds_with_both_processes_stopped_go_on_and_count_their_losses
     counts, over many trials, how often a stop stalled the stream.
     """
     monkeypatch.setenv('HYBRID_ACTUATOR_SIM_PATIENT_SHM', '1')  # ros_env() passes it on
+    tick_ns = _tick_ns(1000.0)
     published, code, _, rec_log = _record(tmp_path, 20.0, [(0.5, 'drive/amplitude', 0.3),
                                                            (0.6, 'drive/frequency', 200.0)],
-                                          stops=[(5.0, 'recorder', 3.0), (12.0, 'node', 3.0)])
+                                          stops=[(5.0, 'recorder', 3.0), (12.0, 'node', 3.0)],
+                                          rate_hz=1000.0)
     assert code == 0
     silences = rec_log.count('no message for')
     assert silences >= 1, rec_log
@@ -331,8 +347,8 @@ def test_twenty_seconds_with_both_processes_stopped_go_on_and_count_their_losses
     assert record['silences'] == str(silences)
     assert published['/joint_states'] > 15_000
     for topic in STATE_TOPICS:
-        stamps = _tick_stamps(log, topic)
-        missing = int(np.sum(np.diff(stamps) // 1_000_000 - 1))
+        stamps = _tick_stamps(log, topic, tick_ns)
+        missing = int(np.sum(np.diff(stamps) // tick_ns - 1))
         assert missing > 1_000, topic  # the recorder's stop, less the 1 s history
         # The stream went on after the recorder's stop: 4 s of it before the node's stop.
         resumed = np.flatnonzero(np.diff(stamps) > 500_000_000)[0]  # the first gap > 0.5 s
@@ -345,5 +361,5 @@ def test_twenty_seconds_with_both_processes_stopped_go_on_and_count_their_losses
     assert f'{record["missing./joint_states"]} ticks on /joint_states' in review
     assert f'{silences} silence(s) of a matched publisher' in review
     # commands are transient-local: every change from the first tick on.
-    assert _tick_stamps(log, '/commands')[0] == 1_000_000
+    assert _tick_stamps(log, '/commands', tick_ns)[0] == tick_ns
     assert counts['/drive/amplitude'] == 1 and counts['/drive/frequency'] == 1

@@ -48,6 +48,11 @@ SEQUENCE = [(0.3, 'drive/amplitude', 1.0), (0.35, 'drive/frequency', 600.0),
             (1.6, 'load/force', 20.0), (2.6, 'drive/frequency', 0.0),
             (2.65, 'valve/return', 1.0)]
 RUN_S = 5.0
+#: The node's rate: the review does not depend on it, and at a quarter of the messages of
+#: 1 kHz the recorder (normal priority, beside a SCHED_FIFO node and plant) keeps up on a
+#: loaded host, so every command is in the log.
+RATE_HZ = 250.0
+TICK_S = 1.0 / RATE_HZ
 COMMAND_OF = {'drive/amplitude': 'drive_amplitude', 'drive/frequency': 'drive_frequency',
               'load/force': 'load_force', 'valve/return': 'return_valve'}
 
@@ -89,7 +94,7 @@ def run(tmp_path_factory):
             time.sleep(1.0)
             with running(os.path.join(BIN, 'actuator_node'), '--params-file',
                          os.path.join(REPO, 'config', 'actuator.yaml'),
-                         log_path=tmp / 'node.log'):
+                         '-p', f'publish_rate:={RATE_HZ}', log_path=tmp / 'node.log'):
                 for topic in ('drive/frequency', 'load/force', 'valve/return'):
                     probe.wait_for_subscribers(topic, Float64, count=2, timeout=30.0)
                 probe.wait_for_recorder(tmp / 'recorder.log')
@@ -140,7 +145,7 @@ def test_every_segment_with_its_true_span_and_stop_status(run, review):
     assert [round(g['t_start'], 6) for g in segs] == [round(t, 6) for t, _ in applied]
     assert [round(g['t_end'], 6) for g in segs[:-1]] == [round(t, 6) for t, _ in applied[1:]]
     log, _ = review
-    assert segs[-1]['t_end'] == pytest.approx(log.topic('joint_states').stamp[-1] + 1e-3)
+    assert segs[-1]['t_end'] == pytest.approx(log.topic('joint_states').stamp[-1] + TICK_S)
     by_label = {g['label']: g for g in segs}
     assert segs[0]['status'] == 'at the retracted stop'
     pump, load, back = by_label['600 Hz'], by_label['+20 N'], by_label['return 1.0']
@@ -148,7 +153,7 @@ def test_every_segment_with_its_true_span_and_stop_status(run, review):
     assert [st for _, _, st in pump['spans']] == ['moving', 'far']
     assert 0.25 < pump['seconds']['moving'] < 0.5
     assert pump['seconds']['far'] == pytest.approx(pump['t_end'] - pump['t_start']
-                                                   - pump['seconds']['moving'], abs=2e-3)
+                                                   - pump['seconds']['moving'], abs=2 * TICK_S)
     assert load['status'] == 'at the far stop'
     assert back['status'] == 'mixed' and [st for _, _, st in back['spans']][-2:] == \
         ['moving', 'retracted']

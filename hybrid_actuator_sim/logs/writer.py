@@ -154,6 +154,11 @@ class McapLogWriter:
             self._stream.close()
             self._file = None
 
+    @property
+    def closed(self):
+        """Whether :meth:`finish` has closed the series."""
+        return self._file is None
+
     def finish(self):
         """Write the summary and index and close the file (idempotent)."""
         self._close_file()

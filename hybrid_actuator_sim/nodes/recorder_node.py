@@ -10,7 +10,9 @@ go in as the metadata record ``hybrid_actuator_sim`` (:mod:`._run_record`).
 
 What the log misses is counted as it happens (:mod:`._losses`): ticks missing from the
 stamped state topics, and state topics that fell silent with their publisher matched, in
-warnings, the closing summary and the metadata record ``recorder``.
+warnings, the closing summary and the metadata record ``recorder``. On a stop the recorder
+first writes what its subscriptions already hold (:meth:`RecorderNode.drain`): a recorder
+behind its stream, stopped after the node, still logs every message that reached it.
 """
 
 import datetime
@@ -109,6 +111,7 @@ class RecorderNode(Node):
         self.output = os.path.abspath(output)
         self._wanted = {self.resolve_topic_name(t): t for t in topics}
         self._subs = {}
+        self._stamped = {}  # topic: whether its messages carry a header stamp
         for resolved, name in self._wanted.items():
             if name in ACTUATOR_TOPICS:
                 self._subscribe(resolved, ACTUATOR_TOPICS[name],
@@ -134,6 +137,7 @@ class RecorderNode(Node):
         self._subs[topic] = self.create_subscription(
             msg_type, topic, lambda data: self._on_message(topic, data, stamped), qos,
             raw=True)
+        self._stamped[topic] = stamped
 
     def _on_discovery(self):
         for topic, types in self.get_topic_names_and_types():
@@ -148,8 +152,31 @@ class RecorderNode(Node):
         self.losses.received(topic, now, stamp)
         self.writer.write(topic, data, now, now if stamp is None else stamp)
 
+    def drain(self):
+        """
+        Write what the subscriptions hold and the executor has not handed on; return how many.
+
+        Called once the executor has stopped. A subscription holds at most its QoS depth,
+        so taking that many from each ends even while a node still publishes.
+        """
+        taken = 0
+        for topic, sub in self._subs.items():
+            if sub is None:
+                continue
+            for _ in range(sub.qos_profile.depth):
+                with sub.handle:
+                    got = sub.handle.take_message(sub.msg_type, sub.raw)
+                if got is None:
+                    break
+                self._on_message(topic, got[0], self._stamped[topic])
+                taken += 1
+        return taken
+
     def close(self):
         """Finish the file (summary and index); safe to call twice. Return a summary."""
+        drained = 0 if self.writer.closed else self.drain()
+        if drained:
+            self.get_logger().info(f'wrote {drained} message(s) still queued at the stop')
         self.run_record.write()  # the state at the end, if the parameters changed
         self.writer.set_metadata(LOSS_RECORD, self.losses.record())
         self.writer.finish()
