@@ -11,7 +11,7 @@ rclpy = pytest.importorskip('rclpy')
 
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from rosgraph_msgs.msg import Clock  # noqa: E402
-from sensor_msgs.msg import FluidPressure, JointState  # noqa: E402
+from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import Float64, Float64MultiArray, Int8  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
@@ -34,11 +34,14 @@ def probe():
 
 
 def _start(probe, tmp_path, *extra):
-    """Start the node with the PMN config; wait for its first joint_states."""
-    for topic, kind in (('joint_states', JointState), ('pressure/chamber', FluidPressure),
-                        ('commands', JointState),
-                        ('valves', JointState), ('trace', Float64MultiArray),
-                        ('/diagnostics', DiagnosticArray)):
+    """
+    Start the node with the PMN config; wait for its first joint_states.
+
+    The probe takes only the topics these tests read: each 1 kHz topic more costs the
+    Python probe about 0.1 ms a message, and a probe behind its stream makes every wait long.
+    """
+    for topic, kind in (('joint_states', JointState), ('commands', JointState),
+                        ('trace', Float64MultiArray), ('/diagnostics', DiagnosticArray)):
         probe.record(topic, kind)
     ctx = running(NODE, '--params-file', CONFIG, *extra, log_path=tmp_path / 'node.log')
     proc = ctx.__enter__()
@@ -80,7 +83,7 @@ def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
         # Samples come on the configured 1 kHz grid of simulation time (the node's own
         # counts, checked at the end, show every state topic got every tick; a loaded probe
         # may miss some of six 1 kHz topics).
-        probe.spin(2.0)
+        probe.spin(0.5)
         steps = np.diff([stamp_s(m) for _, m in probe.received['joint_states']])
         assert np.allclose(steps / 1e-3, np.round(steps / 1e-3), atol=1e-6)
         assert np.isclose(np.median(steps), 1e-3)
