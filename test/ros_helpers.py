@@ -96,14 +96,20 @@ class Probe:
         while time.monotonic() < end:
             self.executor.spin_once(timeout_sec=0.01)
 
-    def wait_for(self, predicate, timeout, what):
-        """Spin until ``predicate()`` holds; fail after ``timeout`` seconds naming ``what``."""
+    def wait_for(self, predicate, timeout, what, period=0.02):
+        """
+        Spin until ``predicate()`` holds; fail after ``timeout`` seconds naming ``what``.
+
+        The predicate is asked every ``period`` seconds of spinning, not after every
+        message: most scan what was received, and asked per message at 1 kHz they made the
+        probe fall behind its streams.
+        """
         end = time.monotonic() + timeout
-        while time.monotonic() < end:
-            if predicate():
-                return
-            self.executor.spin_once(timeout_sec=0.01)
-        raise AssertionError(f'timed out after {timeout} s waiting for {what}')
+        while not predicate():
+            left = end - time.monotonic()
+            if left <= 0:
+                raise AssertionError(f'timed out after {timeout} s waiting for {what}')
+            self.spin(min(period, left))
 
     def publish(self, topic, msg):
         """Publish ``msg`` on ``topic`` (reliable, publisher created once)."""

@@ -425,11 +425,16 @@ def test_sim_clock_node_matches_a_direct_run_with_its_command_timeline(tmp_path)
             sim.apply_commands(**timeline[k])
         sim.tick()
         direct[k] = sim.outputs().shaft_position
-    assert len(timeline) == 2 and timeline[min(timeline)]['frequency_hz'] == 600.0
+    assert len(timeline) == 2 and timeline[min(timeline)]['frequency_hz'] == 600.0, timeline
     # A sim clock outruns the probe, which keeps what it can take: enough on both sides.
-    assert sum(k < round(t_load / TICK_S) for k in received) > 20
-    assert sum(k > round(t_load / TICK_S) for k in received) > 20
-    assert all(direct[k] == x for k, x in received.items())
+    k_load = round(t_load / TICK_S)
+    before, after = sum(k < k_load for k in received), sum(k > k_load for k in received)
+    assert before > 20 and after > 20, (before, after, k_load)
+    # Said in full where it fails (seen 3 times in about 45 runs, cause not yet found).
+    differ = [(k, x, direct[k]) for k, x in sorted(received.items()) if direct[k] != x]
+    assert not differ, (f'{len(differ)} of {len(received)} ticks differ, the load at tick '
+                        f'{k_load}; first (tick, node, direct): {differ[:3]}; timeline '
+                        f'{timeline}')
 
 
 def test_dropped_ticks_say_whether_the_plant_or_its_host_is_slow():
