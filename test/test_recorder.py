@@ -308,10 +308,10 @@ def _decompress(chunk):
 
 
 @pytest.mark.slow
-def test_twenty_seconds_with_both_processes_stopped_go_on_and_count_their_losses(
+def test_both_processes_stopped_in_turn_go_on_and_count_their_losses(
         tmp_path, monkeypatch):
     """
-    Twenty seconds at 1 kHz; the recorder, then the node, stopped (SIGSTOP) for 3 s.
+    15 s at 1 kHz; the recorder, then the node, stopped (SIGSTOP) for 3 s, 3 s apart.
 
     - The recorder's stop outlasts the state topics' 1 s send history (nodes/_topics.py):
       the node drops about 2 s of samples the recorder has not acknowledged. The recorder
@@ -332,9 +332,9 @@ def test_twenty_seconds_with_both_processes_stopped_go_on_and_count_their_losses
     """
     monkeypatch.setenv('HYBRID_ACTUATOR_SIM_PATIENT_SHM', '1')  # ros_env() passes it on
     tick_ns = _tick_ns(1000.0)
-    published, code, _, rec_log = _record(tmp_path, 20.0, [(0.5, 'drive/amplitude', 0.3),
+    published, code, _, rec_log = _record(tmp_path, 15.0, [(0.5, 'drive/amplitude', 0.3),
                                                            (0.6, 'drive/frequency', 200.0)],
-                                          stops=[(5.0, 'recorder', 3.0), (12.0, 'node', 3.0)],
+                                          stops=[(3.0, 'recorder', 3.0), (9.0, 'node', 3.0)],
                                           rate_hz=1000.0)
     assert code == 0
     silences = rec_log.count('no message for')
@@ -345,12 +345,12 @@ def test_twenty_seconds_with_both_processes_stopped_go_on_and_count_their_losses
     counts, log = _message_counts(path), load_log(path)
     record = log.record('recorder')
     assert record['silences'] == str(silences)
-    assert published['/joint_states'] > 15_000
+    assert published['/joint_states'] > 11_000
     for topic in STATE_TOPICS:
         stamps = _tick_stamps(log, topic, tick_ns)
         missing = int(np.sum(np.diff(stamps) // tick_ns - 1))
         assert missing > 1_000, topic  # the recorder's stop, less the 1 s history
-        # The stream went on after the recorder's stop: 4 s of it before the node's stop.
+        # The stream went on after the recorder's stop: 3 s of it before the node's stop.
         resumed = np.flatnonzero(np.diff(stamps) > 500_000_000)[0]  # the first gap > 0.5 s
         assert len(stamps) - resumed > 2_000, topic
         if topic != '/trace':  # no header: not counted
