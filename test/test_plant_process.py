@@ -335,7 +335,10 @@ def test_a_stalled_node_process_loses_no_plant_tick(probe, tmp_path, kind):
     stamps = np.array([stamp_s(m) for _, m in probe.received['joint_states']])
     assert np.allclose(np.diff(stamps), TICK_S, atol=1e-9)  # complete and in order
     values = [v for v, _ in _diagnostics(probe) if 'dropped_ticks' in v]
-    assert values[-1]['dropped_ticks'] == '0' and values[-1]['lost_messages'] == '0'
+    # Where it fails, per 1 s window: (simulation time, dropped, plant load p50 / max).
+    windows = [(v['simulation_time_s'], v['dropped_ticks_window'], v['plant_load_p50'],
+                v['plant_load_max']) for v in values]
+    assert values[-1]['dropped_ticks'] == '0' and values[-1]['lost_messages'] == '0', windows
     worst = max(float(v['publish_latency_max_ms']) for v in values)
     assert 'stalling' in (tmp_path / 'node.log').read_text()
     if kind == 'gil':
