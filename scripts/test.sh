@@ -22,7 +22,8 @@ export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-$(( $$ % 100 + 100 ))}"
 # Two passes. The tests that keep no wall clock share both cores (pytest-xdist, a file's
 # tests on one worker, so a module's shared runs are made once); then the tests that start a
-# node or a real-time plant run one at a time, as a plant beside a busy core drops ticks.
+# node or check a real-time plant's timing run one at a time, as a plant beside a busy core
+# drops ticks.
 # Exit 5 is pytest's "nothing selected": fine for one pass that extra arguments empty.
 parallel=0 serial=0
 .venv/bin/python -m pytest -q -n 2 --dist loadfile -m 'not wall_clock' "$@" || parallel=$?

@@ -20,7 +20,11 @@ from hybrid_actuator_sim.plant import PlantProcess, PlantSpec
 from hybrid_actuator_sim.plant.priority import CPU_LATENCY_DEVICE, hold_cpus_awake
 from hybrid_actuator_sim.simulator import ActuatorSimulator, COMMAND_FIELDS, OUTPUT_FIELDS
 
-pytestmark = pytest.mark.wall_clock  # real-time plants: never beside a parallel test
+#: The tests that start a node, or whose checks keep time (ticks on their deadlines, none
+#: dropped): they run alone, never beside a parallel test (scripts/test.sh). The others
+#: start plants too, but check what a process does (takes, refuses, exits, holds open, waits
+#: for its reader on a sim clock), and run in the parallel pass.
+keeps_time = pytest.mark.wall_clock
 TICK_S = 1e-3
 START = dict(frequency_hz=0.0, amplitude=0.0, external_force_n=0.0, load_mass_kg=0.0,
              return_valve=0.0, direction=1.0)
@@ -47,6 +51,7 @@ def plant():
     p.close()
 
 
+@keeps_time
 def test_a_command_applies_at_the_first_tick_boundary_after_it_arrives(plant):
     """
     Check the tick that first carries a command against the wall times of the write.
@@ -89,6 +94,7 @@ def test_a_command_applies_at_the_first_tick_boundary_after_it_arrives(plant):
     assert np.all(compute <= np.diff(records[:, col('commit_wall')]) + 1e-6)
 
 
+@keeps_time
 def test_a_node_that_does_not_read_loses_no_plant_time():
     """
     Check that the plant keeps its deadlines while nobody reads.
@@ -286,6 +292,7 @@ def _wait_running(probe):
     return int(_diagnostics(probe)[-1][0]['plant_pid'])
 
 
+@keeps_time
 @pytest.mark.ros
 def test_node_command_applies_at_the_first_tick_after_it_is_published(probe, tmp_path):
     """
@@ -316,6 +323,7 @@ def test_node_command_applies_at_the_first_tick_after_it_is_published(probe, tmp
     assert 0.0 < p50 < 1.0 and p50 <= p99 <= top
 
 
+@keeps_time
 @pytest.mark.ros
 @pytest.mark.parametrize('kind', ['sleep', 'gil'])
 def test_a_stalled_node_process_loses_no_plant_tick(probe, tmp_path, kind):
@@ -349,6 +357,7 @@ def test_a_stalled_node_process_loses_no_plant_tick(probe, tmp_path, kind):
         f'/{t}' for t in STATE_TOPICS} | {'/commands', 'none'}
 
 
+@keeps_time
 @pytest.mark.ros
 def test_kill_9_of_the_node_leaves_no_plant_process(probe, tmp_path):
     with running(NODE, '--params-file', CONFIG, log_path=tmp_path / 'node.log') as proc:
@@ -359,6 +368,7 @@ def test_kill_9_of_the_node_leaves_no_plant_process(probe, tmp_path):
         assert _gone_within(plant_pid, 5.0)
 
 
+@keeps_time
 @pytest.mark.ros
 def test_a_plant_crash_is_an_error_and_a_nonzero_exit(probe, tmp_path):
     with running(NODE, '--params-file', CONFIG, log_path=tmp_path / 'node.log') as proc:
@@ -371,6 +381,7 @@ def test_a_plant_crash_is_an_error_and_a_nonzero_exit(probe, tmp_path):
     assert 'plant process exited unexpectedly (exit code -9)' in status.message
 
 
+@keeps_time
 @pytest.mark.ros
 def test_a_sigterm_to_the_whole_group_is_a_clean_stop(probe, tmp_path):
     """
@@ -388,6 +399,7 @@ def test_a_sigterm_to_the_whole_group_is_a_clean_stop(probe, tmp_path):
     assert _gone_within(plant_pid, 5.0)
 
 
+@keeps_time
 @pytest.mark.ros
 def test_sim_clock_node_matches_a_direct_run_with_its_command_timeline(tmp_path):
     """
