@@ -82,7 +82,7 @@ def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
     try:
         # Samples come on the configured 1 kHz grid of simulation time (the node's own
         # counts, checked at the end, show every state topic got every tick; a loaded probe
-        # may miss some of six 1 kHz topics).
+        # may miss some of its 1 kHz samples).
         probe.spin(0.5)
         steps = np.diff([stamp_s(m) for _, m in probe.received['joint_states']])
         assert np.allclose(steps / 1e-3, np.round(steps / 1e-3), atol=1e-6)
@@ -106,7 +106,7 @@ def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
         t_start = next(stamp_s(m) for _, m in probe.received['commands']
                        if m.position[0] == 600.0) - 1e-3  # the tick that applied 600 Hz
         probe.wait_for(lambda: _shaft(probe)[0][-1] > t_start + 0.2, 10.0, '0.2 s of motion')
-        # The probe cannot take every message of six 1 kHz topics, but the samples it got
+        # A loaded probe may not take every 1 kHz message, but the samples it got
         # are the model's (above), so the model's fill the gaps: every tick of the window.
         window = [t_start + 0.1 + 1e-3 * k for k in range(101)]
         v_node = mean_velocity(window, _model_positions(probe, window))
