@@ -111,7 +111,6 @@ class RecorderNode(Node):
         self.output = os.path.abspath(output)
         self._wanted = {self.resolve_topic_name(t): t for t in topics}
         self._subs = {}
-        self._stamped = {}  # topic: whether its messages carry a header stamp
         for resolved, name in self._wanted.items():
             if name in ACTUATOR_TOPICS:
                 self._subscribe(resolved, ACTUATOR_TOPICS[name],
@@ -137,7 +136,6 @@ class RecorderNode(Node):
         self._subs[topic] = self.create_subscription(
             msg_type, topic, lambda data: self._on_message(topic, data, stamped), qos,
             raw=True)
-        self._stamped[topic] = stamped
 
     def _on_discovery(self):
         for topic, types in self.get_topic_names_and_types():
@@ -160,15 +158,13 @@ class RecorderNode(Node):
         so taking that many from each ends even while a node still publishes.
         """
         taken = 0
-        for topic, sub in self._subs.items():
-            if sub is None:
-                continue
+        for sub in filter(None, self._subs.values()):
             for _ in range(sub.qos_profile.depth):
                 with sub.handle:
                     got = sub.handle.take_message(sub.msg_type, sub.raw)
                 if got is None:
                     break
-                self._on_message(topic, got[0], self._stamped[topic])
+                sub.callback(got[0])  # what the executor would have called: _on_message
                 taken += 1
         return taken
 
