@@ -179,7 +179,10 @@ def test_every_reader_sees_identical_values(split_run):
     from rosbags.typesys import Stores, get_typestore
 
     _, files, _ = split_run
-    path = max(files, key=os.path.getsize)
+    # The file with the most samples. Not the largest: a file's size is mostly its
+    # compressed trace, which a pump at rest shrinks to little (one run's largest file held
+    # 65 of its 1733 samples).
+    path = max(files, key=lambda f: _message_counts(f).get('/joint_states', 0))
     ours = [(t, m.position[0], m.velocity[0], m.effort[0])
             for t, _, _, m in read_messages(path, topics=['/joint_states'])]
     with open(path, 'rb') as fh:
