@@ -21,6 +21,7 @@ from ..execution import InProcessEngine
 from ..integrators import make_integrator
 from ..model.commands import Commands
 from ..model.parameters import amplifier_overrides, parameter_info
+from ..model.state import TRACE_SIGNALS
 from .metrics import steady_velocity
 
 __all__ = ['MeasuredPoint', 'FitParameter', 'CalibrationResult', 'PointRun', 'run_point',
@@ -269,6 +270,9 @@ def _amplifier(row, line, path):
     return name
 
 
+_T, _X_L, _P_H = (TRACE_SIGNALS.index(name) for name in ('t', 'x_L', 'P_h'))
+
+
 def _run(params, f, a, m, F, cycles, bias=math.nan, amplifier='', faults=None):
     """Return (steady velocity [m/s], peak manifold pressure [Pa]) of one run from rest."""
     if math.isfinite(bias):
@@ -278,12 +282,14 @@ def _run(params, f, a, m, F, cycles, bias=math.nan, amplifier='', faults=None):
     integ = make_integrator(params, 'staggered', Commands.make(f, a, m, F))
     if faults is not None and faults.active():
         integ.set_faults(faults)
-    d = integ.d
-    t, y = integ.advance(cycles / f, record_every=1)
+    # Every step's trace row, not its full state: the same t, x_L and P_h (a peak lies
+    # above the floor the trace clamps to), at 0.6 of the time (the state's 30-value rows
+    # and their array cost 2.5x the bare run).
+    trace = integ.advance_trace(cycles / f, 1)
     if integ.status != 'running':
         return math.nan, math.nan
-    v = steady_velocity(t, y[:, 0, d.layout.x_L])
-    return v, float(y[:, 0, d.layout.P_h].max())
+    v = steady_velocity(trace[:, _T], trace[:, _X_L])
+    return v, float(trace[:, _P_H].max())
 
 
 def simulate_point(params, point, cycles=30, faults=None):
