@@ -114,9 +114,12 @@ def test_a_stopped_recorder_first_writes_what_its_subscriptions_hold(tmp_path):
     A recorder behind its stream when stopped still logs every message that reached it.
 
     The recorder is built in this process and never spun, as one whose host gave it no CPU:
-    300 commands from a probe wait in its subscription (the probe's own subscription has
-    them all, so delivery is done). ``close()``, what a Ctrl-C runs, must write all 300 in
-    order; without the drain the log would hold none.
+    300 commands wait in its subscription. They come from a node of the recorder's own
+    context, so one DDS participant: Fast DDS hands each sample to the recorder's reader
+    inside ``publish()`` (intra-process), and all 300 have reached it when ``close()`` runs,
+    whatever the host's load (from another participant, a loaded host once delivered none
+    in time). ``close()``, what a Ctrl-C runs, must write all 300 in order; without the
+    drain the log would hold none.
     """
     from rclpy.parameter import Parameter
 
@@ -126,25 +129,25 @@ def test_a_stopped_recorder_first_writes_what_its_subscriptions_hold(tmp_path):
     out = tmp_path / 'held.mcap'
     context = rclpy.Context()
     rclpy.init(context=context)
-    probe = Probe('drain_probe')
-    recorder = None
+    recorder = sender = None
     try:
         recorder = RecorderNode(context=context, parameter_overrides=[
             Parameter('output', value=str(out)), Parameter('topics', value=['drive/frequency']),
             Parameter('wait_for_node', value=0.0)])
-        probe.record('/drive/frequency', Float64, TRANSIENT_LOCAL)
-        pub = probe.node.create_publisher(Float64, '/drive/frequency', TRANSIENT_LOCAL)
-        probe.wait_for(lambda: pub.get_subscription_count() >= 2, 20.0, 'both readers')
+        sender = rclpy.create_node('drain_sender', context=context)
+        pub = sender.create_publisher(Float64, '/drive/frequency', TRANSIENT_LOCAL)
+        end = time.monotonic() + 20.0
+        while pub.get_subscription_count() < 1:
+            assert time.monotonic() < end, 'the recorder never matched'
+            time.sleep(0.02)
         for i in range(300):
             pub.publish(Float64(data=float(i)))
-        probe.wait_for(lambda: len(probe.received['/drive/frequency']) == 300, 20.0,
-                       "the probe's own copy of all 300")
         recorder.close()
     finally:
-        if recorder is not None:
-            recorder.destroy_node()
+        for node in (sender, recorder):
+            if node is not None:
+                node.destroy_node()
         rclpy.shutdown(context=context)
-        probe.close()
     values = [m.data for t, _, _, m in read_messages(str(out)) if t == '/drive/frequency']
     assert values == [float(i) for i in range(300)]
 
