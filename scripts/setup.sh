@@ -14,8 +14,8 @@ EXTRAS='.[test,plot,mcap,study,ros]'
 # uv (from PyPI) fetches and unpacks the wheels in parallel: about 10 s of a fresh set-up
 # here, where pip takes 55 s. Where uv cannot be had or cannot install, pip does the same
 # install. Neither byte-compiles: compileall does, on every core, without the packages' own
-# test suites (this environment may set PYTHONDONTWRITEBYTECODE, and an uncompiled import
-# costs every test process 2.5 s more).
+# test suites (this environment may set PYTHONDONTWRITEBYTECODE, and uncompiled, the
+# suite's imports took 7.5 s against 2.9 s).
 if .venv/bin/python -m pip install --quiet --disable-pip-version-check uv >/dev/null 2>&1 \
     && .venv/bin/uv pip install --quiet --python .venv/bin/python \
         --reinstall-package hybrid_actuator_sim "$EXTRAS"; then
