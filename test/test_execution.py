@@ -32,8 +32,14 @@ def nap(task):
 
 
 def test_dask_returns_results_in_submission_order(dask_engine):
-    """The first tasks take longest, so they finish last; map still returns them in order."""
-    tasks = [Sleep(0.3 - 0.05 * i, i) for i in range(6)]
+    """
+    The first task takes longest, so it finishes after others; map still returns them in order.
+
+    It sleeps 1 s and the rest 20 ms, on two workers: a short task on the other worker is
+    done long before it. (Sleeps 50 ms apart came out in submission order once, on a host
+    whose hypervisor took half its CPU time.)
+    """
+    tasks = [Sleep(1.0, 0)] + [Sleep(0.02, i) for i in range(1, 6)]
     finished = [i for i, _ in dask_engine.as_completed(nap, tasks)]
     assert sorted(finished) == list(range(6))
     assert finished != list(range(6))  # completion order is not submission order
