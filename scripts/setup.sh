@@ -16,11 +16,9 @@ EXTRAS='.[test,plot,mcap,study,ros]'
 # install. Neither byte-compiles: compileall does, on every core, without the packages' own
 # test suites (this environment may set PYTHONDONTWRITEBYTECODE, and uncompiled, the
 # suite's imports took 7.5 s against 2.9 s).
-if .venv/bin/python -m pip install --quiet --disable-pip-version-check uv >/dev/null 2>&1 \
+if ! { .venv/bin/python -m pip install --quiet --disable-pip-version-check uv >/dev/null 2>&1 \
     && .venv/bin/uv pip install --quiet --python .venv/bin/python \
-        --reinstall-package hybrid_actuator_sim "$EXTRAS"; then
-  :
-else
+        --reinstall-package hybrid_actuator_sim "$EXTRAS"; }; then
   echo "note: uv was not available; installing with pip (slower)"
   .venv/bin/python -m pip install --quiet --disable-pip-version-check --no-compile "$EXTRAS"
 fi
