@@ -16,7 +16,11 @@ import rclpy
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-RELIABLE = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+#: What the probe records with: reliable, and 60 s of history at 1 kHz. The probe is a
+#: Python executor in the test process; on a loaded host it takes a 1 kHz stream slower
+#: than the node sends it, and with the node's 1 s of history it lost samples that the node
+#: had sent (a test counted its own lag as the node's loss). Now it only lags.
+RELIABLE = QoSProfile(depth=60_000, reliability=ReliabilityPolicy.RELIABLE)
 BIN = os.path.dirname(sys.executable)
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -156,3 +160,46 @@ class Probe:
 def stamp_s(msg):
     """Return a message's header stamp in seconds."""
     return msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+
+
+#: actuator_node's default ``max_catchup_ticks``: a plant that falls this many ticks behind
+#: its wall-clock deadlines drops them (plant/process.py).
+MAX_CATCHUP_TICKS = 50
+
+
+def starved_windows(windows, max_catchup_ticks=MAX_CATCHUP_TICKS):
+    """
+    Return the simulation times of the /diagnostics windows the host starved the plant in.
+
+    ``windows`` are /diagnostics values (dicts). The plant measures its own compute time
+    per tick, as wall time: whatever the host took from it (another process, another
+    guest on the hypervisor) is in it. A window is starved where a hundredth of its ticks
+    took longer to compute than a tick lasts (plant load p99 >= 1: the plant falls behind
+    whatever the node does), or where one tick took longer than the catch-up allowance
+    (the plant was not run for that long). Ticks dropped in such a window, or in the one
+    after it (a drop is counted when the plant notices), are the host's; anywhere else
+    they are ours.
+    """
+    return [float(v['simulation_time_s']) for v in windows
+            if float(v['plant_load_p99']) >= 1.0
+            or float(v['plant_load_max']) >= max_catchup_ticks]
+
+
+def assert_drops_only_where_starved(windows, max_catchup_ticks=MAX_CATCHUP_TICKS):
+    """
+    Assert that the node dropped no tick outside the windows the host starved the plant in.
+
+    On a host that gives the plant its CPU this is "no tick dropped"; on a loaded shared
+    machine it still fails for a drop the plant's own load does not explain. Windows with
+    drops that are explained are returned, for a test that checks more where none were.
+    """
+    starved = starved_windows(windows, max_catchup_ticks)
+    window_s = 1.0
+    unexplained = [(v['simulation_time_s'], v['dropped_ticks_window'], v['plant_load_p99'],
+                    v['plant_load_max']) for v in windows
+                   if int(v['dropped_ticks_window']) > 0
+                   and not any(0.0 <= float(v['simulation_time_s']) - s <= window_s * 1.5
+                               for s in starved)]
+    assert not unexplained, ('ticks dropped in windows whose plant load does not explain '
+                             f'them (time, dropped, load p99, max): {unexplained}')
+    return [v['simulation_time_s'] for v in windows if int(v['dropped_ticks_window']) > 0]

@@ -22,7 +22,8 @@ from hybrid_actuator_sim.model.state import TRACE_SIGNALS  # noqa: E402
 from hybrid_actuator_sim.sensors import (SENSORS, NoiseSpec, SensorConfig,  # noqa: E402
                                          SensorSuite, sensor_ranges)
 
-from ros_helpers import BIN, REPO, Probe, ros_env, running, stamp_s  # noqa: E402
+from ros_helpers import (BIN, REPO, Probe, assert_drops_only_where_starved,  # noqa: E402
+                         ros_env, running, stamp_s)
 
 pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 NODE = os.path.join(BIN, 'actuator_node')
@@ -109,7 +110,8 @@ def test_a_physical_fault_set_at_run_time_acts_at_once_and_is_in_the_log(tmp_pat
 
     fault.amplifier=off through the parameter service, pumping at 600 Hz: the drive (the
     trace's V, ground truth) is gone within the ticks the ROS side lags by; no tick is
-    dropped; the recorder's log holds the /parameter_events entry; the diagnostics list it.
+    dropped but where the host starved the plant; the recorder's log holds the
+    /parameter_events entry; the diagnostics list it.
     """
     out = tmp_path / 'run.mcap'
     probe = Probe('faults_probe')
@@ -134,13 +136,13 @@ def test_a_physical_fault_set_at_run_time_acts_at_once_and_is_in_the_log(tmp_pat
                 probe.wait_for(lambda: (_faults(probe) or (0, ''))[1] == 'fault.amplifier=off',
                                10.0, 'the fault in diagnostics')
                 probe.spin(0.5)
-                diag = {kv.key: kv.value
-                        for kv in probe.received['/diagnostics'][-1][1].status[0].values}
+                windows = [{kv.key: kv.value for kv in m.status[0].values}
+                           for _, m in probe.received['/diagnostics']]
             probe.spin(0.5)
         assert rec.returncode == 0
     finally:
         probe.close()
-    assert diag['dropped_ticks'] == '0'
+    assert_drops_only_where_starved([v for v in windows if 'dropped_ticks' in v])
     log = load_log(str(out))
     rows = log.topic('trace')
     values = rows['data'].reshape(-1, len(TRACE_SIGNALS))

@@ -103,17 +103,23 @@ def test_a_node_that_does_not_read_loses_no_plant_time():
     and every record is still in the ring, due one tick apart, with simulation time
     advancing exactly as the wall clock. The host itself may pause the plant on a shared
     machine: with a catch-up allowance of 1 s such a pause is overrun and caught up, not
-    dropped, so a dropped tick here can only come from the reader.
+    dropped, so a dropped tick here can only come from the reader. A plant that computed a
+    hundredth of its ticks for longer than a tick (its own measure, wall time: the host's
+    share is in it) fell behind for the host; elsewhere 1.5 s is at least 1400 ticks.
     """
     plant = PlantProcess(PlantSpec(load_preset('pmn_pt'), tick_s=TICK_S, commands=START,
                                    max_catchup_ticks=1000))
     try:
         plant.start()
         time.sleep(1.5)
+        committed = plant.shared.get('committed')
         records = plant.take()
         col = plant.facts.layout.column
         assert plant.lost == 0 and plant.shared.get('dropped') == 0
-        assert len(records) >= 1400
+        assert len(records) >= committed  # from the first tick on, none lost
+        assert np.array_equal(records[:, col('tick')], np.arange(1, len(records) + 1))
+        if np.percentile(records[:, col('compute_s')], 99) < TICK_S:
+            assert len(records) >= 1400
         due = records[:, col('due_wall')]
         t = records[:, col('t')]
         assert np.allclose(np.diff(due), TICK_S, atol=1e-9)
@@ -263,7 +269,8 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import Float64  # noqa: E402
 
-from ros_helpers import BIN, REPO, Probe, running, stamp_s  # noqa: E402
+from ros_helpers import (BIN, REPO, Probe, assert_drops_only_where_starved,  # noqa: E402
+                         running, stamp_s)
 from hybrid_actuator_sim.nodes._topics import COMMANDS_QOS, STATE_TOPICS  # noqa: E402
 
 NODE = os.path.join(BIN, 'actuator_node')
@@ -298,29 +305,39 @@ def test_node_command_applies_at_the_first_tick_after_it_is_published(probe, tmp
     """
     Check, through ROS, that a command applies at the first tick after its publish.
 
-    The ``commands`` stamp T is the end of the tick that applied the command; the tick
-    started at origin + T - tick (wall), with the origin the node reports. That start is
-    after the publish, and within the transport time plus one tick of it.
+    The ``commands`` stamp T is the end of the tick that applied the command: a later tick
+    than any the probe had received when it published. In wall time the tick started at
+    origin + T - tick, with the origin the node reports for T's /diagnostics window. That
+    start is after the publish, and within the transport time plus one tick of it: 50 ms,
+    or the node's own worst publish latency in that window where the host made it longer
+    (the host that delays the node's messages out delays ours in). Where the plant dropped
+    ticks in that window its origin moved on within it, and only the order is checked.
     """
     with running(NODE, '--params-file', CONFIG, '-p', 'trace.rate:=0.0',
                  log_path=tmp_path / 'node.log'):
         _wait_running(probe)
         probe.wait_for_subscribers('drive/frequency', Float64, timeout=30.0)
         probe.spin(0.5)
+        seen = stamp_s(probe.received['joint_states'][-1][1])
         published = time.monotonic()
         probe.publish('drive/frequency', Float64(data=300.0))
         probe.wait_for(lambda: any(m.position[0] == 300.0 for _, m in
                                    probe.received['commands']), 10.0, 'the command applied')
-        probe.spin(1.2)  # a /diagnostics after it
-    applied = next(m for _, m in probe.received['commands'] if m.position[0] == 300.0)
-    origin = float(_diagnostics(probe)[-1][0]['wall_clock_origin_s'])
-    tick_start = origin + stamp_s(applied) - TICK_S
-    assert published - SLEEP_OVERSHOOT_S <= tick_start <= published + 0.05
-    # The plant's load: pmn_pt at 10 us keeps real time here, so its median tick costs
-    # less than the tick, and the quantiles are in order.
-    values = _diagnostics(probe)[-1][0]
-    p50, p99, top = (float(values[f'plant_load_{q}']) for q in ('p50', 'p99', 'max'))
-    assert 0.0 < p50 < 1.0 and p50 <= p99 <= top
+        applied = stamp_s(next(m for _, m in probe.received['commands']
+                               if m.position[0] == 300.0))
+        probe.wait_for(lambda: float(_diagnostics(probe)[-1][0].get('simulation_time_s', 0.0))
+                       >= applied, 10.0, "the applying tick's /diagnostics window")
+    assert applied > seen
+    window = next(v for v, _ in _diagnostics(probe)
+                  if float(v.get('simulation_time_s', 0.0)) >= applied)
+    assert_drops_only_where_starved([window])
+    if window['dropped_ticks_window'] == '0':
+        tick_start = float(window['wall_clock_origin_s']) + applied - TICK_S
+        transport = max(0.05, float(window['publish_latency_max_ms']) * 1e-3)
+        assert published - SLEEP_OVERSHOOT_S <= tick_start <= published + transport + TICK_S
+    # The plant's load quantiles are in order.
+    p50, p99, top = (float(window[f'plant_load_{q}']) for q in ('p50', 'p99', 'max'))
+    assert 0.0 < p50 <= p99 <= top
 
 
 @keeps_time
@@ -331,7 +348,8 @@ def test_a_stalled_node_process_loses_no_plant_tick(probe, tmp_path, kind):
     Check that a stalled node process delays messages but loses no tick.
 
     A callback stalls the node process for 200 ms at 2 s. The plant runs on: every tick
-    from the first to the last arrives, once and in order, none is dropped or lost, and
+    from the first to the last arrives, once and in order, none is lost, none is dropped
+    but where the host starved the plant (its own load says so: ``starved_windows``), and
     the ticks of the stall arrive late (the GIL case) with the latency reported.
     """
     with running(STALLING_NODE, '--params-file', CONFIG, '-p', f'stall.kind:={kind}',
@@ -343,10 +361,8 @@ def test_a_stalled_node_process_loses_no_plant_tick(probe, tmp_path, kind):
     stamps = np.array([stamp_s(m) for _, m in probe.received['joint_states']])
     assert np.allclose(np.diff(stamps), TICK_S, atol=1e-9)  # complete and in order
     values = [v for v, _ in _diagnostics(probe) if 'dropped_ticks' in v]
-    # Where it fails, per 1 s window: (simulation time, dropped, plant load p50 / max).
-    windows = [(v['simulation_time_s'], v['dropped_ticks_window'], v['plant_load_p50'],
-                v['plant_load_max']) for v in values]
-    assert values[-1]['dropped_ticks'] == '0' and values[-1]['lost_messages'] == '0', windows
+    assert values[-1]['lost_messages'] == '0'
+    assert_drops_only_where_starved(values)  # none on a host that runs the plant in time
     worst = max(float(v['publish_latency_max_ms']) for v in values)
     assert 'stalling' in (tmp_path / 'node.log').read_text()
     if kind == 'gil':

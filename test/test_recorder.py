@@ -353,9 +353,11 @@ def test_both_processes_stopped_in_turn_go_on_and_count_their_losses(
         stamps = _tick_stamps(log, topic, tick_ns)
         missing = int(np.sum(np.diff(stamps) // tick_ns - 1))
         assert missing > 1_000, topic  # the recorder's stop, less the 1 s history
-        # The stream went on after the recorder's stop: 3 s of it before the node's stop.
+        # The stream went on after the recorder's stop: more than the 1 s of send history
+        # came after it (3 s came before the node's stop; a recorder the host starves takes
+        # fewer: 1921 once, in CI).
         resumed = np.flatnonzero(np.diff(stamps) > 500_000_000)[0]  # the first gap > 0.5 s
-        assert len(stamps) - resumed > 2_000, topic
+        assert len(stamps) - resumed > 1_000, topic
         if topic != '/trace':  # no header: not counted
             assert record[f'missing.{topic}'] == str(missing), topic
     assert re.search(r'ticks missing from the log: .*/joint_states '

@@ -16,6 +16,8 @@ import pytest
 rclpy = pytest.importorskip('rclpy')
 
 from rcl_interfaces.srv import ListParameters  # noqa: E402
+from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402
+from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import Float64  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
@@ -27,10 +29,13 @@ from hybrid_actuator_sim.model import load_preset  # noqa: E402
 from hybrid_actuator_sim.replay import deviations, logged_run, replay, timeline  # noqa: E402
 from hybrid_actuator_sim.sensors import SensorConfig  # noqa: E402
 
-from ros_helpers import BIN, REPO, Probe, running  # noqa: E402
+from ros_helpers import BIN, REPO, Probe, running, stamp_s  # noqa: E402
 
 pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
-#: (wall seconds after the node is up, action, argument)
+LATEST = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE)
+#: (simulation seconds after the sequence starts, action, argument). On simulation time,
+#: not wall time: a sim clock runs as fast as the host lets it, which was 0.37 of real
+#: time on a loaded host.
 SEQUENCE = [(0.2, 'drive/amplitude', 1.0), (0.25, 'drive/frequency', 500.0),
             (0.7, 'load/force', 10.0), (1.1, 'reset', None), (1.3, 'drive/frequency', 700.0),
             (1.6, 'load/force', 0.0)]
@@ -42,6 +47,13 @@ def recorded(tmp_path_factory):
     tmp = tmp_path_factory.mktemp('replay')
     out = tmp / 'run.mcap'
     probe = Probe('replay_test_probe')
+    # The latest sample only: the sim clock can run faster than the probe takes 1 kHz.
+    probe.record('joint_states', JointState, qos=LATEST)
+
+    def sim_now():
+        received = probe.received['joint_states']
+        return stamp_s(received[-1][1]) if received else 0.0
+
     try:
         with running(os.path.join(BIN, 'recorder_node'), '-p', f'output:={out}',
                      log_path=tmp / 'recorder.log') as rec:
@@ -61,15 +73,15 @@ def recorded(tmp_path_factory):
                                    ListParameters.Request(depth=0)).result.names
                 probe.wait_for(lambda: 'record: ' in (tmp / 'recorder.log').read_text(), 20.0,
                                'the recorder to read the parameters')
-                start = time.monotonic()
-                for delay, what, value in SEQUENCE:
-                    probe.spin(max(0.0, start + delay - time.monotonic()))
+                start = sim_now()
+                for delay, what, value in [*SEQUENCE, (2.2, None, None)]:
+                    probe.wait_for(lambda: sim_now() >= start + delay, 60.0,
+                                   f'simulation time {start + delay:.2f} s')
                     if what == 'reset':
                         assert probe.call(Trigger, '/hybrid_actuator/reset',
                                           Trigger.Request()).success
-                    else:
+                    elif what is not None:
                         probe.publish(what, Float64(data=value))
-                probe.spin(max(0.0, start + 2.2 - time.monotonic()))
             time.sleep(0.5)
         assert rec.returncode == 0
     finally:
