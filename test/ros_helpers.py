@@ -16,11 +16,13 @@ import rclpy
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-#: What the probe records with: reliable, and 60 s of history at 1 kHz. The probe is a
-#: Python executor in the test process; on a loaded host it takes a 1 kHz stream slower
-#: than the node sends it, and with the node's 1 s of history it lost samples that the node
-#: had sent (a test counted its own lag as the node's loss). Now it only lags.
-RELIABLE = QoSProfile(depth=60_000, reliability=ReliabilityPolicy.RELIABLE)
+#: What the probe records with by default: reliable, 1 s of history at 1 kHz. A probe that
+#: lags its stream by more (a Python executor on a loaded host) loses the oldest samples,
+#: and its waits for a current state stay short.
+RELIABLE = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+#: For a test that counts every sample: 60 s of history, so a lagging probe only lags. With
+#: 1 s it lost samples the node had sent, and the test counted its own lag as the node's.
+COMPLETE = QoSProfile(depth=60_000, reliability=ReliabilityPolicy.RELIABLE)
 BIN = os.path.dirname(sys.executable)
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

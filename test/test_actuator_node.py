@@ -58,7 +58,12 @@ def _shaft(probe, since_stamp=0.0):
 
 
 def _model_positions(probe, stamps):
-    """Return the model's shaft positions at ``stamps`` for the commands the node logged."""
+    """
+    Return the model's shaft positions at ``stamps`` for the commands the node logged.
+
+    One replay from the first tick: call it once, after the run, with every stamp to check
+    (commands after a stamp do not change the state at it).
+    """
     from hybrid_actuator_sim.replay import LoggedRun, replay
     from hybrid_actuator_sim.replay.run import COMMAND_NAMES
 
@@ -101,16 +106,14 @@ def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
                        10.0, 'the commands topic to show 600 Hz')
         # Every sample the probe got is the simulator's, run with the commands at the ticks
         # the node applied them (the commands topic): the node's physics is the model's.
-        t, x = _shaft(probe, t_cmd)
-        assert _model_positions(probe, t) == pytest.approx(x, abs=1e-9)
+        # Checked after the run, in one replay (``checks``: stamps and received positions).
+        checks = [_shaft(probe, t_cmd)]
         t_start = next(stamp_s(m) for _, m in probe.received['commands']
                        if m.position[0] == 600.0) - 1e-3  # the tick that applied 600 Hz
         probe.wait_for(lambda: _shaft(probe)[0][-1] > t_start + 0.2, 10.0, '0.2 s of motion')
         # A loaded probe may not take every 1 kHz message, but the samples it got
         # are the model's (above), so the model's fill the gaps: every tick of the window.
         window = [t_start + 0.1 + 1e-3 * k for k in range(101)]
-        v_node = mean_velocity(window, _model_positions(probe, window))
-        assert v_node == pytest.approx(ref['steady_velocity_m_s'], rel=0.03)
         # Bad commands: refused with a log line naming input and range; motion goes on
         # at the last good command (the shaft is mid-stroke here, ~25 mm from the stop).
         for topic, value in (('drive/frequency', -5.0), ('drive/amplitude', 2.0),
@@ -124,7 +127,7 @@ def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
         # Still pumping (or held at the far stop it reached), exactly as the model does with
         # the last good commands: the bad ones changed nothing (commands, below).
         assert x[-1] >= x_bad
-        assert _model_positions(probe, t) == pytest.approx(x, abs=1e-9)
+        checks.append((t, x))
         applied = probe.received['commands'][-1][1]
         assert dict(zip(applied.name, applied.position)) == {
             'drive_frequency': 600.0, 'drive_amplitude': 1.0, 'load_force': 0.0,
@@ -156,6 +159,12 @@ def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
     finally:
         ctx.__exit__(None, None, None)
     assert proc.returncode == 0
+    stamps = sorted([stamp for t, _ in checks for stamp in t] + window)
+    model = dict(zip(stamps, _model_positions(probe, stamps)))
+    for t, x in checks:
+        assert [model[stamp] for stamp in t] == pytest.approx(x, abs=1e-9)
+    v_node = mean_velocity(window, [model[stamp] for stamp in window])
+    assert v_node == pytest.approx(ref['steady_velocity_m_s'], rel=0.03)
     log = (tmp_path / 'node.log').read_text()
     counts = dict(item.rsplit(' ', 1) for item in
                   re.search(r'published (.*); plant lost', log).group(1).split(', '))

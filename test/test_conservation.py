@@ -1,8 +1,8 @@
 """
 Oil is never made or lost: the mass balance at the end stops and over long runs.
 
-The short versions of ``benchmarks/soak.py``: 20 s of simulated time per case on pmn_pt,
-10 s on the other sets. Each run is the device as a controller leaves it: parked at a stop
+The short versions of ``benchmarks/soak.py``: 10 s of simulated time per case, where the
+benchmark runs 600 s. Each run is the device as a controller leaves it: parked at a stop
 under drive, pushed against the retracted stop, a force beyond what the pump can hold, a
 random command sequence.
 """
@@ -22,21 +22,21 @@ from hybrid_actuator_sim.model.oil import P_ATM
 
 from conftest import map_in_processes
 
-SOAK_S = 20.0
-#: The other sets' cases run half as long: each costs twice pmn_pt's per simulated second
-#: (a 5 us step), and the three at 20 s were a quarter of a worker in the parallel pass.
-#: At 10 s they keep every check with the margins they had (balance 5e-13 at worst, back
-#: at rest within 0.002 Pa); benchmarks/soak.py runs them for 600 s.
-EXTRA_S = 10.0
+#: Simulated seconds per case. 10 s, not the 20 s pmn_pt had: the soak fixture was the
+#: parallel pass's largest cost (66 CPU seconds of its 104 s file, 2026-12-21), and at
+#: 10 s every check keeps its margin (pmn_pt's drift at most 1.2e-4 of the bound, against
+#: the 1e-2 allowed; back at rest within 0.02 Pa, against 10 Pa). The runs past a minute
+#: are benchmarks/soak.py's (600 s per case).
+SOAK_S = 10.0
 
 
 #: Every case on pmn_pt; on Terfenol-D (5 us) the two that reach the cavitation floor; with
 #: entrained air (MODEL.md §7.3: its content law) the random case, which visits the stops.
 #: benchmarks/soak.py runs every case for 600 s. {(preset, case): simulated seconds}.
 SUITE_CASES = {**{('pmn_pt', case): SOAK_S for case in CASES},
-               ('terfenol_51mm_lvc623', 'retracted_stop_pushed'): EXTRA_S,
-               ('terfenol_51mm_lvc623', 'random_commands'): EXTRA_S,
-               ('pmn_pt_hardware', 'random_commands'): EXTRA_S}
+               ('terfenol_51mm_lvc623', 'retracted_stop_pushed'): SOAK_S,
+               ('terfenol_51mm_lvc623', 'random_commands'): SOAK_S,
+               ('pmn_pt_hardware', 'random_commands'): SOAK_S}
 
 
 @pytest.fixture(scope='module')
@@ -50,7 +50,7 @@ def soak_runs():
 @pytest.mark.parametrize('preset, case', list(SUITE_CASES))
 def test_a_long_run_makes_no_oil_and_settles(soak_runs, preset, case):
     """
-    Mass balance, pressure bounds and drift over 20 s (10 s), against independent limits.
+    Mass balance, pressure bounds and drift over 10 s, against independent limits.
 
     - Mass: the circuit is closed, so its oil (model/conservation.py) stays what it was:
       relative error below 1e-9 (the method closes to round-off, about 1e-13).

@@ -269,8 +269,8 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import Float64  # noqa: E402
 
-from ros_helpers import (BIN, REPO, Probe, assert_drops_only_where_starved,  # noqa: E402
-                         running, stamp_s)
+from ros_helpers import (BIN, COMPLETE, REPO, Probe,  # noqa: E402
+                         assert_drops_only_where_starved, running, stamp_s)
 from hybrid_actuator_sim.nodes._topics import COMMANDS_QOS, STATE_TOPICS  # noqa: E402
 
 NODE = os.path.join(BIN, 'actuator_node')
@@ -281,7 +281,7 @@ STALLING_NODE = [sys.executable, os.path.join(REPO, 'test', 'stalling_node.py')]
 @pytest.fixture
 def probe():
     p = Probe('plant_probe')
-    p.record('joint_states', JointState)
+    p.record('joint_states', JointState, qos=COMPLETE)  # the stall test counts every tick
     p.record('commands', JointState)
     p.record('/diagnostics', DiagnosticArray)
     yield p

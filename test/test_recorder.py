@@ -34,6 +34,10 @@ STATE_TOPICS = ('/joint_states', '/valves', '/pressure/chamber', '/pressure/mani
 #: a recorder at normal priority beside the node and plant (SCHED_FIFO) keeps up on a
 #: loaded host. The stall test runs at 1 kHz, where 3 s outlast the 1000-sample history.
 RATE_HZ = 250.0
+#: The stall test's recording: two stamped 1 kHz state topics, and what its checks read.
+STAMPED = ('/joint_states', '/pressure/chamber')
+TOPICS = ('joint_states', 'pressure/chamber', 'commands', 'drive/frequency', 'drive/amplitude',
+          '/diagnostics', '/parameter_events')
 
 
 def _wait_recording(log_path, timeout=20.0):
@@ -46,7 +50,7 @@ def _wait_recording(log_path, timeout=20.0):
 
 
 def _record(tmp, seconds, commands=(), recorder_args=(), kill_recorder=False, stops=(),
-            rate_hz=RATE_HZ):
+            rate_hz=RATE_HZ, first=('/joint_states', '/pressure/chamber', '/trace')):
     """
     Run recorder + node (at ``rate_hz``) for ``seconds`` wall, publishing ``commands``.
 
@@ -54,6 +58,8 @@ def _record(tmp, seconds, commands=(), recorder_args=(), kill_recorder=False, st
 
     ``stops`` [(delay, 'recorder' or 'node', seconds)] stop that process with SIGSTOP for
     that long, as a host that does not schedule it would.
+
+    ``first``: the topics the recorder must have received before the run's clock starts.
 
     Returns ({topic: messages the node published}, recorder exit code, node log, recorder
     log).
@@ -70,7 +76,7 @@ def _record(tmp, seconds, commands=(), recorder_args=(), kill_recorder=False, st
                          log_path=node_log) as node:
                 for topic in ('drive/frequency', 'drive/amplitude'):  # recorder and node
                     probe.wait_for_subscribers(topic, Float64, count=2, timeout=30.0)
-                probe.wait_for_recorder(rec_log)
+                probe.wait_for_recorder(rec_log, first)
                 pids = {'recorder': rec.pid, 'node': node.pid}
                 events = [(delay, probe.publish, (topic, Float64(data=value)))
                           for delay, topic, value in commands]
@@ -314,7 +320,7 @@ def _decompress(chunk):
 def test_both_processes_stopped_in_turn_go_on_and_count_their_losses(
         tmp_path, monkeypatch):
     """
-    15 s at 1 kHz; the recorder, then the node, stopped (SIGSTOP) for 3 s, 3 s apart.
+    12 s at 1 kHz; the recorder, then the node, stopped (SIGSTOP) for 3 s, 2.5 s apart.
 
     - The recorder's stop outlasts the state topics' 1 s send history (nodes/_topics.py):
       the node drops about 2 s of samples the recorder has not acknowledged. The recorder
@@ -330,15 +336,20 @@ def test_both_processes_stopped_in_turn_go_on_and_count_their_losses(
       recorder can take loses part of it, counted likewise. The recorder sees 3 s of
       silence from a matched publisher, and says so (the catch-up can be a second one).
 
-    benchmarks/node_scenario.py records 60 s and longer; benchmarks/recorder_stall.py
-    counts, over many trials, how often a stop stalled the stream.
+    Two of the 1 kHz state topics: with all seven the recorder at normal priority lagged
+    the stream by seconds on a loaded host, so that it took the node's 3 s of silence
+    while still working off its backlog, and saw none (2 of 7 trials once).
+    benchmarks/node_scenario.py records every topic for 60 s and longer;
+    benchmarks/recorder_stall.py counts, over many trials, how often a stop stalled the
+    stream.
     """
     monkeypatch.setenv('HYBRID_ACTUATOR_SIM_PATIENT_SHM', '1')  # ros_env() passes it on
     tick_ns = _tick_ns(1000.0)
-    published, code, _, rec_log = _record(tmp_path, 15.0, [(0.5, 'drive/amplitude', 0.3),
+    published, code, _, rec_log = _record(tmp_path, 12.0, [(0.5, 'drive/amplitude', 0.3),
                                                            (0.6, 'drive/frequency', 200.0)],
-                                          stops=[(3.0, 'recorder', 3.0), (9.0, 'node', 3.0)],
-                                          rate_hz=1000.0)
+                                          recorder_args=('-p', f'topics:={list(TOPICS)}'),
+                                          stops=[(2.5, 'recorder', 3.0), (8.0, 'node', 3.0)],
+                                          rate_hz=1000.0, first=STAMPED)
     assert code == 0
     silences = rec_log.count('no message for')
     assert silences >= 1, rec_log
@@ -348,18 +359,17 @@ def test_both_processes_stopped_in_turn_go_on_and_count_their_losses(
     counts, log = _message_counts(path), load_log(path)
     record = log.record('recorder')
     assert record['silences'] == str(silences)
-    assert published['/joint_states'] > 11_000
-    for topic in STATE_TOPICS:
+    assert published['/joint_states'] > 9_000
+    for topic in STAMPED:
         stamps = _tick_stamps(log, topic, tick_ns)
         missing = int(np.sum(np.diff(stamps) // tick_ns - 1))
         assert missing > 1_000, topic  # the recorder's stop, less the 1 s history
         # The stream went on after the recorder's stop: more than the 1 s of send history
-        # came after it (3 s came before the node's stop; a recorder the host starves takes
-        # fewer: 1921 once, in CI).
+        # came after it (2.5 s came before the node's stop; a recorder the host starves
+        # takes fewer: 1921 of 3000 once, in CI).
         resumed = np.flatnonzero(np.diff(stamps) > 500_000_000)[0]  # the first gap > 0.5 s
         assert len(stamps) - resumed > 1_000, topic
-        if topic != '/trace':  # no header: not counted
-            assert record[f'missing.{topic}'] == str(missing), topic
+        assert record[f'missing.{topic}'] == str(missing), topic
     assert re.search(r'ticks missing from the log: .*/joint_states '
                      f'{record["missing./joint_states"]}', rec_log)
     review = format_summary(summarize(log))  # and the report says so

@@ -273,6 +273,7 @@ _CHROMIUM_FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-qui
                    '--virtual-time-budget=15000']
 
 
+@pytest.mark.test_tools
 @pytest.mark.skipif(_chromium() is None, reason="Debian's chromium is not installed "
                     '(scripts/test.sh installs it where apt-get and root allow)')
 def test_html_report_loads_its_plots_in_a_real_browser(tmp_path):

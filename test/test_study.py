@@ -17,12 +17,14 @@ from hybrid_actuator_sim.study import load_study, read_table, run_study
 
 from conftest import REPO
 
-#: A cheap study: one short case per sample (3 cycles at 1 kHz from rest, staggered).
+#: A cheap study: one short case per sample (3 cycles at 1 kHz from rest, staggered). 100
+#: samples: what these tests check is bookkeeping (each sample once, in order, resumed,
+#: rerun after a worker's death), and the module ran its 200 four times over.
 CHEAP = """\
 preset: pmn_pt
 set: {lumps_port: 1, lumps_tube: 3, lumps_exit: 1, lumps_return: 2}
 lumps: preset
-samples: 200
+samples: 100
 seed: 7
 cycles: 3
 frequencies_hz: [1000]
@@ -54,7 +56,7 @@ def _same(a, b):
 
 @pytest.fixture(scope='module')
 def in_process(tmp_path_factory):
-    """Run the cheap study's 200 samples in this process."""
+    """Run the cheap study's 100 samples in this process."""
     tmp = tmp_path_factory.mktemp('study')
     study = _study(tmp)
     return study, run_study(study, str(tmp / 'out'))
@@ -89,8 +91,8 @@ def test_draws_follow_their_distributions(tmp_path):
 def test_dask_study_equals_in_process_sample_for_sample(in_process, dask_engine, tmp_path):
     study, here = in_process
     there = run_study(study, str(tmp_path / 'dask'), engine=dask_engine)
-    assert here.ran == there.ran == 200
-    assert len(here.rows) == 200
+    assert here.ran == there.ran == 100
+    assert len(here.rows) == 100
     assert all(r['status'] == 'ok' for r in here.rows)
     _same(here.rows, there.rows)
     _same(here.summary, there.summary)
@@ -99,14 +101,14 @@ def test_dask_study_equals_in_process_sample_for_sample(in_process, dask_engine,
 
 
 def test_a_killed_worker_loses_and_duplicates_nothing(in_process, tmp_path):
-    """SIGKILL one of two workers after 40 samples; Dask reruns its tasks elsewhere."""
+    """SIGKILL one of two workers after 20 samples; Dask reruns its tasks elsewhere."""
     study, here = in_process
     killed = []
     with DaskEngine(workers=2) as engine:
         pids = engine.worker_pids()
 
         def kill_one(done, total):
-            if done >= 40 and not killed:
+            if done >= 20 and not killed:
                 pid = sorted(pids.values())[0]
                 os.kill(pid, signal.SIGKILL)
                 killed.append(pid)
@@ -116,7 +118,7 @@ def test_a_killed_worker_loses_and_duplicates_nothing(in_process, tmp_path):
     with open(there.table_path, newline='') as fh:
         next(fh)
         samples = [int(r['sample']) for r in csv.DictReader(fh)]
-    assert sorted(samples) == list(range(200))  # each once
+    assert sorted(samples) == list(range(100))  # each once
     _same(here.rows, there.rows)
 
 
@@ -138,13 +140,13 @@ def test_an_interrupted_study_resumes_without_rerunning(in_process, tmp_path):
         fh.truncate(os.path.getsize(path) - 20)
     assert len(read_table(path, study)) == 29
     again = run_study(study, out)
-    assert (again.resumed, again.ran) == (29, 171)
+    assert (again.resumed, again.ran) == (29, 71)
     _same(here.rows, again.rows)
 
 
 def test_ctrl_c_on_the_cli_keeps_the_samples_and_the_same_command_resumes(tmp_path):
     """A real SIGINT to hybrid-actuator-study on Dask: exit 130, then resume to the end."""
-    text = CHEAP.replace('samples: 200', 'samples: 60').replace('cycles: 3', 'cycles: 20')
+    text = CHEAP.replace('samples: 100', 'samples: 60').replace('cycles: 3', 'cycles: 20')
     (tmp_path / 'study.yaml').write_text(text)
     out = tmp_path / 'out'
     argv = [sys.executable, '-m', 'hybrid_actuator_sim.cli.study', str(tmp_path / 'study.yaml'),
@@ -191,7 +193,7 @@ def test_a_table_of_another_study_is_refused(in_process, tmp_path):
      r"line 12: parameters.reed_thickness.distribution: 'weibull': allowed normal, uniform"),
     ('high: 1.0}', 'high: 1.5}',
      r'line 14: parameters.amplitude.high: 1.5 leaves the allowed range of amplitude'),
-    ('samples: 200', 'samples: 0', r'line 4: samples: 0: allowed range \[1, inf\]'),
+    ('samples: 100', 'samples: 0', r'line 4: samples: 0: allowed range \[1, inf\]'),
     ('loads_kg: [0]', 'loads_kg: [0, -2]', r'line 8: loads_kg.1: -2.0: allowed range'),
     ('metrics: [mean_velocity, peak_chamber_pressure]', 'metrics: [blocked_force]',
      r'line 9: metrics.0: blocked_force needs two or more distinct loads_kg'),

@@ -22,12 +22,14 @@ def small():
 
 
 def test_batch_equals_case_by_case_and_on_dask(small, dask_engine):
-    kw = dict(frequencies_hz=[500.0, 1000.0], loads_kg=[0.0, 1.0], **FAST)
+    # Two run lengths (3 cycles at 1 and 2 kHz) in one batch: the shorter case's rows stop
+    # at its own end. Half the simulated time of 500 Hz and 1 kHz, for the same check.
+    kw = dict(frequencies_hz=[1000.0, 2000.0], loads_kg=[0.0, 1.0], **FAST)
     batch = run_sweep(small, **kw)
     serial = run_sweep(small, mode='serial', **kw)
     parallel = run_sweep(small, engine=dask_engine, **kw)
     assert [(r['frequency_hz'], r['load_kg']) for r in batch] == \
-        [(500.0, 0.0), (1000.0, 0.0), (500.0, 1.0), (1000.0, 1.0)]
+        [(1000.0, 0.0), (2000.0, 0.0), (1000.0, 1.0), (2000.0, 1.0)]
     for a, b, c in zip(batch, serial, parallel):
         for key in ('mean_velocity_m_s', 'steady_velocity_m_s', 'peak_chamber_pressure_pa'):
             assert a[key] == pytest.approx(b[key], rel=1e-9)
