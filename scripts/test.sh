@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Set up .venv and run the whole test suite. Extra arguments go to pytest, in both passes.
+# Set up .venv and run the whole test suite. Extra arguments go to pytest, in every pass.
 # Test-only tools, outside the repository: Foxglove's npm packages (to read our logs as
 # Foxglove does) in ~/.cache/hybrid_actuator_sim/npm, and Debian's chromium (to look at the
 # HTML report). Where they cannot be installed, their tests skip and say why.
@@ -26,18 +26,34 @@ install_test_tools &
 tools=$!
 # Loopback-only DDS discovery, and a domain of our own so leftover nodes do not cross.
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
-export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-$(( $$ % 100 + 100 ))}"
-# Two passes. The tests that keep no wall clock share both cores (pytest-xdist, a file's
-# tests on one worker, so a module's shared runs are made once); then the tests that start a
-# node or check a real-time plant's timing run one at a time, as a plant beside a busy core
-# drops ticks.
-# Exit 5 is pytest's "nothing selected": fine for one pass that extra arguments empty.
-parallel=0 serial=0
-.venv/bin/python -m pytest -q -n 2 --dist loadfile -m 'not wall_clock and not test_tools' "$@" \
-  || parallel=$?
+domain="${ROS_DOMAIN_ID:-$(( $$ % 100 + 100 ))}"
+# Three passes, the first two at once:
+# - the tests that keep no wall clock share both cores (pytest-xdist, a file's tests on
+#   one worker, so a module's shared runs are made once), in the background, in a session
+#   of their own at the lowest priority (nice 19 for the session's scheduling group, Linux's
+#   autogroup, and for its processes): they take only the CPU the timed pass leaves idle.
+#   Its workers talk DDS on $domain and $domain + 31 (test/conftest.py);
+# - the tests that start a node or check a real-time plant's timing run one at a time, at
+#   normal priority, on a domain of their own ($domain + 62);
+# - then, the tools installed, the tests that use them (test_tools).
+# The first pass's output follows the others'.
+# Exit 5 is pytest's "nothing selected": fine for a pass that extra arguments empty.
+parallel_log=$(mktemp)
+ROS_DOMAIN_ID=$domain setsid -w bash -c \
+  'echo 19 > /proc/self/autogroup 2>/dev/null; exec nice -n 19 "$@"' parallel \
+  .venv/bin/python -m pytest -q -n 2 --dist loadfile -m 'not wall_clock and not test_tools' \
+  "$@" > "$parallel_log" 2>&1 &
+parallel_pid=$!
+trap 'kill -- -"$parallel_pid" 2>/dev/null; rm -f "$parallel_log"' EXIT
+parallel=0 serial=0 tools_pass=0
+export ROS_DOMAIN_ID=$(( (domain + 62) % 233 ))
+.venv/bin/python -m pytest -q -m 'wall_clock and not test_tools' "$@" || serial=$?
 wait "$tools" || true
-.venv/bin/python -m pytest -q -m 'wall_clock or test_tools' "$@" || serial=$?
-if [ "$parallel" = 5 ] && [ "$serial" = 5 ]; then exit 5; fi
-for code in "$parallel" "$serial"; do
+.venv/bin/python -m pytest -q -m test_tools "$@" || tools_pass=$?
+wait "$parallel_pid" || parallel=$?
+echo "--- the parallel pass (beside the timed one):"
+cat "$parallel_log"
+if [ "$parallel" = 5 ] && [ "$serial" = 5 ] && [ "$tools_pass" = 5 ]; then exit 5; fi
+for code in "$parallel" "$serial" "$tools_pass"; do
   case "$code" in 0 | 5) ;; *) exit "$code" ;; esac
 done

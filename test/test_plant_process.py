@@ -56,13 +56,14 @@ def test_a_command_applies_at_the_first_tick_boundary_after_it_arrives(plant):
     """
     Check the tick that first carries a command against the wall times of the write.
 
-    The plant takes the command block when it starts a tick, which in wall mode is right
-    after it committed the tick before: at that tick's due time, or later when it ran late
-    (an overrun). So the first record carrying the new command is tick k with:
-    - tick k started (tick k-1's commit) after the command was written began, less the
-      clock's slack: else k would not be the first to carry it;
-    - tick k-1 started (tick k-2's commit) before the write ended: else k-1 would have
-      started after the write, and carried it;
+    The plant takes the command block when it starts a tick, after it committed the tick
+    before: at that tick's due time, or later when it ran late (an overrun), or later still
+    when the host did not run it in between. So the first record carrying the new command
+    is tick k with:
+    - tick k computed after the write began: its compute ended (its commit less its
+      compute time) after that, else it could not have taken the command;
+    - tick k-1 started (after tick k-2's commit) before the write ended: else k-1 would
+      have started after the write, and carried it;
     - tick k-1 was due no later than one tick after the write: a due time is at most one
       tick after the tick's start, as a commit is never before its due time.
     """
@@ -81,7 +82,9 @@ def test_a_command_applies_at_the_first_tick_boundary_after_it_arrives(plant):
     k = np.argmax(records[:, col('command_sequence')] > 0)
     assert k >= 2
     commit = records[:, col('commit_wall')]
-    assert commit[k - 1] >= before - SLEEP_OVERSHOOT_S  # tick k starts here
+    # Not commit[k - 1] >= before: on a shared host the plant can be held between a commit
+    # and the next tick's start, and took the command 4 ms after commit[k - 1] once.
+    assert commit[k] - records[k, col('compute_s')] >= before
     assert commit[k - 2] <= after + SLEEP_OVERSHOOT_S  # tick k-1 started before the write
     assert records[k - 1, col('due_wall')] <= after + TICK_S + SLEEP_OVERSHOOT_S
     commands = records[k, plant.facts.layout.slice('commands')]

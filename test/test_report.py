@@ -321,6 +321,7 @@ _HAS_FOXGLOVE = shutil.which('node') is not None and os.path.isdir(
 
 
 @recorded
+@pytest.mark.test_tools
 @pytest.mark.skipif(not _HAS_FOXGLOVE, reason='Node.js or the Foxglove npm packages are '
                     f'missing (scripts/test.sh installs them into {NPM_CACHE})')
 def test_foxglove_decodes_every_message_as_python_does(run, review):
@@ -374,6 +375,7 @@ def _old_style_copy(src, dst):
 
 
 @recorded
+@pytest.mark.test_tools
 def test_fix_schemas_makes_an_old_log_readable_by_foxglove(run, tmp_path, capsys):
     path, _ = run
     old, fixed = str(tmp_path / 'old.mcap'), str(tmp_path / 'fixed.mcap')

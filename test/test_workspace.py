@@ -29,8 +29,10 @@ def _receives_joint_states(executable, config, tmp_path, env_extra):
     os.environ.update(env_extra)  # the child inherits it through ros_env()
     try:
         probe.record('joint_states', JointState)
-        with running(str(executable), '--params-file', str(config),
-                     log_path=tmp_path / 'node.log') as proc:
+        # realtime_priority 0: this runs beside the timed pass (scripts/test.sh), where a
+        # second SCHED_FIFO plant would take a core from the plant under test.
+        with running(str(executable), '--params-file', str(config), '-p',
+                     'realtime_priority:=0', log_path=tmp_path / 'node.log') as proc:
             probe.wait_for(lambda: len(probe.received['joint_states']) > 10, 60.0,
                            'joint_states from the installed node')
         assert proc.returncode == 0, (tmp_path / 'node.log').read_text()
