@@ -91,9 +91,14 @@ def pmn():
     return load_preset('pmn_pt')
 
 
-@pytest.fixture(scope='module')
+@pytest.fixture(scope='session')
 def dask_engine():
-    """Return a DaskEngine on a 2-worker LocalCluster, shared by a module's tests."""
+    """
+    Return a DaskEngine on a 2-worker LocalCluster, shared by every test of the session.
+
+    One cluster per test process, not per module: each start spawns a scheduler and two
+    workers that import the package, and three modules started their own.
+    """
     from hybrid_actuator_sim.execution import DaskEngine, dask_available
 
     if not dask_available():

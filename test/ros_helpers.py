@@ -11,6 +11,7 @@ import signal
 import subprocess
 import sys
 import time
+import warnings
 
 import rclpy
 from rclpy.node import Node
@@ -204,4 +205,8 @@ def assert_drops_only_where_starved(windows, max_catchup_ticks=MAX_CATCHUP_TICKS
                                for s in starved)]
     assert not unexplained, ('ticks dropped in windows whose plant load does not explain '
                              f'them (time, dropped, load p99, max): {unexplained}')
-    return [v['simulation_time_s'] for v in windows if int(v['dropped_ticks_window']) > 0]
+    explained = [v['simulation_time_s'] for v in windows if int(v['dropped_ticks_window']) > 0]
+    if explained:  # passed, but say so: the zero-drop check could not be made there
+        warnings.warn(f'the host starved the plant: ticks dropped in the windows ending at '
+                      f'{", ".join(explained)} s of simulation time (plant load p99 >= 1)')
+    return explained

@@ -11,6 +11,7 @@ import struct
 import subprocess
 import sys
 import time
+import warnings
 
 import numpy as np
 import pytest
@@ -106,9 +107,9 @@ def test_a_node_that_does_not_read_loses_no_plant_time():
     and every record is still in the ring, due one tick apart, with simulation time
     advancing exactly as the wall clock. The host itself may pause the plant on a shared
     machine: with a catch-up allowance of 1 s such a pause is overrun and caught up, not
-    dropped, so a dropped tick here can only come from the reader. A plant that computed a
-    hundredth of its ticks for longer than a tick (its own measure, wall time: the host's
-    share is in it) fell behind for the host; elsewhere 1.5 s is at least 1400 ticks.
+    dropped, so a dropped tick here can only come from the reader. 1.5 s is at least 1400
+    ticks, less the ticks by which the plant's compute overran its ticks (its own measure,
+    wall time: what the host took from it is in it).
     """
     plant = PlantProcess(PlantSpec(load_preset('pmn_pt'), tick_s=TICK_S, commands=START,
                                    max_catchup_ticks=1000))
@@ -121,8 +122,12 @@ def test_a_node_that_does_not_read_loses_no_plant_time():
         assert plant.lost == 0 and plant.shared.get('dropped') == 0
         assert len(records) >= committed  # from the first tick on, none lost
         assert np.array_equal(records[:, col('tick')], np.arange(1, len(records) + 1))
-        if np.percentile(records[:, col('compute_s')], 99) < TICK_S:
-            assert len(records) >= 1400
+        # Behind by no more than its computing past the ticks explains, less 100 ticks.
+        overrun = np.maximum(records[:, col('compute_s')] - TICK_S, 0.0).sum() / TICK_S
+        if overrun > 10:
+            warnings.warn(f'the host starved the plant: its compute overran the ticks by '
+                          f'{overrun:.0f} ticks in all ({len(records)} ticks in 1.5 s)')
+        assert len(records) >= 1400 - overrun
         due = records[:, col('due_wall')]
         t = records[:, col('t')]
         assert np.allclose(np.diff(due), TICK_S, atol=1e-9)
