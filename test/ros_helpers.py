@@ -17,13 +17,12 @@ import rclpy
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-#: What the probe records with by default: reliable, 1 s of history at 1 kHz. A probe that
-#: lags its stream by more (a Python executor on a loaded host) loses the oldest samples,
-#: and its waits for a current state stay short.
+#: What the probe records with: reliable, 1 s of history at 1 kHz. A probe that lags its
+#: stream by more (a Python executor on a loaded host) loses the oldest samples: a test
+#: that must see every tick counts them where the node does. 60 s of history was tried:
+#: Fast DDS then matched the probe 2 s later and delivered about 500 samples a second,
+#: half the stream, so the probe lagged without end.
 RELIABLE = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
-#: For a test that counts every sample: 60 s of history, so a lagging probe only lags. With
-#: 1 s it lost samples the node had sent, and the test counted its own lag as the node's.
-COMPLETE = QoSProfile(depth=60_000, reliability=ReliabilityPolicy.RELIABLE)
 BIN = os.path.dirname(sys.executable)
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

@@ -9,8 +9,7 @@ switch interval: nothing else in the node process runs, the publisher thread inc
 import sys
 import time
 
-from hybrid_actuator_sim.nodes import run_node
-from hybrid_actuator_sim.nodes.actuator_node import ActuatorNode
+from hybrid_actuator_sim.nodes.actuator_node import ActuatorNode, main
 
 STALL_AT_S = 2.0  # wall seconds after start-up
 
@@ -40,5 +39,4 @@ class StallingNode(ActuatorNode):
 
 
 if __name__ == '__main__':
-    node = run_node(StallingNode)
-    sys.exit(node.exit_code if node is not None else 0)
+    sys.exit(main(node_class=StallingNode))  # with actuator_node's closing counts

@@ -6,6 +6,7 @@ real actuator_node (or test/stalling_node.py) as a subprocess and talk to it ove
 """
 
 import os
+import re
 import signal
 import struct
 import subprocess
@@ -122,7 +123,7 @@ def test_a_node_that_does_not_read_loses_no_plant_time():
         assert plant.lost == 0 and plant.shared.get('dropped') == 0
         assert len(records) >= committed  # from the first tick on, none lost
         assert np.array_equal(records[:, col('tick')], np.arange(1, len(records) + 1))
-        # Behind by no more than its computing past the ticks explains, less 100 ticks.
+        # 1500 ticks were due: 100 of slack, and what its own compute overran the ticks by.
         overrun = np.maximum(records[:, col('compute_s')] - TICK_S, 0.0).sum() / TICK_S
         if overrun > 10:
             warnings.warn(f'the host starved the plant: its compute overran the ticks by '
@@ -277,8 +278,8 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import Float64  # noqa: E402
 
-from ros_helpers import (BIN, COMPLETE, REPO, Probe,  # noqa: E402
-                         assert_drops_only_where_starved, running, stamp_s)
+from ros_helpers import (BIN, REPO, Probe, assert_drops_only_where_starved,  # noqa: E402
+                         running, stamp_s)
 from hybrid_actuator_sim.nodes._topics import COMMANDS_QOS, STATE_TOPICS  # noqa: E402
 
 NODE = os.path.join(BIN, 'actuator_node')
@@ -289,7 +290,7 @@ STALLING_NODE = [sys.executable, os.path.join(REPO, 'test', 'stalling_node.py')]
 @pytest.fixture
 def probe():
     p = Probe('plant_probe')
-    p.record('joint_states', JointState, qos=COMPLETE)  # the stall test counts every tick
+    p.record('joint_states', JointState)
     p.record('commands', JointState)
     p.record('/diagnostics', DiagnosticArray)
     yield p
@@ -355,10 +356,13 @@ def test_a_stalled_node_process_loses_no_plant_tick(probe, tmp_path, kind):
     """
     Check that a stalled node process delays messages but loses no tick.
 
-    A callback stalls the node process for 200 ms at 2 s. The plant runs on: every tick
-    from the first to the last arrives, once and in order, none is lost, none is dropped
-    but where the host starved the plant (its own load says so: ``starved_windows``), and
-    the ticks of the stall arrive late (the GIL case) with the latency reported.
+    A callback stalls the node process for 200 ms at 2 s. The plant runs on: the node
+    publishes every tick on every state topic (its closing counts, all equal, none lost
+    from the plant's ring), none is dropped but where the host starved the plant (its own
+    load says so: ``starved_windows``), the probe receives them in order, and the ticks of
+    the stall arrive late (the GIL case) with the latency reported. The probe's own count
+    is not the node's: on a loaded host a Python probe lags its 1 kHz stream by more than
+    the 1 s of history and loses the oldest (CI, 2026-12-21).
     """
     with running(STALLING_NODE, '--params-file', CONFIG, '-p', f'stall.kind:={kind}',
                  log_path=tmp_path / 'node.log'):
@@ -366,13 +370,19 @@ def test_a_stalled_node_process_loses_no_plant_tick(probe, tmp_path, kind):
         probe.wait_for(lambda: stamp_s(probe.received['joint_states'][-1][1]) > 4.0, 30.0,
                        '4 s of simulation')
         probe.spin(1.2)
-    stamps = np.array([stamp_s(m) for _, m in probe.received['joint_states']])
-    assert np.allclose(np.diff(stamps), TICK_S, atol=1e-9)  # complete and in order
+    steps = np.diff([stamp_s(m) for _, m in probe.received['joint_states']]) / TICK_S
+    assert np.all(steps >= 1.0 - 1e-6) and np.allclose(steps, np.round(steps))  # in order
+    log = (tmp_path / 'node.log').read_text()
+    counts = dict(item.rsplit(' ', 1) for item in
+                  re.search(r'published (.*); plant lost 0 records', log).group(1).split(', '))
+    assert {counts[f'/{t}'] for t in STATE_TOPICS} == {str(max(
+        int(n) for n in counts.values()))}  # every tick on every state topic
     values = [v for v, _ in _diagnostics(probe) if 'dropped_ticks' in v]
     assert values[-1]['lost_messages'] == '0'
+    assert int(counts['/joint_states']) >= int(values[-1]['ticks'])
     assert_drops_only_where_starved(values)  # none on a host that runs the plant in time
     worst = max(float(v['publish_latency_max_ms']) for v in values)
-    assert 'stalling' in (tmp_path / 'node.log').read_text()
+    assert 'stalling' in log
     if kind == 'gil':
         assert worst >= 150.0  # the stall's ticks went out late, and it says so
     else:  # the executor stalled, not the publisher thread: no publish call waited

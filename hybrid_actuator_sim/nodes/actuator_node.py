@@ -342,9 +342,13 @@ class ActuatorNode(Node):
         self.plant.close()
 
 
-def main(args=None):
-    """Run the actuator node until Ctrl-C or SIGTERM; exit 1 if its plant process died."""
-    node = run_node(ActuatorNode, args)
+def main(args=None, node_class=None):
+    """
+    Run the actuator node until Ctrl-C or SIGTERM; exit 1 if its plant process died.
+
+    ``node_class``: an ActuatorNode subclass to run instead (the tests' stalling node).
+    """
+    node = run_node(node_class or ActuatorNode, args)
     counts = ', '.join(f'{t} {n}' for t, n in sorted(node.published.items()))
     refused = ', '.join(f'{t} {n}' for t, n in sorted(node.refused.items()))
     unsent = node.unsent_at_exit
