@@ -15,6 +15,7 @@ from hybrid_actuator_sim.model.faults import LEAK_CD, LEAK_TRANSITION_PA, Faults
 # ROS 2 tests talk over loopback only, on a domain of this run (ROS_NOTES.md), and each
 # pytest-xdist worker on one of its own: the parallel pass starts nodes on both workers
 # at once, and a probe must hear only its own test's node. Fast DDS's ports allow 0-232.
+# scripts/test.sh gives the timed pass, which runs beside the parallel one, domain + 62.
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ.setdefault('ROS_DOMAIN_ID', str(100 + os.getpid() % 100))
 _WORKER = os.environ.get('PYTEST_XDIST_WORKER', '')  # gw0, gw1, ...: worker k adds 31 k
@@ -106,3 +107,20 @@ def dask_engine():
     engine = DaskEngine(workers=2)
     yield engine
     engine.close()
+
+
+#: The costliest files first (CPU seconds of each, run alone, 2026-12-21: 104, 70, 52, 50,
+#: 46; test_plant_process.py mostly waits, 19 s for 6 CPU s). pytest-xdist hands a file to
+#: the first free worker in collection order, so a costly file collected last kept one
+#: core busy while the other had nothing left. Files not named keep their order, after.
+COSTLIEST_FIRST = ('test_conservation.py', 'test_study.py', 'test_realtime.py', 'test_sweep.py',
+                   'test_physics.py', 'test_plant_process.py', 'test_hardware_presets.py',
+                   'test_calibration.py', 'test_workspace.py', 'test_directional_valve.py',
+                   'test_reference.py', 'test_execution.py', 'test_calibrated_presets.py',
+                   'test_return_valve.py')
+
+
+def pytest_collection_modifyitems(items):
+    """Order the files by COSTLIEST_FIRST (a stable sort: a file's tests stay together)."""
+    rank = {name: i for i, name in enumerate(COSTLIEST_FIRST)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))

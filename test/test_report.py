@@ -5,7 +5,9 @@ One module fixture records the README's command sequence with the real nodes: pu
 600 Hz, then a 20 N load, then drive off and return valve open. Every check reads that
 MCAP file back, but two that need no node: the refusal of files that are not MCAP, and the
 browser's look at the HTML report of a node-format log written without ROS traffic
-(``write_runs_from_rest``). Those two run in the parallel pass (scripts/test.sh).
+(``write_runs_from_rest``). The first runs in the parallel pass; the browser's, and the
+two that decode with Foxglove's npm packages, in the last pass, after scripts/test.sh has
+installed those tools (``test_tools``).
 """
 
 import csv
