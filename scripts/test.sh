@@ -6,9 +6,9 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 bash scripts/setup.sh
-# The test-only tools install in the background, beside the parallel pass (none of its
-# tests uses them: those that do are marked wall_clock or test_tools and run in the second
-# pass, after the install). On a fresh machine that is most of a minute off the run.
+# The test-only tools install in the background, beside the first two passes (the tests
+# that use them are marked test_tools and run last, after the install). On a fresh
+# machine that is most of a minute off the run.
 NPM_CACHE="${XDG_CACHE_HOME:-$HOME/.cache}/hybrid_actuator_sim/npm"
 install_test_tools() {
   if command -v npm >/dev/null && [ ! -d "$NPM_CACHE/node_modules/@foxglove/rosmsg2-serialization" ]; then
