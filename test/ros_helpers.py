@@ -7,6 +7,7 @@ Every wait is bounded; nodes are stopped (SIGINT, then SIGKILL) even when a test
 import contextlib
 import os
 import pathlib
+import re
 import signal
 import subprocess
 import sys
@@ -17,12 +18,17 @@ import rclpy
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
+from hybrid_actuator_sim.nodes.actuator_node import DIAGNOSTICS_PERIOD_S
+from hybrid_actuator_sim.plant import PlantSpec
+
 #: What the probe records with: reliable, 1 s of history at 1 kHz. A probe that lags its
 #: stream by more (a Python executor on a loaded host) loses the oldest samples: a test
 #: that must see every tick counts them where the node does. 60 s of history was tried:
 #: Fast DDS then matched the probe 2 s later and delivered about 500 samples a second,
 #: half the stream, so the probe lagged without end.
 RELIABLE = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+#: The topics a recorder must have received before a test's commands (wait_for_recorder).
+RECORDED_FIRST = ('/joint_states', '/pressure/chamber', '/trace')
 BIN = os.path.dirname(sys.executable)
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -135,8 +141,7 @@ class Probe:
         self.wait_for(lambda: pub.get_subscription_count() >= count, timeout,
                       f'{count} subscription(s) matched on {topic}')
 
-    def wait_for_recorder(self, log_path, topics=('/joint_states', '/pressure/chamber',
-                                                  '/trace'), timeout=30.0):
+    def wait_for_recorder(self, log_path, topics=RECORDED_FIRST, timeout=30.0):
         """
         Wait until the recorder logging to ``log_path`` has received each of ``topics``.
 
@@ -164,9 +169,21 @@ def stamp_s(msg):
     return msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
 
 
-#: actuator_node's default ``max_catchup_ticks``: a plant that falls this many ticks behind
-#: its wall-clock deadlines drops them (plant/process.py).
-MAX_CATCHUP_TICKS = 50
+def closing_counts(node_log):
+    """
+    Return ({topic: messages published}, plant records lost) from actuator_node's log.
+
+    Its closing line: ``actuator_node: published /commands 1, /joint_states 2860, ...;
+    plant lost 0 records``.
+    """
+    line = re.search(r'published (.*); plant lost (\d+) records', node_log)
+    counts = {t: int(n) for t, n in (item.rsplit(' ', 1) for item in line.group(1).split(', '))}
+    return counts, int(line.group(2))
+
+
+#: The plant's default ``max_catchup_ticks`` (actuator_node declares the same): a plant that
+#: falls this many ticks behind its wall-clock deadlines drops them (plant/process.py).
+MAX_CATCHUP_TICKS = PlantSpec.max_catchup_ticks
 
 
 def starved_windows(windows, max_catchup_ticks=MAX_CATCHUP_TICKS):
@@ -196,12 +213,11 @@ def assert_drops_only_where_starved(windows, max_catchup_ticks=MAX_CATCHUP_TICKS
     drops that are explained are returned, for a test that checks more where none were.
     """
     starved = starved_windows(windows, max_catchup_ticks)
-    window_s = 1.0
     unexplained = [(v['simulation_time_s'], v['dropped_ticks_window'], v['plant_load_p99'],
                     v['plant_load_max']) for v in windows
                    if int(v['dropped_ticks_window']) > 0
-                   and not any(0.0 <= float(v['simulation_time_s']) - s <= window_s * 1.5
-                               for s in starved)]
+                   and not any(0.0 <= float(v['simulation_time_s']) - s
+                               <= 1.5 * DIAGNOSTICS_PERIOD_S for s in starved)]
     assert not unexplained, ('ticks dropped in windows whose plant load does not explain '
                              f'them (time, dropped, load p99, max): {unexplained}')
     explained = [v['simulation_time_s'] for v in windows if int(v['dropped_ticks_window']) > 0]

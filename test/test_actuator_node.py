@@ -19,7 +19,7 @@ from hybrid_actuator_sim.analysis import mean_velocity, run_sweep  # noqa: E402
 from hybrid_actuator_sim.model import load_preset  # noqa: E402
 from hybrid_actuator_sim.simulator import TRACE_SIGNALS  # noqa: E402
 
-from ros_helpers import BIN, REPO, Probe, running, stamp_s  # noqa: E402
+from ros_helpers import BIN, REPO, Probe, closing_counts, running, stamp_s  # noqa: E402
 
 pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 NODE = os.path.join(BIN, 'actuator_node')
@@ -166,9 +166,8 @@ def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
     v_node = mean_velocity(window, [model[stamp] for stamp in window])
     assert v_node == pytest.approx(ref['steady_velocity_m_s'], rel=0.03)
     log = (tmp_path / 'node.log').read_text()
-    counts = dict(item.rsplit(' ', 1) for item in
-                  re.search(r'published (.*); plant lost', log).group(1).split(', '))
-    state = {t: int(n) for t, n in counts.items() if t != '/commands'}
+    counts, _ = closing_counts(log)
+    state = {t: n for t, n in counts.items() if t != '/commands'}
     assert len(state) == 7 and len(set(state.values())) == 1  # every topic, every tick
     assert 'drive/frequency = -5.0 Hz: allowed range [0, 5000]' in log
     assert 'drive/frequency = nan Hz: allowed range' in log

@@ -6,7 +6,6 @@ real actuator_node (or test/stalling_node.py) as a subprocess and talk to it ove
 """
 
 import os
-import re
 import signal
 import struct
 import subprocess
@@ -279,7 +278,7 @@ from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import Float64  # noqa: E402
 
 from ros_helpers import (BIN, REPO, Probe, assert_drops_only_where_starved,  # noqa: E402
-                         running, stamp_s)
+                         closing_counts, running, stamp_s)
 from hybrid_actuator_sim.nodes._topics import COMMANDS_QOS, STATE_TOPICS  # noqa: E402
 
 NODE = os.path.join(BIN, 'actuator_node')
@@ -373,13 +372,12 @@ def test_a_stalled_node_process_loses_no_plant_tick(probe, tmp_path, kind):
     steps = np.diff([stamp_s(m) for _, m in probe.received['joint_states']]) / TICK_S
     assert np.all(steps >= 1.0 - 1e-6) and np.allclose(steps, np.round(steps))  # in order
     log = (tmp_path / 'node.log').read_text()
-    counts = dict(item.rsplit(' ', 1) for item in
-                  re.search(r'published (.*); plant lost 0 records', log).group(1).split(', '))
-    assert {counts[f'/{t}'] for t in STATE_TOPICS} == {str(max(
-        int(n) for n in counts.values()))}  # every tick on every state topic
+    counts, plant_lost = closing_counts(log)
+    assert plant_lost == 0
+    assert {counts[f'/{t}'] for t in STATE_TOPICS} == {max(counts.values())}  # every tick
     values = [v for v, _ in _diagnostics(probe) if 'dropped_ticks' in v]
     assert values[-1]['lost_messages'] == '0'
-    assert int(counts['/joint_states']) >= int(values[-1]['ticks'])
+    assert counts['/joint_states'] >= int(values[-1]['ticks'])
     assert_drops_only_where_starved(values)  # none on a host that runs the plant in time
     worst = max(float(v['publish_latency_max_ms']) for v in values)
     assert 'stalling' in log

@@ -22,7 +22,7 @@ from hybrid_actuator_sim.logs.report import format_summary, load_log, summarize 
 from hybrid_actuator_sim.model import load_preset  # noqa: E402
 from hybrid_actuator_sim.simulator import ActuatorSimulator  # noqa: E402
 
-from ros_helpers import BIN, REPO, Probe, running  # noqa: E402
+from ros_helpers import BIN, RECORDED_FIRST, REPO, Probe, closing_counts, running  # noqa: E402
 
 pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 NODE = os.path.join(BIN, 'actuator_node')
@@ -50,7 +50,7 @@ def _wait_recording(log_path, timeout=20.0):
 
 
 def _record(tmp, seconds, commands=(), recorder_args=(), kill_recorder=False, stops=(),
-            rate_hz=RATE_HZ, first=('/joint_states', '/pressure/chamber', '/trace')):
+            rate_hz=RATE_HZ, first=RECORDED_FIRST):
     """
     Run recorder + node (at ``rate_hz``) for ``seconds`` wall, publishing ``commands``.
 
@@ -101,8 +101,7 @@ def _record(tmp, seconds, commands=(), recorder_args=(), kill_recorder=False, st
     finally:
         probe.close()
     text = node_log.read_text()
-    counts = re.search(r'published (.*); plant lost', text).group(1)
-    published = {t: int(n) for t, n in (item.rsplit(' ', 1) for item in counts.split(', '))}
+    published, _ = closing_counts(text)
     return published, code, text, rec_log.read_text()
 
 
