@@ -31,6 +31,24 @@ RELIABLE = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 RECORDED_FIRST = ('/joint_states', '/pressure/chamber', '/trace')
 BIN = os.path.dirname(sys.executable)
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+#: The shipped node config, what the README runs.
+NODE_CONFIG = os.path.join(REPO, 'config', 'actuator.yaml')
+
+
+def node_config_params(config=NODE_CONFIG):
+    """
+    Return the ActuatorParameters a node started with ``config`` runs: preset and physics.
+
+    A direct run that a node is compared with must use these, not the bare preset: the
+    shipped config sets ``physics.stick_model: hold``, and the preset's 'original' moves a
+    stuck shaft on by up to 2e-7 m in the last ticks before a stop, on some load timings.
+    """
+    import yaml
+    from hybrid_actuator_sim.model import load_preset
+    with open(config) as fh:
+        (section,) = yaml.safe_load(fh).values()  # one node's section, '/**/hybrid_actuator'
+    params = section['ros__parameters']
+    return load_preset(params['preset'], **params.get('physics', {}))
 
 
 def ros_env():

@@ -16,14 +16,13 @@ from std_msgs.msg import Float64, Float64MultiArray, Int8  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
 from hybrid_actuator_sim.analysis import mean_velocity, run_sweep  # noqa: E402
-from hybrid_actuator_sim.model import load_preset  # noqa: E402
 from hybrid_actuator_sim.simulator import TRACE_SIGNALS  # noqa: E402
 
-from ros_helpers import BIN, REPO, Probe, closing_counts, running, stamp_s  # noqa: E402
+from ros_helpers import (BIN, NODE_CONFIG as CONFIG, Probe, closing_counts,  # noqa: E402
+                         node_config_params, running, stamp_s)
 
 pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 NODE = os.path.join(BIN, 'actuator_node')
-CONFIG = os.path.join(REPO, 'config', 'actuator.yaml')
 
 
 @pytest.fixture
@@ -74,14 +73,14 @@ def _model_positions(probe, stamps):
             {COMMAND_NAMES[n]: v for n, v in values.items() if n in COMMAND_NAMES},
             int(values['resets']))
     last = int(round(stamps[-1] / 1e-3))
-    run = LoggedRun(params=load_preset('pmn_pt'), step_s=1e-5)
+    run = LoggedRun(params=node_config_params(), step_s=1e-5)
     x = replay(run, events, last).signals['shaft_position']
     return [float(x[int(round(t / 1e-3)) - 1]) for t in stamps]
 
 
 def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
     # What the sweep CLI reports for the same preset, method and frequency.
-    ref = run_sweep(load_preset('pmn_pt'), [600.0], cycles=120, method='staggered',
+    ref = run_sweep(node_config_params(), [600.0], cycles=120, method='staggered',
                     step_s=1e-5, lumps='realtime')[0]
     ctx, proc = _start(probe, tmp_path)
     try:

@@ -22,12 +22,11 @@ from hybrid_actuator_sim.model.state import TRACE_SIGNALS  # noqa: E402
 from hybrid_actuator_sim.sensors import (SENSORS, NoiseSpec, SensorConfig,  # noqa: E402
                                          SensorSuite, sensor_ranges)
 
-from ros_helpers import (BIN, REPO, Probe, assert_drops_only_where_starved,  # noqa: E402
-                         ros_env, running, stamp_s)
+from ros_helpers import (BIN, NODE_CONFIG as CONFIG, Probe,  # noqa: E402
+                         assert_drops_only_where_starved, ros_env, running, stamp_s)
 
 pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 NODE = os.path.join(BIN, 'actuator_node')
-CONFIG = os.path.join(REPO, 'config', 'actuator.yaml')
 SIGMA = 1e-4  # m, the shaft encoder's white noise in this test
 SEED = 7
 #: The tests' publish rate [Hz] and tick [s]. At 1 kHz a Python probe of four topics (or

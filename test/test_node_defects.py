@@ -21,14 +21,14 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E
 from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import Float64  # noqa: E402
 
-from ros_helpers import BIN, REPO, Probe, ros_env, running, stamp_s  # noqa: E402
+from ros_helpers import (BIN, NODE_CONFIG as CONFIG, REPO, Probe, ros_env,  # noqa: E402
+                         running, stamp_s)
 
 #: The tests that run a node run alone (wall_clock, scripts/test.sh); those that only see a
 #: start refused, a recorder with no node, or a parser run beside the parallel pass.
 pytestmark = pytest.mark.ros
 NODE = os.path.join(BIN, 'actuator_node')
 RECORDER = os.path.join(BIN, 'recorder_node')
-CONFIG = os.path.join(REPO, 'config', 'actuator.yaml')
 TRANSIENT_LOCAL = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
@@ -51,7 +51,7 @@ def _run_to_end(cmd, timeout=30.0):
 def test_a_namespaced_node_reads_its_params_file_then_a_preset_override(probe, tmp_path):
     """The README's way to another preset: the one params file, then -p preset:=NAME."""
     config = tmp_path / 'actuator.yaml'
-    text = (pathlib.Path(REPO) / 'config' / 'actuator.yaml').read_text()
+    text = pathlib.Path(CONFIG).read_text()
     config.write_text(text.replace('preset: pmn_pt', 'preset: terfenol_51mm_lvc5050')
                       .replace('publish_rate: 1000.0', 'publish_rate: 500.0'))
     probe.record('/left_blade/joint_states', JointState)

@@ -277,12 +277,12 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import Float64  # noqa: E402
 
-from ros_helpers import (BIN, REPO, Probe, assert_drops_only_where_starved,  # noqa: E402
-                         closing_counts, running, stamp_s)
+from ros_helpers import (BIN, NODE_CONFIG as CONFIG, REPO, Probe,  # noqa: E402
+                         assert_drops_only_where_starved, closing_counts,
+                         node_config_params, running, stamp_s)
 from hybrid_actuator_sim.nodes._topics import COMMANDS_QOS, STATE_TOPICS  # noqa: E402
 
 NODE = os.path.join(BIN, 'actuator_node')
-CONFIG = os.path.join(REPO, 'config', 'actuator.yaml')
 STALLING_NODE = [sys.executable, os.path.join(REPO, 'test', 'stalling_node.py')]
 
 
@@ -465,7 +465,7 @@ def test_sim_clock_node_matches_a_direct_run_with_its_command_timeline(tmp_path)
                     for _, m in probe.received['joint_states']}
     finally:
         probe.close()
-    sim = ActuatorSimulator(load_preset('pmn_pt'), tick_s=TICK_S)
+    sim = ActuatorSimulator(node_config_params(), tick_s=TICK_S)  # the node's physics
     direct = {}
     for k in range(1, max(received) + 1):
         if k in timeline:
@@ -477,7 +477,7 @@ def test_sim_clock_node_matches_a_direct_run_with_its_command_timeline(tmp_path)
     k_load = round(t_load / TICK_S)
     before, after = sum(k < k_load for k in received), sum(k > k_load for k in received)
     assert before > 20 and after > 20, (before, after, k_load)
-    # Said in full where it fails (seen 3 times in about 45 runs, cause not yet found).
+    # Said in full where it fails.
     differ = [(k, x, direct[k]) for k, x in sorted(received.items()) if direct[k] != x]
     assert not differ, (f'{len(differ)} of {len(received)} ticks differ, the load at tick '
                         f'{k_load}; first (tick, node, direct): {differ[:3]}; timeline '

@@ -19,15 +19,14 @@ from hybrid_actuator_sim.cli import report as report_cli  # noqa: E402
 from hybrid_actuator_sim.logs.reader import (is_complete, read_messages,  # noqa: E402
                                              recover_messages)
 from hybrid_actuator_sim.logs.report import format_summary, load_log, summarize  # noqa: E402
-from hybrid_actuator_sim.model import load_preset  # noqa: E402
 from hybrid_actuator_sim.simulator import ActuatorSimulator  # noqa: E402
 
-from ros_helpers import BIN, RECORDED_FIRST, REPO, Probe, closing_counts, running  # noqa: E402
+from ros_helpers import (BIN, NODE_CONFIG as CONFIG, RECORDED_FIRST, Probe,  # noqa: E402
+                         closing_counts, node_config_params, running)
 
 pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 NODE = os.path.join(BIN, 'actuator_node')
 RECORDER = os.path.join(BIN, 'recorder_node')
-CONFIG = os.path.join(REPO, 'config', 'actuator.yaml')
 STATE_TOPICS = ('/joint_states', '/valves', '/pressure/chamber', '/pressure/manifold',
                 '/pressure/return', '/pressure/accumulator', '/trace')  # trace: no header
 #: The node's rate where the rate is not the point: a quarter of the messages of 1 kHz, so
@@ -215,7 +214,7 @@ def test_report_summary_csv_and_plots(split_run, tmp_path, capsys):
     # recording (about 1 s at 300 Hz, then 0.3 s at 600 Hz; less if the node lagged).
     ticks = {g['commands'].get('drive_frequency'): round((g['t_end'] - g['t_start']) / 1e-3)
              for g in s['segments'] if g['commands'].get('drive_amplitude') == 0.15}
-    sim = ActuatorSimulator(load_preset('pmn_pt'))
+    sim = ActuatorSimulator(node_config_params())
     sim.set_amplitude(0.15)
     sim.set_frequency(300.0)
     for _ in range(ticks[300.0]):
