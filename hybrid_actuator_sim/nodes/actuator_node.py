@@ -168,12 +168,12 @@ class ActuatorNode(Node):
             self.get_logger().error(f"clock_mode = {self._clock_mode!r}: allowed 'wall' or "
                                     "'sim'; using 'wall'")
             self._clock_mode = 'wall'
-        max_catchup = declare(self, 'max_catchup_ticks', 50, 'ticks the plant may fall '
-                              'behind the wall clock before it drops them', 1, 10000,
-                              read_only=True)
-        ring = declare(self, 'plant.ring_duration', 5.0, 'plant time the shared ring holds '
-                       'while the ROS side stalls [s]; a longer stall loses messages',
-                       0.1, 60.0, read_only=True)
+        max_catchup = declare(self, 'max_catchup_ticks', PlantSpec.max_catchup_ticks,
+                              'ticks the plant may fall behind the wall clock before it '
+                              'drops them', 1, 10000, read_only=True)
+        ring = declare(self, 'plant.ring_duration', PlantSpec.ring_duration_s, 'plant time '
+                       'the shared ring holds while the ROS side stalls [s]; a longer stall '
+                       'loses messages', 0.1, 60.0, read_only=True)
         priority = declare(self, 'realtime_priority', 0, 'plant process scheduling: 0 '
                            'normal, 1-99 SCHED_FIFO at that priority (nice -10 where not '
                            'permitted), the CPUs kept out of deep idle while it runs',
