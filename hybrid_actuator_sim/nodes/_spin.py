@@ -137,7 +137,7 @@ def run_node(make_node, args=None):
                                  node.get_logger())
         executor.add_node(node)
         arm()
-        gc.collect()
+        gc.collect()  # cheap where the node froze its own set-up before its threads ran
         gc.freeze()  # what set-up made is never scanned again by a collection mid-run
         finished = getattr(node, 'finished', None)
         try:

@@ -8,6 +8,7 @@ messages (:class:`~._tick_publisher.TickPublisher`). A busy ROS side delays mess
 go out late with their true stamps and a measured latency; it never stops the plant.
 """
 
+import gc
 import math
 import sys
 import threading
@@ -78,6 +79,11 @@ class ActuatorNode(Node):
         self._diag_timer = self.create_timer(DIAGNOSTICS_PERIOD_S, self._on_diagnostics)
         if facts.priority_note:
             self.get_logger().warning(facts.priority_note)
+        # A full collection holds the GIL for about 40 ms in this process: take it, and
+        # freeze what set-up made, before the tick publisher runs (it was the first
+        # second's 38 ms publish latency; run_node's collection after this is cheap).
+        gc.collect()
+        gc.freeze()
         self.plant.start()
         self._ticks.start()
         if self._clock_mode == 'wall':  # every thread of ours (DDS too), one below the plant
