@@ -79,9 +79,11 @@ class ActuatorNode(Node):
         self._diag_timer = self.create_timer(DIAGNOSTICS_PERIOD_S, self._on_diagnostics)
         if facts.priority_note:
             self.get_logger().warning(facts.priority_note)
-        # A full collection holds the GIL for about 40 ms in this process: take it, and
-        # freeze what set-up made, before the tick publisher runs (it was the first
-        # second's 38 ms publish latency; run_node's collection after this is cheap).
+        # What would hold the GIL for tens of ms under the running plant, done first: the
+        # first np.percentile imports numpy.ma (30 ms; the first /diagnostics), and a full
+        # collection takes 40 ms here (the first second's 38 ms publish latency). Then
+        # freeze what set-up made (run_node's collection after this is cheap).
+        np.percentile(np.zeros(2), [50, 99, 100])
         gc.collect()
         gc.freeze()
         self.plant.start()
