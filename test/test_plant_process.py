@@ -496,7 +496,7 @@ def test_dropped_ticks_say_whether_the_plant_or_its_host_is_slow():
                   mass_balance_limit=1e-6, peaks={}, rating=1e7)
     level, text = diagnostic_level(plant_load=0.95, **common)
     assert level == WARN and '12 ticks dropped' in text and '95%' in text
-    assert 'integrator.step' in text
+    assert 'integrator.step' in text and 'clock_mode sim' in text
     level, text = diagnostic_level(plant_load=0.4, **common)
     assert level == WARN and 'other load' in text
 

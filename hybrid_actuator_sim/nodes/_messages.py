@@ -133,7 +133,8 @@ def diagnostic_level(healthy, error, dropped_in_window, mass_balance_error,
         return WARN, f'pressure above the {rating / 1e6:.3g} MPa rating: {", ".join(over)}'
     if dropped_in_window:
         why = (f'; the plant needs {plant_load:.0%} of each tick to compute it: too slow on '
-               'this host for this step (integrator.step)' if plant_load > 0.8 else
+               'this host for this step (integrator.step), or run on simulation time '
+               '(clock_mode sim)' if plant_load > 0.8 else
                '; the host held the plant up (other load)')
         return WARN, (f'cannot keep up with the wall clock: {dropped_in_window} ticks '
                       f'dropped in the last second{why}')
