@@ -17,7 +17,9 @@ import warnings
 import rclpy
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+import yaml
 
+from hybrid_actuator_sim.model import load_preset
 from hybrid_actuator_sim.nodes.actuator_node import DIAGNOSTICS_PERIOD_S
 from hybrid_actuator_sim.plant import PlantSpec
 
@@ -43,8 +45,6 @@ def node_config_params(config=NODE_CONFIG):
     shipped config sets ``physics.stick_model: hold``, and the preset's 'original' moves a
     stuck shaft on by up to 2e-7 m in the last ticks before a stop, on some load timings.
     """
-    import yaml
-    from hybrid_actuator_sim.model import load_preset
     with open(config) as fh:
         (section,) = yaml.safe_load(fh).values()  # one node's section, '/**/hybrid_actuator'
     params = section['ros__parameters']
