@@ -35,7 +35,6 @@ Usage::
 import argparse
 import math
 import os
-import re
 import signal
 import subprocess
 import sys
@@ -48,7 +47,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..'
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ.setdefault('ROS_DOMAIN_ID', str(150 + os.getpid() % 50))
 
-from ros_helpers import BIN, REPO, ros_env  # noqa: E402
+from ros_helpers import BIN, REPO, closing_counts, ros_env  # noqa: E402
 
 from hybrid_actuator_sim.logs.reader import read_messages  # noqa: E402
 from hybrid_actuator_sim.model.parameters import preset_names  # noqa: E402
@@ -132,12 +131,6 @@ def _cpu_shares(procs, duration):
                      for n, pid in named)
 
 
-def _published(node_log):
-    line = re.search(r'actuator_node: published (.*); plant lost (\d+)', node_log)
-    counts = dict((t, int(n)) for t, n in re.findall(r'(/\S+) (\d+)', line.group(1)))
-    return counts, int(line.group(2))
-
-
 def analyse(mcap, node_log, mono_to_real):
     """Return the figures of the module text, as printable lines."""
     stamps, received, diags, counts, first_tick = [], [], [], {}, {}
@@ -166,7 +159,7 @@ def analyse(mcap, node_log, mono_to_real):
     slowest = max(calls, default=(math.nan, 'not reported'))
     origin = float(last['wall_clock_origin_s']) + mono_to_real
     delivery = (received - (origin + stamps)) * 1e3
-    published, lost = _published(node_log)
+    published, lost = closing_counts(node_log)
     lines = [f'  real-time factor over the run {rtf:.4f}; plant, worst 1 s window '
              f'{min(windows):.3f} (of {len(windows)})',
              f'  dropped ticks {last["dropped_ticks"]}, overruns {last["overruns"]}, ring '
