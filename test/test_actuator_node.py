@@ -243,6 +243,7 @@ def test_in_process_sim_clock_publishes_clock_every_tick():
             Parameter('drive.amplitude', value=1.0)])
         assert node.plant.facts.step_s == 5e-6 and node.plant.facts.steps_per_tick == 200
         probe.executor.add_node(node)
+        node.begin()  # what run_node does once set-up is frozen
         probe.record('/clock', Clock)
         probe.record('joint_states', JointState)
         probe.wait_for(lambda: len(probe.received['joint_states']) > 300, 30.0, 'sim ticks')

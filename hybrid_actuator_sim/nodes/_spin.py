@@ -105,8 +105,9 @@ def run_node(make_node, args=None):
     Build a node with ``make_node()`` and spin it until a signal or ``node.finished``.
 
     The parameter ``executor`` is declared here, for every node alike. The node may define
-    ``finished`` (a ``threading.Event``) to end the run itself and ``close()`` to finish
-    its work. Return
+    ``begin()`` to start its own threads once set-up is collected and frozen (a full
+    collection holds the GIL for tens of ms), ``finished`` (a ``threading.Event``) to end
+    the run itself and ``close()`` to finish its work. Return
     the node. A bad params file, or a node that raises StartupError, ends the process with
     one line on stderr and exit code 2.
     """
@@ -137,8 +138,10 @@ def run_node(make_node, args=None):
                                  node.get_logger())
         executor.add_node(node)
         arm()
-        gc.collect()  # cheap where the node froze its own set-up before its threads ran
+        gc.collect()
         gc.freeze()  # what set-up made is never scanned again by a collection mid-run
+        if hasattr(node, 'begin'):  # its own threads start only now, set-up frozen
+            node.begin()
         finished = getattr(node, 'finished', None)
         try:
             while not stop and rclpy.ok() and not (finished and finished.is_set()):

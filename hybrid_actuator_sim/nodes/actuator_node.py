@@ -8,7 +8,6 @@ messages (:class:`~._tick_publisher.TickPublisher`). A busy ROS side delays mess
 go out late with their true stamps and a measured latency; it never stops the plant.
 """
 
-import gc
 import math
 import sys
 import threading
@@ -79,13 +78,19 @@ class ActuatorNode(Node):
         self._diag_timer = self.create_timer(DIAGNOSTICS_PERIOD_S, self._on_diagnostics)
         if facts.priority_note:
             self.get_logger().warning(facts.priority_note)
-        # What would hold the GIL for tens of ms under the running plant, done first: the
-        # first np.percentile imports numpy.ma (30 ms; the first /diagnostics), and a full
-        # collection takes 40 ms here (the first second's 38 ms publish latency). Then
-        # freeze what set-up made (run_node's collection after this is cheap).
+        # The first np.percentile imports numpy.ma: 30 ms with the GIL held, in the first
+        # /diagnostics under the running plant, were it not done here.
         np.percentile(np.zeros(2), [50, 99, 100])
-        gc.collect()
-        gc.freeze()
+
+    def begin(self):
+        """
+        Start the plant's clock and the tick publisher (run_node, once set-up is frozen).
+
+        Not in ``__init__``: run_node's full collection holds the GIL for 40-50 ms in this
+        process, and under a running plant it was the first second's publish latency
+        (38 ms). The node runs nothing until this is called.
+        """
+        facts = self.plant.facts
         self.plant.start()
         self._ticks.start()
         if self._clock_mode == 'wall':  # every thread of ours (DDS too), one below the plant
