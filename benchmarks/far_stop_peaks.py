@@ -15,7 +15,8 @@ sealed-chamber bound in ``benchmarks/soak_results.txt``), two runs of the real-t
 - **Held**: started on the far stop (no landing) at each frequency given, 0.6 s; over the
   last half, the highest chamber pressure and the mean and highest P_h, against
   ``sealed_chamber_pressure``. With the pump's own mode (MODEL.md §3.2:
-  sqrt((K_a + K_s + K_c)/m_eff)) and its quasi-static magnification at the drive.
+  sqrt((K_a + K_s + K_ch)/m_eff), K_ch the chamber oil's stiffness at the rest pressure)
+  and its quasi-static magnification at the drive.
 
 Usage::
 
@@ -77,8 +78,7 @@ def landing(name, run):
 def held(name, run, frequencies):
     """Print the held far-stop state at each frequency (see the module text)."""
     d, lay = run.derived, run.derived.layout
-    K_c = d.beta * d.A_ch / d.L_ch
-    f_pump = math.sqrt((d.K_a + d.K_s + K_c) / d.m_eff) / (2.0 * math.pi)
+    f_pump = math.sqrt((d.K_a + d.K_s + d.K_ch) / d.m_eff) / (2.0 * math.pi)
     print(f'{name}: held on the far stop; pump mode {f_pump:.0f} Hz')
     for f in frequencies:
         t, y = _run(run, f, 0.6, on_stop=True)
