@@ -153,13 +153,16 @@ def test_a_stopped_recorder_first_writes_what_its_subscriptions_hold(tmp_path):
 
 
 @pytest.mark.parametrize('output', ['/proc/x.mcap', 'a_file/x.mcap'])
-def test_an_unwritable_output_is_one_line_and_exit_2(tmp_path, output):
+@pytest.mark.parametrize('executable, parameter', [(RECORDER, 'output'),
+                                                   (NODE, 'log.output')])
+def test_an_unwritable_output_is_one_line_and_exit_2(tmp_path, output, executable, parameter):
+    """The recorder's output and the node's own log alike; the node starts no plant."""
     (tmp_path / 'a_file').write_text('not a directory')
     path = output if output.startswith('/') else str(tmp_path / output)
-    code, out = _run_to_end([RECORDER, '--ros-args', '-p', f'output:={path}'])
+    code, out = _run_to_end([executable, '--ros-args', '-p', f'{parameter}:={path}'])
     assert code == 2
-    assert f'recorder_node: output {path}: cannot write it' in out
-    assert 'Traceback' not in out
+    assert f'{os.path.basename(executable)}: {parameter} {path}: cannot write it' in out
+    assert 'Traceback' not in out and 'plant process' not in out
 
 
 @pytest.mark.wall_clock

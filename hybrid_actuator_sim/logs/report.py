@@ -35,18 +35,19 @@ def summarize(log, segs=None):
 
 
 def _losses_line(losses):
-    """Return the line of what the recorder counted as missed (its ``recorder`` record)."""
+    """Return the line of what the log's writer counted as missed (its ``recorder`` record)."""
     if losses is None:
         return 'missed: not counted (the log has no recorder record)'
+    who = losses.get('writer', 'recorder_node')  # actuator_node writes its own log.output
     missing = {k[len('missing.'):]: int(v) for k, v in losses.items()
                if k.startswith('missing.') and int(v)}
     silences = int(losses.get('silences', 0))
     if not missing and not silences:
-        return 'missed: nothing (ticks of the stamped state topics, per the recorder)'
+        return f'missed: nothing (ticks of the stamped state topics, per {who})'
     parts = [f'{n} ticks on {t}' for t, n in missing.items()]
     if silences:
         parts.append(f'{silences} silence(s) of a matched publisher')
-    return 'missed, per the recorder: ' + ', '.join(parts)
+    return f'missed, per {who}: ' + ', '.join(parts)
 
 
 def _seconds(value):

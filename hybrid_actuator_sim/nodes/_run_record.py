@@ -20,7 +20,7 @@ from .. import __version__
 from ..logs.record import PRESET_ATTACHMENT, RECORD_NAME
 from ..model.parameters import preset_text
 
-__all__ = ['RunRecord']
+__all__ = ['RunRecord', 'write_run_record']
 POLL_PERIOD_S = 0.2
 
 
@@ -73,22 +73,31 @@ class RunRecord:
 
     def write(self):
         """Write the record and the attachment (the writer skips them if unchanged)."""
-        if self.parameters is None:
-            return
-        p = self.parameters
-        physics = {k[len('physics.'):]: v for k, v in p.items() if k.startswith('physics.')}
-        self.writer.set_metadata(RECORD_NAME, {
-            'version': __version__, 'node': self.fq_name, 'preset': p.get('preset', ''),
-            'parameters': json.dumps(p, sort_keys=True),
-            'integrator': p.get('integrator.method', ''),
-            'step_s': repr(p.get('integrator.step_in_use', p.get('integrator.step', ''))),
-            'publish_rate': repr(p.get('publish_rate', '')),
-            'clock_mode': p.get('clock_mode', '')})
-        if physics:
-            text = preset_text(
-                f'{p.get("preset", "")}_resolved', physics,
-                description=f'the physical parameter set {self.fq_name} ran with: preset '
-                            f'{p.get("preset", "")} and its overrides',
-                source=f'recorded by recorder_node (hybrid_actuator_sim {__version__}) from '
-                       'the physics.* parameters', writer='recorder_node')
-            self.writer.set_attachment(PRESET_ATTACHMENT, 'application/yaml', text.encode())
+        if self.parameters is not None:
+            write_run_record(self.writer, self.fq_name, self.parameters, 'recorder_node')
+
+
+def write_run_record(writer, fq_name, parameters, made_by):
+    """
+    Write node ``fq_name``'s ``parameters`` ({name: value}) as the log's run record.
+
+    The metadata record ``hybrid_actuator_sim`` and, where there are ``physics.*``
+    parameters, the resolved preset as ``preset.yaml``; ``made_by`` names the writer.
+    """
+    p = parameters
+    physics = {k[len('physics.'):]: v for k, v in p.items() if k.startswith('physics.')}
+    writer.set_metadata(RECORD_NAME, {
+        'version': __version__, 'node': fq_name, 'preset': p.get('preset', ''),
+        'parameters': json.dumps(p, sort_keys=True),
+        'integrator': p.get('integrator.method', ''),
+        'step_s': repr(p.get('integrator.step_in_use', p.get('integrator.step', ''))),
+        'publish_rate': repr(p.get('publish_rate', '')),
+        'clock_mode': p.get('clock_mode', '')})
+    if physics:
+        text = preset_text(
+            f'{p.get("preset", "")}_resolved', physics,
+            description=f'the physical parameter set {fq_name} ran with: preset '
+                        f'{p.get("preset", "")} and its overrides',
+            source=f'recorded by {made_by} (hybrid_actuator_sim {__version__}) from '
+                   'the physics.* parameters', writer=made_by)
+        writer.set_attachment(PRESET_ATTACHMENT, 'application/yaml', text.encode())

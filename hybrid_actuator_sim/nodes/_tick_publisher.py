@@ -54,10 +54,13 @@ class TickPublisher:
     ``on_plant_exit()`` is called (from the thread) if the plant exits while
     the node did not ask it to. ``sensors`` (a SensorSuite) turns the true outputs into
     readings while any noise, delay or sensor fault is set; trace stays the truth.
+    ``log`` (a NodeLog) gets every message the thread sends, refused or not.
     """
 
-    def __init__(self, node, plant, clock_mode, directional_valve, on_plant_exit, sensors):
+    def __init__(self, node, plant, clock_mode, directional_valve, on_plant_exit, sensors,
+                 log=None):
         self.plant = plant
+        self._log = log  # a NodeLog, or None: every message sent goes into it too
         self.sensors = sensors
         self._resets_seen = 0
         self._directional = directional_valve
@@ -171,7 +174,9 @@ class TickPublisher:
                 return
             self._publish(record)
 
-    def _send(self, publisher, msg):
+    def _send(self, publisher, msg, stamp_ns=None):
+        if self._log is not None:  # before the middleware: its refusals are still logged
+            self._log.write(publisher.topic_name, msg, stamp_ns)
         started = time.monotonic()
         try:
             publisher.publish(msg)
@@ -194,7 +199,8 @@ class TickPublisher:
         if self.sensors.active:
             out, missing = self._sensed(out, rec[col['resets']])
         sec, nanosec = msgs.stamp_parts(out.t)
-        self._send(self._joints, self._joints_wire.message(sec, nanosec, out))
+        stamp_ns = sec * 1_000_000_000 + nanosec
+        self._send(self._joints, self._joints_wire.message(sec, nanosec, out), stamp_ns)
         self.latencies.append(time.monotonic() - rec[col['due_wall']])
         self.compute.append(rec[col['compute_s']])
         if rec[col['command_sequence']] != self._applied:
@@ -207,13 +213,13 @@ class TickPublisher:
                 values = dict(zip(COMMAND_FIELDS, applied))
                 self._send(self._commands_pub,
                            msgs.commands(Commands.make(**values, n_cases=1), msgs.stamp(out.t),
-                                         int(rec[col['resets']])))
-        self._send(self._valves, self._valves_wire.message(sec, nanosec, out))
+                                         int(rec[col['resets']])), stamp_ns)
+        self._send(self._valves, self._valves_wire.message(sec, nanosec, out), stamp_ns)
         for name, field in PRESSURE_TOPICS.items():
             if field in missing:  # that sensor gave no reading this tick
                 continue
             self._send(self._pressures[name],
-                       self._pressures_wire[name].message(sec, nanosec, out))
+                       self._pressures_wire[name].message(sec, nanosec, out), stamp_ns)
         n = int(rec[lay.trace_count])
         if self._trace_pub is not None and n:
             rows = rec[lay.trace][:n * len(TRACE_SIGNALS)].reshape(n, len(TRACE_SIGNALS))

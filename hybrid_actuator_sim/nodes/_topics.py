@@ -1,5 +1,6 @@
 """
-The QoS of actuator_node's output topics, chosen per topic, shared by node and recorder.
+The QoS of actuator_node's output topics, chosen per topic, shared by node and recorder,
+and the type of every topic of the node.
 
 - **State topics** (joint_states, valves, pressure/*, trace): reliable and volatile, with
   1000 samples (1 s at 1 kHz) of send history for a reader that lags. A reader that lags
@@ -25,7 +26,27 @@ The QoS of actuator_node's output topics, chosen per topic, shared by node and r
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-__all__ = ['STATE_TOPICS', 'STATE_QOS', 'COMMANDS_QOS']
+__all__ = ['ACTUATOR_TOPICS', 'STATE_TOPICS', 'STATE_QOS', 'COMMANDS_QOS']
+
+#: Every topic of actuator_node, inputs included, with its type.
+ACTUATOR_TOPICS = {
+    'joint_states': 'sensor_msgs/msg/JointState',
+    'valves': 'sensor_msgs/msg/JointState',
+    'commands': 'sensor_msgs/msg/JointState',
+    'pressure/chamber': 'sensor_msgs/msg/FluidPressure',
+    'pressure/manifold': 'sensor_msgs/msg/FluidPressure',
+    'pressure/return': 'sensor_msgs/msg/FluidPressure',
+    'pressure/accumulator': 'sensor_msgs/msg/FluidPressure',
+    'trace': 'std_msgs/msg/Float64MultiArray',
+    'drive/frequency': 'std_msgs/msg/Float64',
+    'drive/amplitude': 'std_msgs/msg/Float64',
+    'load/force': 'std_msgs/msg/Float64',
+    'valve/return': 'std_msgs/msg/Float64',
+    'valve/direction': 'std_msgs/msg/Int8',
+    '/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray',
+    '/clock': 'rosgraph_msgs/msg/Clock',
+    '/parameter_events': 'rcl_interfaces/msg/ParameterEvent',  # faults, changes in the run
+}
 
 #: The actuator's state topics (relative names), all published with STATE_QOS.
 STATE_TOPICS = ('joint_states', 'valves', 'pressure/chamber', 'pressure/manifold',

@@ -27,6 +27,7 @@ from ..plant.priority import raise_process_priority
 from . import _messages as msgs
 from ._declare import declare, declare_physics
 from ._faults import PlantFaultParameters
+from ._node_log import NodeLog
 from ._sensors import SensorFaultParameters, declare_sensors
 from ._spin import exit_process, run_node
 from ._tick_publisher import FLUSH_PUBLISH_S, TickPublisher
@@ -46,6 +47,7 @@ class ActuatorNode(Node):
         super().__init__('hybrid_actuator', **kwargs)
         self.finished = threading.Event()  # set when the plant dies: the run ends
         self.exit_code = 0
+        self.log = self._open_log()  # before the plant: a bad path ends the start here
         self.plant = self._start_plant()
         facts = self.plant.facts
         self.limits = facts.limits
@@ -65,7 +67,7 @@ class ActuatorNode(Node):
         self._last_refusal = {}
         self._ticks = TickPublisher(self, self.plant, self._clock_mode,
                                     self.limits.has_directional_valve, self._on_plant_exit,
-                                    sensors)
+                                    sensors, self.log)
         self._pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_subscription(Float64, 'drive/frequency', self._on_frequency, 10)
         self.create_subscription(Float64, 'drive/amplitude', self._on_amplitude, 10)
@@ -91,6 +93,8 @@ class ActuatorNode(Node):
         (38 ms). The node runs nothing until this is called.
         """
         facts = self.plant.facts
+        if self.log is not None:
+            self.log.start()
         self.plant.start()
         self._ticks.start()
         if self._clock_mode == 'wall':  # every thread of ours (DDS too), one below the plant
@@ -100,7 +104,8 @@ class ActuatorNode(Node):
         self.get_logger().info(
             f'{self._preset}: {facts.method} at {facts.step_s:g} s, lumps {facts.lumps}, '
             f'{1.0 / facts.tick_s:g} Hz, clock {self._clock_mode}, plant process '
-            f'{self.plant.pid}; publish drive/frequency [Hz] and drive/amplitude [0..1]')
+            f'{self.plant.pid}; publish drive/frequency [Hz] and drive/amplitude [0..1]'
+            + (f'; logging to {self.log.path}' if self.log is not None else ''))
 
     @property
     def unsent_at_exit(self):
@@ -118,6 +123,14 @@ class ActuatorNode(Node):
         return self._ticks.published
 
     # --- construction ---------------------------------------------------------------
+    def _open_log(self):
+        output = declare(self, 'log.output', '', "the node's own MCAP log of every message it "
+                         'publishes and receives (no recorder, no DDS); empty: none',
+                         read_only=True)
+        overwrite = declare(self, 'log.overwrite', False, 'replace an existing log.output; '
+                            'false: write <name>_<n>.mcap beside it instead', read_only=True)
+        return NodeLog(self, output, overwrite) if output else None
+
     def _start_plant(self):
         """Declare the run's parameters, start its plant process (falling back if refused)."""
         spec = self._plant_spec()
@@ -226,6 +239,8 @@ class ActuatorNode(Node):
         return SetParametersResult(successful=True)
 
     def _command(self, topic, field, check, msg):
+        if self.log is not None:  # the input as received, taken or refused
+            self.log.write(self.log.resolved[topic], msg)
         try:
             self.plant.command(**{field: check(msg.data)})
         except ValueError as exc:
@@ -344,8 +359,11 @@ class ActuatorNode(Node):
     def _publish_diagnostics(self, level, text, values=None):
         sim_t = self._ticks.latest[self.plant.facts.layout.column('t')] \
             if self._ticks.latest is not None else 0.0
-        self._pub_diag.publish(msgs.diagnostics(msgs.stamp(sim_t), level, text,
-                                                values or {'plant_pid': self.plant.pid}))
+        msg = msgs.diagnostics(msgs.stamp(sim_t), level, text,
+                               values or {'plant_pid': self.plant.pid})
+        if self.log is not None:
+            self.log.write(self._pub_diag.topic_name, msg, round(sim_t * 1e9))
+        self._pub_diag.publish(msg)
 
     def close(self):
         """Stop the plant, publish what it committed, release it (run_node calls this)."""
@@ -353,6 +371,8 @@ class ActuatorNode(Node):
         self.plant.stop()
         self._ticks.flush()
         self.plant.close()
+        if self.log is not None:
+            self.log_summary = self.log.close(self.plant.lost + self.unsent_at_exit)
 
 
 def main(args=None, node_class=None):
@@ -369,6 +389,9 @@ def main(args=None, node_class=None):
           + (f'; refused by the middleware: {refused}' if refused else '')
           + (f'; {unsent} records not published: the middleware held the exit past '
              f'{FLUSH_PUBLISH_S:g} s' if unsent else ''), file=sys.stderr)
+    if node.log is not None:
+        print(f'actuator_node: {node.log_summary}\nreview it with: hybrid-actuator-report '
+              f'{node.log.path} --plots plots', file=sys.stderr)
     exit_process(node.exit_code)
 
 

@@ -23,34 +23,16 @@ import time
 from rclpy.node import Node
 
 from ..logs.schemas import has_header, message_definition
-from ..logs.writer import COMPRESSIONS, McapLogWriter, header_stamp_ns
+from ..logs.writer import COMPRESSIONS, header_stamp_ns
 from ._declare import declare
 from ._losses import RECORD as LOSS_RECORD, LossWatch
+from ._mcap_output import open_writer
 from ._run_record import RunRecord
-from ._spin import StartupError, exit_process, run_node
-from ._topics import COMMANDS_QOS, STATE_QOS, STATE_TOPICS
+from ._spin import exit_process, run_node
+from ._topics import ACTUATOR_TOPICS, COMMANDS_QOS, STATE_QOS, STATE_TOPICS
 
 __all__ = ['ACTUATOR_TOPICS', 'RecorderNode', 'main']
 
-#: Every topic of actuator_node, inputs included, with its type.
-ACTUATOR_TOPICS = {
-    'joint_states': 'sensor_msgs/msg/JointState',
-    'valves': 'sensor_msgs/msg/JointState',
-    'commands': 'sensor_msgs/msg/JointState',
-    'pressure/chamber': 'sensor_msgs/msg/FluidPressure',
-    'pressure/manifold': 'sensor_msgs/msg/FluidPressure',
-    'pressure/return': 'sensor_msgs/msg/FluidPressure',
-    'pressure/accumulator': 'sensor_msgs/msg/FluidPressure',
-    'trace': 'std_msgs/msg/Float64MultiArray',
-    'drive/frequency': 'std_msgs/msg/Float64',
-    'drive/amplitude': 'std_msgs/msg/Float64',
-    'load/force': 'std_msgs/msg/Float64',
-    'valve/return': 'std_msgs/msg/Float64',
-    'valve/direction': 'std_msgs/msg/Int8',
-    '/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray',
-    '/clock': 'rosgraph_msgs/msg/Clock',
-    '/parameter_events': 'rcl_interfaces/msg/ParameterEvent',  # faults, changes in the run
-}
 #: Every topic but ``commands`` (COMMANDS_QOS: its history from before discovery
 #: completed) is recorded reliable and volatile, which matches anyone's publisher.
 QOS = STATE_QOS
@@ -93,20 +75,9 @@ class RecorderNode(Node):
         wait_s = declare(self, 'wait_for_node', 10.0, 'how long to wait for that node at '
                          'start [s]; then the log goes without the record', 0.0, 3600.0,
                          read_only=True)
-        try:
-            try:
-                self.writer = McapLogWriter(output, compression, chunk, split_size,
-                                            split_duration, overwrite)
-            except ValueError as exc:
-                self.get_logger().error(f'{exc}; using zstd, 1 MiB chunks, no split')
-                self.writer = McapLogWriter(output, overwrite=overwrite)
-        except OSError as exc:
-            raise StartupError(f'output {output}: cannot write it ({exc.strerror or exc}); '
-                               'give a writable .mcap path') from None
-        if os.path.abspath(self.writer.paths[0]) != os.path.abspath(output):
-            self.get_logger().warning(f'output {output} exists: writing '
-                                      f'{self.writer.paths[0]} instead (overwrite:=true '
-                                      'replaces it)')
+        self.writer = open_writer(self, 'output', output, overwrite, compression=compression,
+                                  chunk_size=chunk, split_size_bytes=split_size,
+                                  split_duration_s=split_duration)
         output = self.writer.paths[0]
         self.output = os.path.abspath(output)
         self._wanted = {self.resolve_topic_name(t): t for t in topics}
