@@ -199,6 +199,13 @@ def closing_counts(node_log):
     return counts, int(line.group(2))
 
 
+def closing_refusals(node_log):
+    """Return {topic: publishes the middleware refused} from actuator_node's closing line."""
+    line = re.search(r'refused by the middleware: ([^;\n]*)', node_log)
+    return {t: int(n) for t, n in (item.rsplit(' ', 1) for item in line.group(1).split(', '))} \
+        if line else {}
+
+
 #: The plant's default ``max_catchup_ticks`` (actuator_node declares the same): a plant that
 #: falls this many ticks behind its wall-clock deadlines drops them (plant/process.py).
 MAX_CATCHUP_TICKS = PlantSpec.max_catchup_ticks

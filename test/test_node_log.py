@@ -19,7 +19,8 @@ from std_msgs.msg import Float64  # noqa: E402
 
 from hybrid_actuator_sim.logs.reader import read_messages  # noqa: E402
 from hybrid_actuator_sim.logs.columns import load_log  # noqa: E402
-from ros_helpers import BIN, NODE_CONFIG, Probe, closing_counts, running  # noqa: E402
+from ros_helpers import (BIN, NODE_CONFIG, Probe, closing_counts, closing_refusals,  # noqa: E402
+                         running)
 
 pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 NODE = os.path.join(BIN, 'actuator_node')
@@ -69,9 +70,15 @@ def logged_run(tmp_path_factory):
 
 
 def test_the_log_holds_every_message_the_node_published(logged_run):
-    """The node's closing counts, topic by topic, are the log's: nothing sent is missing."""
+    """
+    The node's closing counts, topic by topic, are the log's: nothing sent is missing.
+
+    A publish the middleware refused (a reader that lagged) is in the log too.
+    """
     path, _, out, _ = logged_run
     published, lost = closing_counts(out)
+    for topic, n in closing_refusals(out).items():
+        published[topic] += n
     assert published[f'{NS}/joint_states'] > 2000  # about 4 s at 1 kHz
     counts = {}
     with open(path, 'rb') as fh:

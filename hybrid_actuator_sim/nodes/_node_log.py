@@ -20,6 +20,7 @@ plant's ring losses, the records the exit could not publish, and the queue's dro
 
 import collections
 import os
+import sys
 import threading
 import time
 
@@ -35,6 +36,7 @@ from ._topics import ACTUATOR_TOPICS, STATE_TOPICS
 __all__ = ['NodeLog']
 
 WRITE_PERIOD_S = 0.05  # wall seconds between the writer thread's looks at the queue
+SWITCH_INTERVAL_S = 5e-4  # [s] the longest the writer holds the GIL from the publisher
 MAX_QUEUED = 200_000  # messages (about 25 s at 1 kHz): a stalled disk drops past this
 
 
@@ -60,6 +62,9 @@ class NodeLog:
     def start(self):
         """Write the run record and start the writer thread (the node's ``begin``)."""
         self._write_record()
+        # A thread waiting for the GIL asks for it only after the switch interval (5 ms by
+        # default): the writer's batch would hold the publisher that long.
+        sys.setswitchinterval(min(sys.getswitchinterval(), SWITCH_INTERVAL_S))
         self._thread.start()
 
     def write(self, topic, data, stamp_ns=None):

@@ -1,6 +1,7 @@
 """
-The QoS of actuator_node's output topics, chosen per topic, shared by node and recorder,
-and the type of every topic of the node.
+The QoS of actuator_node's output topics, per topic, and the type of each of its topics.
+
+Shared by the node, its own log and the recorder.
 
 - **State topics** (joint_states, valves, pressure/*, trace): reliable and volatile, with
   1000 samples (1 s at 1 kHz) of send history for a reader that lags. A reader that lags
