@@ -26,10 +26,12 @@ the recorded MCAP and print:
 Usage::
 
     python benchmarks/node_scenario.py [CONFIG.yaml ...] [--presets a,b] [--duration 60]
-                                       [--burn]
+                                       [--burn] [--log recorder|node]
 
 ``--burn`` adds a CPU burner pinned to core 1 for the whole run (figures only);
-``-p NAME:=VALUE`` passes a further parameter to actuator_node.
+``-p NAME:=VALUE`` passes a further parameter to actuator_node. ``--log node`` runs no
+recorder: the node writes the log itself (``log.output``), and the figures that name the
+recorder are then the node's log's (its log time is the publish's wall time).
 """
 
 import argparse
@@ -77,17 +79,25 @@ def _stop(proc):
     return proc.returncode
 
 
-def run(config, duration, folder, node_args=(), name=None):
-    """Run the scenario for one config; return the MCAP path and the node's log text."""
+def run(config, duration, folder, node_args=(), name=None, writer='recorder'):
+    """
+    Run the scenario for one config; return the MCAP path, the node's log text, CPU shares.
+
+    ``writer``: 'recorder' (recorder_node writes the MCAP) or 'node' (log.output).
+    """
     name = name or os.path.splitext(os.path.basename(config))[0]
     mcap = os.path.join(folder, f'{name}.mcap')
     logs = {k: open(os.path.join(folder, f'{name}.{k}.log'), 'wb')
             for k in ('recorder', 'node', 'controller')}
     procs = []
     try:
-        procs.append(_start([os.path.join(BIN, 'recorder_node'), '--ros-args', '-p',
-                             f'output:={mcap}'], logs['recorder']))
-        time.sleep(2.0)  # the recorder's subscriptions first, so it holds every command
+        if writer == 'recorder':
+            procs.append(_start([os.path.join(BIN, 'recorder_node'), '--ros-args', '-p',
+                                 f'output:={mcap}'], logs['recorder']))
+            time.sleep(2.0)  # the recorder's subscriptions first, so it holds every command
+        else:
+            procs.append(None)
+            node_args = [*node_args, '-p', f'log.output:={mcap}']
         procs.append(_start([os.path.join(BIN, 'actuator_node'), '--ros-args',
                              '--params-file', config, '-p', 'load.mass:=2.0',
                              *node_args], logs['node']))
@@ -102,7 +112,7 @@ def run(config, duration, folder, node_args=(), name=None):
         codes = []
         for proc in reversed(procs):  # controller, node (its counts), recorder last
             time.sleep(0.5)
-            codes.append(_stop(proc))
+            codes.append(_stop(proc) if proc is not None else 0)
         for fh in logs.values():
             fh.close()
     if any(codes):
@@ -121,7 +131,7 @@ def _cpu_seconds(pid):
 
 def _cpu_shares(procs, duration):
     """Return 'name x.xx cores' over the run for the recorder, node, plant, controller."""
-    recorder, node, controller = (p.pid for p in procs)
+    recorder, node, controller = (p and p.pid for p in procs)
     children = subprocess.run(['pgrep', '-P', str(node)], capture_output=True,
                               text=True).stdout.split()
     named = (('recorder', recorder), ('node', node),
@@ -131,8 +141,9 @@ def _cpu_shares(procs, duration):
                      for n, pid in named)
 
 
-def analyse(mcap, node_log, mono_to_real):
-    """Return the figures of the module text, as printable lines."""
+def analyse(mcap, node_log, mono_to_real, writer='recorder'):
+    """Return the figures of the module text, as printable lines (``writer``: of the log)."""
+    who = 'the recorder' if writer == 'recorder' else "the node's log"
     stamps, received, diags, counts, first_tick = [], [], [], {}, {}
     for topic, log_ns, _, msg in read_messages(mcap):
         counts[topic] = counts.get(topic, 0) + 1
@@ -171,15 +182,15 @@ def analyse(mcap, node_log, mono_to_real):
              f'  publish latency over the run p50 {p50:.1f} ms, p99 {p99:.1f} ms, max '
              f'{top:.3f} ms; worst 1 s window p99 {worst_p99:.3f} ms; longest publish call '
              f'{slowest[0]:.1f} ms ({slowest[1]})',
-             f'  delivery latency to the recorder p50 {np.percentile(delivery, 50):.3f} ms, '
+             f'  delivery latency to {who} p50 {np.percentile(delivery, 50):.3f} ms, '
              f'p99 {np.percentile(delivery, 99):.3f} ms, max {delivery.max():.3f} ms']
     # State topics are volatile: the recorder holds every tick from its first (its match).
     # commands is transient-local: all of it.
     expected = {t: published[t] - (first_tick[t] - 1 if t != '/commands' else 0)
                 for t in STATE_TOPICS if t in published and t in first_tick}
-    lines.append('  recorded / expected from the recorder\'s first tick (published): ' + ', '.join(
+    lines.append(f'  recorded / expected from {who}\'s first tick (published): ' + ', '.join(
         f'{t} {counts.get(t, 0)}/{n} ({published[t]})' for t, n in expected.items()))
-    lines.append(f'  messages lost by the recorder: '
+    lines.append(f'  messages lost by {who}: '
                  f'{sum(n - counts.get(t, 0) for t, n in expected.items())}')
     return lines
 
@@ -192,6 +203,8 @@ def main():
                         'the configs as they are)')
     parser.add_argument('--duration', type=float, default=60.0)
     parser.add_argument('--burn', action='store_true')
+    parser.add_argument('--log', choices=('recorder', 'node'), default='recorder',
+                        help='who writes the MCAP: recorder_node, or the node (log.output)')
     parser.add_argument('-p', dest='node_params', action='append', default=[],
                         metavar='NAME:=VALUE', help='a further actuator_node parameter')
     args = parser.parse_args()
@@ -205,7 +218,9 @@ def main():
     if args.burn:
         burner = subprocess.Popen([sys.executable, '-c', 'import os; os.sched_setaffinity(0, '
                                    '{1}); exec("while True: pass")'])
-    print(f'node_scenario: actuator_node + recorder_node + position_controller (2 kg, '
+    print(f'node_scenario: actuator_node + '
+          f'{"recorder_node" if args.log == "recorder" else "its own log (log.output)"} + '
+          f'position_controller (2 kg, '
           f'{SEQUENCE.count(",") + 1} setpoints, {DWELL_S:g} s each), {args.duration:g} s '
           f'wall each, {os.cpu_count()} cores{", CPU burner on core 1" if burner else ""}')
     try:
@@ -217,10 +232,10 @@ def main():
                 mcap, node_log, cpu = run(
                     config, args.duration, folder,
                     [a for p in extra + args.node_params for a in ('-p', p)],
-                    name=preset)
+                    name=preset, writer=args.log)
                 print(f'{label}: cores used: {cpu}')
                 try:
-                    lines = analyse(mcap, node_log, mono_to_real)
+                    lines = analyse(mcap, node_log, mono_to_real, args.log)
                 except Exception as exc:  # one unreadable run must not end the others
                     lines = [f'  cannot analyse the run ({exc!r}); the node log ends:',
                              *('    ' + line for line in node_log.splitlines()[-8:])]
