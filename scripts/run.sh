@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Set up .venv, then run actuator_node with its default config and record every topic to
-# logs/actuator_<date>_<time>.mcap. Ctrl-C stops both and finishes the log.
+# Set up .venv, then run actuator_node with its default config, writing its own log of every
+# topic to logs/actuator_<date>_<time>.mcap (log.output: no recorder process, no DDS between).
+# Ctrl-C stops it and finishes the log.
 #   bash scripts/run.sh [CONFIG.yaml]      (default config/actuator.yaml)
 #   RUN_SECONDS=30 bash scripts/run.sh     (stop by itself after 30 s)
 set -euo pipefail
@@ -11,18 +12,13 @@ CONFIG="${1:-config/actuator.yaml}"
 mkdir -p logs
 LOG="logs/actuator_$(date +%Y%m%d_%H%M%S).mcap"
 
-.venv/bin/recorder_node --ros-args -p output:="$LOG" &
-RECORDER=$!
-.venv/bin/actuator_node --ros-args --params-file "$CONFIG" &
+.venv/bin/actuator_node --ros-args --params-file "$CONFIG" -p log.output:="$LOG" &
 NODE=$!
 
 stop() {
   trap - INT TERM
   kill -TERM "$NODE" 2>/dev/null || true
   wait "$NODE" 2>/dev/null || true
-  sleep 0.5  # the last messages reach the recorder
-  kill -TERM "$RECORDER" 2>/dev/null || true
-  wait "$RECORDER" 2>/dev/null || true
   echo
   echo "Log: $LOG"
   echo "Review it: .venv/bin/hybrid-actuator-report $LOG --plots plots --csv csv"
