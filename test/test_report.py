@@ -37,14 +37,13 @@ from hybrid_actuator_sim.nodes._topics import COMMANDS_QOS  # noqa: E402
 from hybrid_actuator_sim.replay.write import write_runs_from_rest  # noqa: E402
 from hybrid_actuator_sim.simulator import ActuatorSimulator  # noqa: E402
 
+from foxglove_helpers import (HAS_FOXGLOVE, assert_foxglove_reads_as_python,  # noqa: E402
+                              foxglove, needs_foxglove)
 from ros_helpers import BIN, REPO, Probe, running  # noqa: E402
 
 pytestmark = pytest.mark.ros
 #: The tests that read the recorded run: they run alone, with the nodes (scripts/test.sh).
 recorded = pytest.mark.wall_clock
-NPM_CACHE = os.path.join(os.environ.get('XDG_CACHE_HOME', os.path.expanduser('~/.cache')),
-                         'hybrid_actuator_sim', 'npm')
-DECODE_JS = os.path.join(REPO, 'test', 'foxglove', 'decode.cjs')
 #: (wall seconds after the node is up, topic, value): the README's sequence, shortened.
 SEQUENCE = [(0.3, 'drive/amplitude', 1.0), (0.35, 'drive/frequency', 600.0),
             (1.6, 'load/force', 20.0), (2.6, 'drive/frequency', 0.0),
@@ -309,49 +308,13 @@ def test_the_recorded_runs_html_report_holds_its_plots_offline(review, tmp_path)
     assert '600 Hz' in text and len(summary['segments']) >= 3
 
 
-def _foxglove(path):
-    """Decode ``path`` with Foxglove's npm libraries; return {topic: result}."""
-    env = dict(os.environ, NODE_PATH=os.path.join(NPM_CACHE, 'node_modules'))
-    done = subprocess.run(['node', DECODE_JS, path], capture_output=True, text=True,
-                          env=env, timeout=120)
-    assert done.returncode == 0, done.stderr
-    return json.loads(done.stdout)
-
-
-_HAS_FOXGLOVE = shutil.which('node') is not None and os.path.isdir(
-    os.path.join(NPM_CACHE, 'node_modules', '@foxglove', 'rosmsg2-serialization'))
-
-
 @recorded
 @pytest.mark.test_tools
-@pytest.mark.skipif(not _HAS_FOXGLOVE, reason='Node.js or the Foxglove npm packages are '
-                    f'missing (scripts/test.sh installs them into {NPM_CACHE})')
+@needs_foxglove
 def test_foxglove_decodes_every_message_as_python_does(run, review):
     path, _ = run
     _, s = review
-    decoded = _foxglove(path)
-    python_first = {}
-    for topic, _, _, m in read_messages(path):
-        python_first.setdefault(topic, m)
-    for topic, n in s['counts'].items():
-        entry = decoded[topic]
-        assert entry['count'] == n and entry['errors'] == 0, (topic, entry['error'])
-        first, ref = entry['first'], python_first[topic]
-        if hasattr(ref, 'position'):
-            assert first['name'] == list(ref.name) and first['position'] == list(ref.position)
-        if hasattr(ref, 'fluid_pressure'):
-            assert first['fluid_pressure'] == ref.fluid_pressure
-        if hasattr(ref, 'header'):
-            assert first['header']['stamp'] == {'sec': ref.header.stamp.sec,
-                                                'nanosec': ref.header.stamp.nanosec}
-        if topic == '/trace':
-            assert first['data'] == list(ref.data)
-            assert first['layout']['dim'][1]['label'] == ref.layout.dim[1].label
-        if topic == '/diagnostics':
-            assert [kv['key'] for kv in first['status'][0]['values']] == \
-                [kv.key for kv in ref.status[0].values]
-        if hasattr(ref, 'data') and topic != '/trace':
-            assert first['data'] == ref.data
+    assert_foxglove_reads_as_python(path, s['counts'])
 
 
 def _old_style_copy(src, dst):
@@ -390,8 +353,8 @@ def test_fix_schemas_makes_an_old_log_readable_by_foxglove(run, tmp_path, capsys
             x, y = a.topics[topic][column], b.topics[topic][column]
             assert len(x) == len(y) and all(  # object columns hold per-message arrays
                 np.array_equal(u, v) for u, v in zip(x, y)), (topic, column)
-    if _HAS_FOXGLOVE:
-        before, after = _foxglove(old), _foxglove(fixed)
+    if HAS_FOXGLOVE:
+        before, after = foxglove(old), foxglove(fixed)
         assert before['/joint_states']['errors'] == before['/joint_states']['count'] > 0
         assert 'std_msgs/Header' in before['/joint_states']['error']
         assert all(e['errors'] == 0 for e in after.values())
