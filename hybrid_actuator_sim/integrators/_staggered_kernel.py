@@ -136,24 +136,30 @@ def _floor_content(d):
     return _lit(float(d.oil.content(d.P_floor)))
 
 
-def _acting_from_content(names, d, dry=True):
+def _acting_from_content(names, d, dry=True, moduli=False):
     """
     Return the lines ``E3 = P(D3)``, held at the cavitation floor, for pressure states ``names``.
 
     The step reads only acting pressures (:func:`_acting`), so it never forms P3 itself: the
     records do. ``dry``: a cavitating volume whose oil is all gone (D <= 0, a line run dry,
     far outside what the lumped model describes) stops the run as a divergence instead of
-    going negative; without it the floor alone holds.
+    going negative; without it the floor alone holds. ``moduli``: also ``B3``, beta_eff at
+    E3 (at the floor, the floor's), from the law's own terms.
     """
     floor, at_floor = _lit(d.P_floor), _floor_content(d)
     out = []
     for n in names:
-        e, content = f'E{n[1:]}', f'D{n[1:]}'
+        e, content, b = f'E{n[1:]}', f'D{n[1:]}', f'B{n[1:]}'
         # The floor first: the common path then runs no jump past it.
         out += [f'if {content} <= {at_floor}:',
                 f'    {e} = {floor} if {content} > 0.0 else _ran_dry()' if dry else
-                f'    {e} = {floor}', 'else:']
-        out += ['    ' + line for line in d.oil.acting_lines(e, content)]
+                f'    {e} = {floor}']
+        if moduli:
+            out.append(f'    {b} = {_lit(float(d.oil.modulus(d.P_floor)))}')
+        out.append('else:')
+        lines = (d.oil.acting_modulus_lines(e, content, b) if moduli
+                 else d.oil.acting_lines(e, content))
+        out += ['    ' + line for line in lines]
     return _lines(out)
 
 
@@ -548,8 +554,7 @@ def _piston_leak_drift(d, h, faults):
     # several times lower near the bias than at the rating, and a stiff leak passes
     # dP / (h k) a step, so the rating's value would throttle it.
     p3 = d.segment_first[3]
-    stiffness = Code(f'{d.oil.modulus_text("E_h")} / ({_lit(d.A_o)} * x_L) + '
-                     f'{d.oil.modulus_text(f"E{p3}")} * {_lit(d.n_return / d.A_o)} / '
+    stiffness = Code(f'B_h / ({_lit(d.A_o)} * x_L) + B{p3} * {_lit(d.n_return / d.A_o)} / '
                      f'({_lit(d.L_o)} - x_L)')
     return fragment(
         '''
@@ -559,7 +564,7 @@ def _piston_leak_drift(d, h, faults):
         {leak}
         D_h -= {h} * q_pl / ({A_o} * x_L)  # out of the driving side ...
         D{p3} += {h} * q_pl / ({A_o} * L_ret)  # ... into the first driven-side lump
-        ''', end_pressures=_acting_from_content(['P_h', f'P{p3}'], d), p3=p3,
+        ''', end_pressures=_acting_from_content(['P_h', f'P{p3}'], d, moduli=True), p3=p3,
         leak=_leak('q_pl', 'G_pl', gain, h, stiffness), h=h, A_o=d.A_o)
 
 
@@ -941,20 +946,29 @@ def _trace_values(d, h):
 
 
 def _record(d, h, state):
-    """Every ``record_every``-th step: the full state, or just the trace signals."""
+    """
+    Every ``record_every``-th step: the full state, or just the trace signals.
+
+    A trace row forms only the pressures it carries (of the 10 or so contents, the chamber's,
+    the driving side's and the return lumps'): the others wait for the end of the call,
+    where every pressure is formed from its content anyway.
+    """
+    values = _trace_values(d, h)
+    traced = [n for n in _oil_volumes(d) if re.search(rf'\b{n}\b', values)]
     return fragment(
         '''
         if k == k_record:
             k_record += record_every
-            {from_content}
             if trace is None:
+                {from_content}
                 ts.append((k0 + k) * {h})
                 ys.append([V, x_p, v_p, x_L, v_L, P_acc, P_ch, P_h, m_out, m_in,
                            r_out, rdot_out, r_in, rdot_in, {state}])
             else:  # only the TRACE_SIGNALS, flat: what the node publishes every tick
+                {traced_from_content}
                 trace.extend(({trace_values}))
         ''', from_content=_from_content(_oil_volumes(d), d), h=h, state=state,
-        trace_values=_trace_values(d, h))
+        traced_from_content=_from_content(traced, d), trace_values=values)
 
 
 def generate_kernel(d, h, reed_transition, faults=Faults()):

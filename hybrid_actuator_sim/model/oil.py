@@ -96,9 +96,9 @@ class PadeOil:
         """Return :meth:`pressure_lines`, for a content above the cavitation floor's."""
         return self.pressure_lines(target, content)
 
-    def modulus_text(self, pressure):
-        """Return the text of beta_eff at the pressure named ``pressure``: the constant."""
-        return _lit(self.beta)
+    def acting_modulus_lines(self, target, content, modulus):
+        """Return :meth:`acting_lines`, and ``modulus`` set to beta_eff there: the constant."""
+        return self.acting_lines(target, content) + [f'{modulus} = {_lit(self.beta)}']
 
     def density_series(self):
         """
@@ -209,11 +209,19 @@ class AeratedOil:
                 f'{target} = {_lit(2.0 * self._c)} / (u_oil + sqrt(u_oil * u_oil + '
                 f'{_lit(4.0 * self._k * self._c)})) - {_lit(P_ATM)}']
 
-    def modulus_text(self, pressure):
-        """Return the text of beta_eff at the pressure named ``pressure`` (:meth:`modulus`)."""
-        p = f'({pressure} + {_lit(P_ATM)})'
-        k, c = _lit(self._k), _lit(self._c)
-        return f'(({_lit(self._A0)} - {k} * {p}) * {p} + {c}) * {p} / ({k} * {p} * {p} + {c})'
+    def acting_modulus_lines(self, target, content, modulus):
+        """
+        Return :meth:`acting_lines`, and ``modulus`` set to beta_eff at that pressure.
+
+        From the root's own terms, not :meth:`modulus`'s polynomial: with r = sqrt(u^2 +
+        4 k c) and p = 2 c / (u + r), 4 k c = r^2 - u^2 makes k + c / p^2 = r / p, so
+        beta_eff = v / (k + c / p^2) = (v_b / D) p / r: two products and a division.
+        """
+        return [f'u_oil = {_lit(self._v_b)} / {content} - {_lit(self._A0)}',
+                f'r_oil = sqrt(u_oil * u_oil + {_lit(4.0 * self._k * self._c)})',
+                f'p_oil = {_lit(2.0 * self._c)} / (u_oil + r_oil)',
+                f'{target} = p_oil - {_lit(P_ATM)}',
+                f'{modulus} = {_lit(self._v_b)} * p_oil / ({content} * r_oil)']
 
     def density_series(self):
         """
