@@ -7,6 +7,7 @@ is read back with mcap's own reader (raw bytes) and with the package's (decoded)
 
 import json
 import os
+import re
 
 import pytest
 
@@ -135,3 +136,27 @@ def test_foxglove_decodes_the_nodes_log(logged_run):
     """The log Foxglove opens after ``scripts/run.sh``: every message, without error."""
     path = str(logged_run[0])
     assert_foxglove_reads_as_python(path, _counts(path))
+
+
+def test_a_log_that_cannot_be_written_is_one_error_and_the_node_runs_on(tmp_path):
+    """
+    /dev/full refuses every write (ENOSPC), as a full disk does.
+
+    The node says so in one line, keeps publishing, and its closing line counts what the
+    log dropped; it exits 0, since the plant ran as asked.
+    """
+    with running(NODE, '--params-file', NODE_CONFIG, '-p', 'log.output:=/dev/full',
+                 '-p', 'log.overwrite:=true', log_path=tmp_path / 'node.log') as proc:
+        probe = Probe('node_log_full_probe')
+        try:
+            probe.record('/joint_states', JointState)
+            probe.wait_for(lambda: len(probe.received['/joint_states']) > 200, 30.0,
+                           'joint_states after the failed log')
+        finally:
+            probe.close()
+    out = (tmp_path / 'node.log').read_text()
+    assert proc.returncode == 0 and 'Traceback' not in out
+    assert out.count('log.output /dev/full: writing failed (No space left on device)') == 1
+    published, _ = closing_counts(out)
+    dropped = int(re.search(r'log /dev/full cut short .*; (\d+) messages dropped', out)[1])
+    assert dropped >= sum(published.values())  # everything the node sent, and its inputs

@@ -12,7 +12,9 @@ are logged as the node received them, ``/diagnostics`` as it published them, and
 
 The publisher thread only queues; a writer thread of its own writes and compresses, so a
 chunk's compression never delays a publish. The queue holds MAX_QUEUED messages: past
-that (a disk that stalls), messages are counted as dropped, never silently lost. The log
+that (a disk that stalls), messages are counted as dropped, never silently lost. A write
+that fails (the disk full) is one error line; the log keeps every chunk it finished, the
+node runs on, and what comes after is counted as dropped. The log
 ends with the same records a recorder's has: ``hybrid_actuator_sim`` (the node's
 parameters, at the start and again at the end) and ``recorder`` (what the log misses: the
 plant's ring losses, the records the exit could not publish, and the queue's drops).
@@ -51,7 +53,8 @@ class NodeLog:
         self.topics = {self.resolved[name]: kind for name, kind in ACTUATOR_TOPICS.items()}
         self._state_topics = [self.resolved[name] for name in STATE_TOPICS
                               if name != 'trace']  # the stamped ones
-        self.dropped = collections.Counter()  # by topic: past MAX_QUEUED
+        self.dropped = collections.Counter()  # by topic: past MAX_QUEUED, or after a failure
+        self.failure = None  # the OSError that ended the writing, if one did
         self._queue = collections.deque()
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, name='node_log', daemon=True)
@@ -61,7 +64,7 @@ class NodeLog:
 
     def start(self):
         """Write the run record and start the writer thread (the node's ``begin``)."""
-        self._write_record()
+        self._guarded(self._write_record)
         # A thread waiting for the GIL asks for it only after the switch interval (5 ms by
         # default): the writer's batch would hold the publisher that long.
         sys.setswitchinterval(min(sys.getswitchinterval(), SWITCH_INTERVAL_S))
@@ -73,16 +76,33 @@ class NodeLog:
 
         ``stamp_ns``: the publish time [ns] (the tick's stamp); None: the log time.
         """
-        if len(self._queue) >= MAX_QUEUED:
+        if len(self._queue) >= MAX_QUEUED or self.failure is not None:
             self.dropped[topic] += 1
             return
         self._queue.append((topic, data, time.time_ns(), stamp_ns))
 
     def _run(self):
-        while not self._stop.wait(WRITE_PERIOD_S):
+        while not self._stop.wait(WRITE_PERIOD_S) and self.failure is None:
             self._write_queued()
 
+    def _guarded(self, write):
+        """Run ``write``; on an OSError, say so once and count the rest as dropped."""
+        if self.failure is not None:
+            return
+        try:
+            write()
+        except OSError as exc:
+            self.failure = exc
+            self._node.get_logger().error(
+                f'log.output {self.path}: writing failed ({exc.strerror or exc}); the log '
+                'keeps what it wrote, the node runs on, and what follows is counted as dropped')
+            while self._queue:
+                self.dropped[self._queue.popleft()[0]] += 1
+
     def _write_queued(self):
+        self._guarded(self._write_all_queued)
+
+    def _write_all_queued(self):
         writer, queue = self.writer, self._queue
         while queue:
             topic, data, log_ns, stamp_ns = queue.popleft()
@@ -109,12 +129,21 @@ class NodeLog:
         if self._thread.is_alive():
             self._thread.join()
         self._write_queued()
-        self._write_record()  # the state at the end (the writer skips it if unchanged)
         missing = {topic: lost_records + self.dropped[topic] for topic in self._state_topics}
-        self.writer.set_metadata(LOSS_RECORD, {
-            'writer': 'actuator_node', 'silences': 0, 'ring_lost': lost_records,
-            'queue_dropped': sum(self.dropped.values()),
-            **{f'missing.{topic}': n for topic, n in missing.items()}})
-        self.writer.finish()
+
+        def finish():
+            self._write_record()  # the state at the end (the writer skips it if unchanged)
+            self.writer.set_metadata(LOSS_RECORD, {
+                'writer': 'actuator_node', 'silences': 0, 'ring_lost': lost_records,
+                'dropped': sum(self.dropped.values()),
+                **{f'missing.{topic}': n for topic, n in missing.items()}})
+            self.writer.finish()
+
+        self._guarded(finish)
         counts = ', '.join(f'{t} {n}' for t, n in sorted(self.writer.counts.items()))
-        return f'log written to {self.path}: {counts}'
+        if self.failure is not None:
+            return (f'log {self.path} cut short ({self.failure.strerror or self.failure}): '
+                    f'{counts}; {sum(self.dropped.values())} messages dropped')
+        dropped = sum(self.dropped.values())
+        return (f'log written to {self.path}: {counts}'
+                + (f'; {dropped} messages dropped (the queue was full)' if dropped else ''))

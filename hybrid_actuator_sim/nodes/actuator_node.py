@@ -390,8 +390,9 @@ def main(args=None, node_class=None):
           + (f'; {unsent} records not published: the middleware held the exit past '
              f'{FLUSH_PUBLISH_S:g} s' if unsent else ''), file=sys.stderr)
     if node.log is not None:
-        print(f'actuator_node: {node.log_summary}\nreview it with: hybrid-actuator-report '
-              f'{node.log.path} --plots plots', file=sys.stderr)
+        print(f'actuator_node: {node.log_summary}' + (
+            f'\nreview it with: hybrid-actuator-report {node.log.path} --plots plots'
+            if node.log.failure is None else ''), file=sys.stderr)
     exit_process(node.exit_code)
 
 
