@@ -13,6 +13,7 @@ import pytest
 
 rclpy = pytest.importorskip('rclpy')
 
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from mcap.reader import make_reader  # noqa: E402
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
@@ -142,16 +143,19 @@ def test_a_log_that_cannot_be_written_is_one_error_and_the_node_runs_on(tmp_path
     """
     /dev/full refuses every write (ENOSPC), as a full disk does.
 
-    The node says so in one line, keeps publishing, and its closing line counts what the
-    log dropped; it exits 0, since the plant ran as asked.
+    The node says so in one line and in /diagnostics (WARN), keeps publishing, and its
+    closing line counts what the log dropped; it exits 0, since the plant ran as asked.
     """
     with running(NODE, '--params-file', NODE_CONFIG, '-p', 'log.output:=/dev/full',
                  '-p', 'log.overwrite:=true', log_path=tmp_path / 'node.log') as proc:
         probe = Probe('node_log_full_probe')
         try:
             probe.record('/joint_states', JointState)
-            probe.wait_for(lambda: len(probe.received['/joint_states']) > 200, 30.0,
-                           'joint_states after the failed log')
+            probe.record('/diagnostics', DiagnosticArray)
+            probe.wait_for(lambda: any('log.output failed' in m.status[0].message
+                                       for _, m in probe.received['/diagnostics']), 30.0,
+                           'a /diagnostics WARN for the failed log')
+            assert len(probe.received['/joint_states']) > 100
         finally:
             probe.close()
     out = (tmp_path / 'node.log').read_text()

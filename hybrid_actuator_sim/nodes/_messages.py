@@ -110,7 +110,8 @@ def diagnostics(time_msg, level, message, values):
 
 def diagnostic_level(healthy, error, dropped_in_window, mass_balance_error,
                      mass_balance_limit, peaks, rating, lost_in_window=0, faults='',
-                     plant_load=math.nan, refused_in_window=0):
+                     plant_load=math.nan, refused_in_window=0, log_failure='',
+                     log_dropped_in_window=0):
     """
     Return ``(level, message)`` of the simulator's status, the worst condition first.
 
@@ -118,8 +119,9 @@ def diagnostic_level(healthy, error, dropped_in_window, mass_balance_error,
     of the method, never physics). WARN: a pressure above the hydraulics' rating (named),
     ticks dropped by the plant in this window, or tick messages lost in it because the ROS
     side stalled longer than the ring holds, or publishes the middleware refused
-    (``refused_in_window``; all three only while it happens), or an injected
-    fault active (``faults``, their list). OK otherwise. ``plant_load`` (the median of the
+    (``refused_in_window``; all three only while it happens), or the node's own log failed
+    (``log_failure``, for the rest of the run) or dropped messages in this window, or an
+    injected fault active (``faults``, their list). OK otherwise. ``plant_load`` (the median of the
     plant's compute time per tick over the tick) says whether dropped ticks are the plant's
     own cost or the host's.
     """
@@ -144,6 +146,11 @@ def diagnostic_level(healthy, error, dropped_in_window, mass_balance_error,
     if refused_in_window:
         return WARN, (f'{refused_in_window} messages refused by the middleware in the last '
                       'second: a reliable reader has not acknowledged the send history')
+    if log_failure:
+        return WARN, f'log.output failed ({log_failure}): the run is not being logged'
+    if log_dropped_in_window:
+        return WARN, (f'log.output dropped {log_dropped_in_window} messages in the last '
+                      'second: its writer is behind (a slow disk)')
     if faults:
         return WARN, f'faults injected: {faults}'
     return OK, 'running'

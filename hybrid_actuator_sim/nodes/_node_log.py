@@ -81,6 +81,11 @@ class NodeLog:
             return
         self._queue.append((topic, data, time.time_ns(), stamp_ns))
 
+    @property
+    def queued(self):
+        """Return how many messages wait for the writer thread."""
+        return len(self._queue)
+
     def _run(self):
         while not self._stop.wait(WRITE_PERIOD_S) and self.failure is None:
             self._write_queued()

@@ -75,7 +75,7 @@ class ActuatorNode(Node):
         self.create_subscription(Float64, 'valve/return', self._on_return_valve, 10)
         self.create_subscription(Int8, 'valve/direction', self._on_direction, 10)
         self.create_service(Trigger, '~/reset', self._on_reset)
-        # (commit wall, sim time, dropped, lost) at the last diagnostics
+        # (commit wall, sim time, dropped, lost, refused, log dropped) at the last diagnostics
         self._window = None
         self._diag_timer = self.create_timer(DIAGNOSTICS_PERIOD_S, self._on_diagnostics)
         if facts.priority_note:
@@ -301,8 +301,9 @@ class ActuatorNode(Node):
         wall, sim_t = rec[col('commit_wall')], rec[col('t')]
         dropped, lost = int(shared.get('dropped')), self.plant.lost
         refused = sum(self._ticks.refused.values())
-        last = self._window or (shared.get('wall_origin'), 0.0, 0, 0, 0)
-        self._window = (wall, sim_t, dropped, lost, refused)
+        log_dropped = sum(self.log.dropped.values()) if self.log is not None else 0
+        last = self._window or (shared.get('wall_origin'), 0.0, 0, 0, 0, 0)
+        self._window = (wall, sim_t, dropped, lost, refused, log_dropped)
         latencies, compute, peaks, (slowest, slowest_topic) = self._ticks.take_window()
         if slowest > SLOW_PUBLISH_S:
             self.get_logger().warning(f'a publish on {slowest_topic} took {slowest * 1e3:.0f} ms '
@@ -317,7 +318,8 @@ class ActuatorNode(Node):
             dropped_in_window=dropped - last[2], lost_in_window=lost - last[3],
             refused_in_window=refused - last[4], plant_load=load[0],
             mass_balance_error=balance, mass_balance_limit=facts.mass_balance_limit,
-            peaks=peaks, rating=facts.pressure_rating_pa, faults=self._faults_text())
+            peaks=peaks, rating=facts.pressure_rating_pa, faults=self._faults_text(),
+            log_failure=self._log_failure(), log_dropped_in_window=log_dropped - last[5])
         p50, p99, top = (np.percentile(latencies, [50, 99, 100]) * 1e3 if len(latencies)
                          else (math.nan,) * 3)
         values = {'real_time_factor': f'{(sim_t - last[1]) / max(wall - last[0], 1e-9):.3f}',
@@ -348,8 +350,16 @@ class ActuatorNode(Node):
                   # CLOCK_MONOTONIC [s] at which simulation time 0 is due (wall mode)
                   'wall_clock_origin_s': f'{shared.get("wall_origin"):.6f}',
                   'simulation_time_s': f'{sim_t:.6f}',
-                  'faults': self._faults_text() or 'none'}
+                  'faults': self._faults_text() or 'none',
+                  # the node's own log: its path, what it dropped, what waits to be written
+                  'log_output': self.log.path if self.log is not None else 'none',
+                  'log_dropped': log_dropped,
+                  'log_queued': self.log.queued if self.log is not None else 0}
         return level, text, values
+
+    def _log_failure(self):
+        failure = self.log.failure if self.log is not None else None
+        return '' if failure is None else str(failure.strerror or failure)
 
     def _faults_text(self):
         """Return the active faults as 'fault.name=value, ...' ('' when none)."""
