@@ -2,13 +2,13 @@
 actuator_node's own MCAP log (``log.output``): what it publishes and receives, without DDS.
 
 A recorder process gets the node's messages through DDS. On a host whose cores are full it
-falls behind, loses messages (47-96 % on this 2-core VM, ``benchmarks/node_scenario_results
-.txt``), and a reliable reader that lags blocks the node's publish for up to Fast DDS's
-100 ms. The node already holds every message as bytes (:mod:`._wire`), so it writes them
-itself: the bytes it hands to the middleware, whether the middleware took them or not,
-with log time the wall time of the publish and publish time the tick's stamp. The inputs
-are logged as the node received them, ``/diagnostics`` as it published them, and
-``/parameter_events`` as they arrive (faults are parameters).
+falls behind and loses messages (47-96 % on slow hours of this 2-core VM: the results of
+``benchmarks/node_scenario.py``), and a reliable reader that lags blocks the node's publish
+for up to Fast DDS's 100 ms. The node already holds every message as bytes
+(:mod:`._wire`), so it writes them itself: the bytes it hands to the middleware, whether
+the middleware took them or not, with log time the wall time of the publish and publish
+time the tick's stamp. The inputs are logged as the node received them, ``/diagnostics``
+as it published them, and ``/parameter_events`` as they arrive (faults are parameters).
 
 The publisher thread only queues; a writer thread of its own writes and compresses, so a
 chunk's compression never delays a publish. The queue holds MAX_QUEUED messages: past
@@ -35,11 +35,13 @@ from ._mcap_output import open_writer
 from ._run_record import write_run_record
 from ._topics import ACTUATOR_TOPICS, STATE_TOPICS
 
-__all__ = ['NodeLog']
+__all__ = ['NodeLog', 'NO_LOG_VALUES']
 
 WRITE_PERIOD_S = 0.05  # wall seconds between the writer thread's looks at the queue
 SWITCH_INTERVAL_S = 5e-4  # [s] the longest the writer holds the GIL from the publisher
 MAX_QUEUED = 200_000  # messages (about 25 s at 1 kHz): a stalled disk drops past this
+#: The /diagnostics values of a node that keeps no log (NodeLog.diagnostic_values's keys).
+NO_LOG_VALUES = {'log_output': 'none', 'log_dropped': 0, 'log_queued': 0}
 
 
 class NodeLog:
@@ -82,9 +84,19 @@ class NodeLog:
         self._queue.append((topic, data, time.time_ns(), stamp_ns))
 
     @property
-    def queued(self):
-        """Return how many messages wait for the writer thread."""
-        return len(self._queue)
+    def dropped_total(self):
+        """Return how many messages the log dropped, all topics."""
+        return sum(self.dropped.values())
+
+    @property
+    def failure_text(self):
+        """Return why the writing failed ('' while it has not)."""
+        return '' if self.failure is None else str(self.failure.strerror or self.failure)
+
+    def diagnostic_values(self):
+        """Return the log's /diagnostics values: its path, what it dropped, what waits."""
+        return {'log_output': self.path, 'log_dropped': self.dropped_total,
+                'log_queued': len(self._queue)}
 
     def _run(self):
         while not self._stop.wait(WRITE_PERIOD_S) and self.failure is None:
@@ -140,15 +152,15 @@ class NodeLog:
             self._write_record()  # the state at the end (the writer skips it if unchanged)
             self.writer.set_metadata(LOSS_RECORD, {
                 'writer': 'actuator_node', 'silences': 0, 'ring_lost': lost_records,
-                'dropped': sum(self.dropped.values()),
+                'dropped': self.dropped_total,
                 **{f'missing.{topic}': n for topic, n in missing.items()}})
             self.writer.finish()
 
         self._guarded(finish)
         counts = ', '.join(f'{t} {n}' for t, n in sorted(self.writer.counts.items()))
+        dropped = self.dropped_total
         if self.failure is not None:
-            return (f'log {self.path} cut short ({self.failure.strerror or self.failure}): '
-                    f'{counts}; {sum(self.dropped.values())} messages dropped')
-        dropped = sum(self.dropped.values())
+            return (f'log {self.path} cut short ({self.failure_text}): {counts}; {dropped} '
+                    'messages dropped')
         return (f'log written to {self.path}: {counts}'
                 + (f'; {dropped} messages dropped (the queue was full)' if dropped else ''))

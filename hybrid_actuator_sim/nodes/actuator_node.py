@@ -27,7 +27,7 @@ from ..plant.priority import raise_process_priority
 from . import _messages as msgs
 from ._declare import declare, declare_physics
 from ._faults import PlantFaultParameters
-from ._node_log import NodeLog
+from ._node_log import NO_LOG_VALUES, NodeLog
 from ._sensors import SensorFaultParameters, declare_sensors
 from ._spin import exit_process, run_node
 from ._tick_publisher import FLUSH_PUBLISH_S, TickPublisher
@@ -301,7 +301,8 @@ class ActuatorNode(Node):
         wall, sim_t = rec[col('commit_wall')], rec[col('t')]
         dropped, lost = int(shared.get('dropped')), self.plant.lost
         refused = sum(self._ticks.refused.values())
-        log_dropped = sum(self.log.dropped.values()) if self.log is not None else 0
+        log = self.log.diagnostic_values() if self.log is not None else NO_LOG_VALUES
+        log_dropped = log['log_dropped']
         last = self._window or (shared.get('wall_origin'), 0.0, 0, 0, 0, 0)
         self._window = (wall, sim_t, dropped, lost, refused, log_dropped)
         latencies, compute, peaks, (slowest, slowest_topic) = self._ticks.take_window()
@@ -319,7 +320,8 @@ class ActuatorNode(Node):
             refused_in_window=refused - last[4], plant_load=load[0],
             mass_balance_error=balance, mass_balance_limit=facts.mass_balance_limit,
             peaks=peaks, rating=facts.pressure_rating_pa, faults=self._faults_text(),
-            log_failure=self._log_failure(), log_dropped_in_window=log_dropped - last[5])
+            log_failure=self.log.failure_text if self.log is not None else '',
+            log_dropped_in_window=log_dropped - last[5])
         p50, p99, top = (np.percentile(latencies, [50, 99, 100]) * 1e3 if len(latencies)
                          else (math.nan,) * 3)
         values = {'real_time_factor': f'{(sim_t - last[1]) / max(wall - last[0], 1e-9):.3f}',
@@ -351,15 +353,8 @@ class ActuatorNode(Node):
                   'wall_clock_origin_s': f'{shared.get("wall_origin"):.6f}',
                   'simulation_time_s': f'{sim_t:.6f}',
                   'faults': self._faults_text() or 'none',
-                  # the node's own log: its path, what it dropped, what waits to be written
-                  'log_output': self.log.path if self.log is not None else 'none',
-                  'log_dropped': log_dropped,
-                  'log_queued': self.log.queued if self.log is not None else 0}
+                  **log}  # the node's own log: its path, what it dropped, what waits
         return level, text, values
-
-    def _log_failure(self):
-        failure = self.log.failure if self.log is not None else None
-        return '' if failure is None else str(failure.strerror or failure)
 
     def _faults_text(self):
         """Return the active faults as 'fault.name=value, ...' ('' when none)."""
