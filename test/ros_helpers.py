@@ -199,6 +199,17 @@ def closing_counts(node_log):
     return counts, int(line.group(2))
 
 
+def mcap_message_counts(path):
+    """Return {topic: messages} of an MCAP file, from mcap's own reader, without decoding."""
+    from mcap.reader import make_reader
+
+    counts = {}
+    with open(path, 'rb') as f:
+        for _, channel, _ in make_reader(f).iter_messages():
+            counts[channel.topic] = counts.get(channel.topic, 0) + 1
+    return counts
+
+
 def closing_refusals(node_log):
     """Return {topic: publishes the middleware refused} from actuator_node's closing line."""
     line = re.search(r'refused by the middleware: ([^;\n]*)', node_log)

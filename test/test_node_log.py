@@ -23,7 +23,7 @@ from hybrid_actuator_sim.logs.reader import read_messages  # noqa: E402
 from hybrid_actuator_sim.logs.columns import load_log  # noqa: E402
 from foxglove_helpers import assert_foxglove_reads_as_python, needs_foxglove  # noqa: E402
 from ros_helpers import (BIN, NODE_CONFIG, Probe, closing_counts, closing_refusals,  # noqa: E402
-                         running)
+                         mcap_message_counts, running)
 
 pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 NODE = os.path.join(BIN, 'actuator_node')
@@ -37,15 +37,6 @@ def _raw(path, topic):
     with open(path, 'rb') as fh:
         return {m.publish_time: bytes(m.data)
                 for _, _, m in make_reader(fh).iter_messages(topics=[topic])}
-
-
-def _counts(path):
-    """Return {topic: messages} of the MCAP file."""
-    counts = {}
-    with open(path, 'rb') as fh:
-        for _, channel, _ in make_reader(fh).iter_messages():
-            counts[channel.topic] = counts.get(channel.topic, 0) + 1
-    return counts
 
 
 @pytest.fixture(scope='module')
@@ -92,7 +83,7 @@ def test_the_log_holds_every_message_the_node_published(logged_run):
     for topic, n in closing_refusals(out).items():
         published[topic] += n
     assert published[f'{NS}/joint_states'] > 2000  # about 4 s at 1 kHz
-    counts = _counts(path)
+    counts = mcap_message_counts(path)
     for topic, n in published.items():
         assert counts.get(topic) == n, topic
     assert lost == 0
@@ -136,7 +127,7 @@ def test_inputs_commands_and_the_run_record_say_what_made_the_log(logged_run):
 def test_foxglove_decodes_the_nodes_log(logged_run):
     """The log Foxglove opens after ``scripts/run.sh``: every message, without error."""
     path = str(logged_run[0])
-    assert_foxglove_reads_as_python(path, _counts(path))
+    assert_foxglove_reads_as_python(path, mcap_message_counts(path))
 
 
 def test_a_log_that_cannot_be_written_is_one_error_and_the_node_runs_on(tmp_path):

@@ -22,7 +22,7 @@ from hybrid_actuator_sim.logs.report import format_summary, load_log, summarize 
 from hybrid_actuator_sim.simulator import ActuatorSimulator  # noqa: E402
 
 from ros_helpers import (BIN, NODE_CONFIG as CONFIG, RECORDED_FIRST, Probe,  # noqa: E402
-                         closing_counts, node_config_params, running)
+                         closing_counts, mcap_message_counts, node_config_params, running)
 
 pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 NODE = os.path.join(BIN, 'actuator_node')
@@ -141,17 +141,6 @@ def _tick_stamps(log, topic, tick_ns):
     return t['header.stamp.sec'].astype(np.int64) * 1_000_000_000 + t['header.stamp.nanosec']
 
 
-def _message_counts(path):
-    """Return {topic: messages} from mcap's own reader, without decoding them."""
-    from mcap.reader import make_reader
-
-    counts = {}
-    with open(path, 'rb') as f:
-        for _, channel, _ in make_reader(f).iter_messages():
-            counts[channel.topic] = counts.get(channel.topic, 0) + 1
-    return counts
-
-
 def _expected(published, first_stamp_ns, tick_ns=_tick_ns(RATE_HZ)):
     """
     Return how many of ``published`` ticks a recorder that matched at its first one holds.
@@ -186,7 +175,7 @@ def test_every_reader_sees_identical_values(split_run):
     # The file with the most samples. Not the largest: a file's size is mostly its
     # compressed trace, which a pump at rest shrinks to little (one run's largest file held
     # 65 of its 1733 samples).
-    path = max(files, key=lambda f: _message_counts(f).get('/joint_states', 0))
+    path = max(files, key=lambda f: mcap_message_counts(f).get('/joint_states', 0))
     ours = [(t, m.position[0], m.velocity[0], m.effort[0])
             for t, _, _, m in read_messages(path, topics=['/joint_states'])]
     with open(path, 'rb') as fh:
@@ -354,7 +343,7 @@ def test_both_processes_stopped_in_turn_go_on_and_count_their_losses(
     assert 'messages again after' in rec_log
     assert f'fell silent {silences} time(s)' in rec_log
     path = str(tmp_path / 'run.mcap')
-    counts, log = _message_counts(path), load_log(path)
+    counts, log = mcap_message_counts(path), load_log(path)
     record = log.record('recorder')
     assert record['silences'] == str(silences)
     assert published['/joint_states'] > 9_000
