@@ -20,6 +20,8 @@ from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import Float64  # noqa: E402
 
 from hybrid_actuator_sim.logs.reader import read_messages  # noqa: E402
+from hybrid_actuator_sim.replay import (deviations, logged_run as logged_run_of,  # noqa: E402
+                                        replay, timeline)
 from hybrid_actuator_sim.logs.columns import load_log  # noqa: E402
 from foxglove_helpers import assert_foxglove_reads_as_python, needs_foxglove  # noqa: E402
 from ros_helpers import (BIN, NODE_CONFIG, Probe, closing_counts, closing_refusals,  # noqa: E402
@@ -120,6 +122,25 @@ def test_inputs_commands_and_the_run_record_say_what_made_the_log(logged_run):
     record = load_log(str(path)).record('hybrid_actuator_sim')
     assert record['node'] == f'{NS}/hybrid_actuator' and record['preset'] == 'pmn_pt'
     assert json.loads(record['parameters'])['log.output'] == str(logged_run[1])
+
+
+def test_the_replay_gives_back_the_nodes_log(logged_run):
+    """
+    The log's record and commands are enough to re-run it: the same shaft, tick by tick.
+
+    The replay starts from the log's own parameters (the node's, as it wrote them) and its
+    commands at the ticks that applied them; pumping at 600 Hz from 1 s on, the shaft moves
+    tens of mm, so a command one tick off would show as micrometres.
+    """
+    path = str(logged_run[0])
+    log = load_log(path)
+    run = logged_run_of(log)
+    replayed = replay(run, timeline(log, run.tick_s),
+                      int(round(log.topic('joint_states').stamp[-1] / run.tick_s)))
+    position = log.topic('joint_states')['position'][:, 0]
+    assert position.max() - position.min() > 5e-3  # it pumped
+    worst, _, samples = deviations(log, replayed, run.tick_s)['shaft_position']
+    assert worst <= 1e-9 and samples == len(position)  # m, on every logged tick
 
 
 @pytest.mark.test_tools
