@@ -18,8 +18,19 @@ from ros_helpers import BIN, REPO, Probe, running  # noqa: E402
 #: they start has only to publish, and each worker talks on a domain of its own (conftest).
 pytestmark = pytest.mark.ros
 PKG = 'hybrid_actuator_sim'
-_IGNORE = shutil.ignore_patterns('.venv', '.git', 'build', 'install', 'log', 'logs', 'plots',
-                                 'csv', '__pycache__', '*.egg-info', '.pytest_cache', '*.mcap')
+_ANYWHERE = shutil.ignore_patterns('.git', '__pycache__', '*.egg-info', '.pytest_cache', '*.mcap')
+#: A run's output at the checkout's root (``logs/`` of scripts/run.sh, colcon's own folders);
+#: only there: ``hybrid_actuator_sim/logs`` is a package. Ignoring it everywhere once hid a
+#: workspace whose installed actuator_node could not import it.
+_AT_ROOT = {'.venv', 'build', 'install', 'log', 'logs', 'plots', 'csv'}
+
+
+def _left_out(folder, names):
+    """Return what ``shutil.copytree`` leaves out of the workspace's copy of the checkout."""
+    ignored = set(_ANYWHERE(folder, names))
+    if os.path.samefile(folder, REPO):
+        ignored |= _AT_ROOT & set(names)
+    return ignored
 
 
 def _receives_joint_states(executable, config, tmp_path, env_extra):
@@ -50,7 +61,7 @@ def test_colcon_build_installs_executables_config_and_launch(tmp_path, symlink):
     if not os.path.exists(colcon):
         pytest.fail('colcon is not installed: pip install colcon-common-extensions')
     ws = tmp_path / 'ws'
-    shutil.copytree(REPO, ws / 'src' / PKG, ignore=_IGNORE)
+    shutil.copytree(REPO, ws / 'src' / PKG, ignore=_left_out)
     env = dict(os.environ, PATH=BIN + os.pathsep + os.environ['PATH'])
     cmd = [colcon, 'build'] + (['--symlink-install'] if symlink else [])
     result = subprocess.run(cmd, cwd=ws, env=env, capture_output=True, text=True,
