@@ -15,14 +15,14 @@ rclpy = pytest.importorskip('rclpy')
 
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from mcap.reader import make_reader  # noqa: E402
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
+from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import Float64  # noqa: E402
 
+from hybrid_actuator_sim.logs.columns import load_log  # noqa: E402
 from hybrid_actuator_sim.logs.reader import read_messages  # noqa: E402
 from hybrid_actuator_sim.replay import (deviations, logged_run as logged_run_of,  # noqa: E402
                                         replay, timeline)
-from hybrid_actuator_sim.logs.columns import load_log  # noqa: E402
 from foxglove_helpers import assert_foxglove_reads_as_python, needs_foxglove  # noqa: E402
 from ros_helpers import (BIN, NODE_CONFIG, Probe, closing_counts, closing_refusals,  # noqa: E402
                          mcap_message_counts, running)
@@ -30,8 +30,6 @@ from ros_helpers import (BIN, NODE_CONFIG, Probe, closing_counts, closing_refusa
 pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]
 NODE = os.path.join(BIN, 'actuator_node')
 NS = '/left_blade'
-COMMANDS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def _raw(path, topic):
