@@ -32,7 +32,7 @@ os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ.setdefault('ROS_DOMAIN_ID', str(200 + os.getpid() % 30))
 
 from ros_helpers import (BIN, NODE_CONFIG, REPO, closing_counts, mcap_message_counts,  # noqa: E402
-                         ros_env)
+                         ros_env, stop)
 
 from hybrid_actuator_sim.logs.columns import load_log  # noqa: E402
 from hybrid_actuator_sim.logs.reader import read_messages  # noqa: E402
@@ -45,17 +45,6 @@ def _rss_mb(pid):
     with open(f'/proc/{pid}/status') as fh:
         kb = next(int(line.split()[1]) for line in fh if line.startswith('VmRSS'))
     return kb / 1024.0
-
-
-def _stop(proc):
-    if proc.poll() is None:
-        proc.send_signal(signal.SIGTERM)
-        try:
-            proc.wait(30)
-        except subprocess.TimeoutExpired:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait(5)
-    return proc.returncode
 
 
 def main():
@@ -87,8 +76,8 @@ def main():
                     time.sleep(min(SAMPLE_S, max(end - time.monotonic(), 0.0)))
             finally:
                 if controller is not None:
-                    _stop(controller)
-                code = _stop(node)
+                    stop(controller, 30.0, signal.SIGTERM)
+                code = stop(node, 30.0, signal.SIGTERM)
         with open(node_out, encoding='utf-8') as fh:
             published, lost = closing_counts(fh.read())
         counts = mcap_message_counts(mcap)

@@ -49,7 +49,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..'
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ.setdefault('ROS_DOMAIN_ID', str(150 + os.getpid() % 50))
 
-from ros_helpers import BIN, REPO, closing_counts, ros_env  # noqa: E402
+from ros_helpers import BIN, REPO, closing_counts, ros_env, stop  # noqa: E402
 
 from hybrid_actuator_sim.logs.reader import read_messages  # noqa: E402
 from hybrid_actuator_sim.model.parameters import preset_names  # noqa: E402
@@ -64,19 +64,6 @@ STATE_TOPICS = ('/joint_states', '/valves', '/commands', '/pressure/chamber',
 def _start(cmd, log):
     return subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=ros_env(),
                             cwd=REPO, start_new_session=True)
-
-
-def _stop(proc):
-    # SIGTERM, not SIGINT: a benchmark started as a background job inherits SIGINT ignored,
-    # and the nodes keep an ignored SIGINT ignored, as any Unix program does.
-    if proc.poll() is None:
-        proc.send_signal(signal.SIGTERM)
-        try:
-            proc.wait(20)
-        except subprocess.TimeoutExpired:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait(5)
-    return proc.returncode
 
 
 def run(config, duration, folder, node_args=(), name=None, writer='recorder'):
@@ -112,7 +99,7 @@ def run(config, duration, folder, node_args=(), name=None, writer='recorder'):
         codes = []
         for proc in reversed(procs):  # controller, node (its counts), recorder last
             time.sleep(0.5)
-            codes.append(_stop(proc) if proc is not None else 0)
+            codes.append(stop(proc, 20.0, signal.SIGTERM) if proc is not None else 0)
         for fh in logs.values():
             fh.close()
     if any(codes):

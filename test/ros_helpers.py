@@ -85,10 +85,15 @@ def _interruptible():
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
-def stop(proc, timeout=15.0):
-    """Stop a node with SIGINT (SIGKILL after ``timeout``); return its exit code."""
+def stop(proc, timeout=15.0, sig=signal.SIGINT):
+    """
+    Stop a node with ``sig`` (SIGKILL to its group after ``timeout``); return its exit code.
+
+    A benchmark started as a background job passes SIGTERM: it inherits SIGINT ignored, and
+    the nodes keep an ignored SIGINT ignored, as any Unix program does.
+    """
     if proc.poll() is None:
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(sig)
         try:
             proc.wait(timeout)
         except subprocess.TimeoutExpired:
