@@ -35,13 +35,11 @@ from ._mcap_output import open_writer
 from ._run_record import write_run_record
 from ._topics import ACTUATOR_TOPICS, STATE_TOPICS
 
-__all__ = ['NodeLog', 'NO_LOG_VALUES']
+__all__ = ['NodeLog', 'NO_LOG']
 
 WRITE_PERIOD_S = 0.05  # wall seconds between the writer thread's looks at the queue
 SWITCH_INTERVAL_S = 5e-4  # [s] the longest the writer holds the GIL from the publisher
 MAX_QUEUED = 200_000  # messages (about 25 s at 1 kHz): a stalled disk drops past this
-#: The /diagnostics values of a node that keeps no log (NodeLog.diagnostic_values's keys).
-NO_LOG_VALUES = {'log_output': 'none', 'log_dropped': 0, 'log_queued': 0}
 
 
 class NodeLog:
@@ -71,6 +69,10 @@ class NodeLog:
         # default): the writer's batch would hold the publisher that long.
         sys.setswitchinterval(min(sys.getswitchinterval(), SWITCH_INTERVAL_S))
         self._thread.start()
+
+    def received(self, name, msg):
+        """Queue an input message the node received on its topic ``name`` (relative)."""
+        self.write(self.resolved[name], msg)
 
     def write(self, topic, data, stamp_ns=None):
         """
@@ -164,3 +166,32 @@ class NodeLog:
                     'messages dropped')
         return (f'log written to {self.path}: {counts}'
                 + (f'; {dropped} messages dropped (the queue was full)' if dropped else ''))
+
+
+class _NoLog:
+    """NodeLog's interface for a node without ``log.output``: it keeps nothing."""
+
+    path = None
+    failure = None
+    failure_text = ''
+
+    def start(self):
+        """Do nothing: there is no file."""
+
+    def received(self, name, msg):
+        """Keep nothing."""
+
+    def write(self, topic, data, stamp_ns=None):
+        """Keep nothing."""
+
+    def diagnostic_values(self):
+        """Return the /diagnostics values of no log (NodeLog.diagnostic_values's keys)."""
+        return {'log_output': 'none', 'log_dropped': 0, 'log_queued': 0}
+
+    def close(self, lost_records):
+        """Return no summary line."""
+        return None
+
+
+#: What a node without ``log.output`` writes to: the same calls, nothing kept.
+NO_LOG = _NoLog()

@@ -32,6 +32,7 @@ from ..simulator import COMMAND_FIELDS, MONITORED_PRESSURES, TRACE_SIGNALS, Outp
 from ..model.commands import Commands
 from ..sensors import SENSORS
 from . import _messages as msgs
+from ._node_log import NO_LOG
 from ._topics import COMMANDS_QOS, STATE_QOS
 from ._wire import OutputsMessage, TraceMessage
 
@@ -54,13 +55,13 @@ class TickPublisher:
     ``on_plant_exit()`` is called (from the thread) if the plant exits while
     the node did not ask it to. ``sensors`` (a SensorSuite) turns the true outputs into
     readings while any noise, delay or sensor fault is set; trace stays the truth.
-    ``log`` (a NodeLog) gets every message the thread sends, refused or not.
+    ``log`` (a NodeLog, or NO_LOG) gets every message the thread sends, refused or not.
     """
 
     def __init__(self, node, plant, clock_mode, directional_valve, on_plant_exit, sensors,
-                 log=None):
+                 log=NO_LOG):
         self.plant = plant
-        self._log = log  # a NodeLog, or None: every message sent goes into it too
+        self._log = log  # every message sent goes into it too
         self.sensors = sensors
         self._resets_seen = 0
         self._directional = directional_valve
@@ -175,8 +176,7 @@ class TickPublisher:
             self._publish(record)
 
     def _send(self, publisher, msg, stamp_ns=None):
-        if self._log is not None:  # before the middleware: its refusals are still logged
-            self._log.write(publisher.topic_name, msg, stamp_ns)
+        self._log.write(publisher.topic_name, msg, stamp_ns)  # refused or not: before it
         started = time.monotonic()
         try:
             publisher.publish(msg)

@@ -27,7 +27,7 @@ from ..plant.priority import raise_process_priority
 from . import _messages as msgs
 from ._declare import declare, declare_physics
 from ._faults import PlantFaultParameters
-from ._node_log import NO_LOG_VALUES, NodeLog
+from ._node_log import NO_LOG, NodeLog
 from ._sensors import SensorFaultParameters, declare_sensors
 from ._spin import exit_process, run_node
 from ._tick_publisher import FLUSH_PUBLISH_S, TickPublisher
@@ -48,6 +48,7 @@ class ActuatorNode(Node):
         self.finished = threading.Event()  # set when the plant dies: the run ends
         self.exit_code = 0
         self.log = self._open_log()  # before the plant: a bad path ends the start here
+        self.log_summary = None  # the log's closing line, once closed
         self.plant = self._start_plant()
         facts = self.plant.facts
         self.limits = facts.limits
@@ -93,8 +94,7 @@ class ActuatorNode(Node):
         (38 ms). The node runs nothing until this is called.
         """
         facts = self.plant.facts
-        if self.log is not None:
-            self.log.start()
+        self.log.start()
         self.plant.start()
         self._ticks.start()
         if self._clock_mode == 'wall':  # every thread of ours (DDS too), one below the plant
@@ -105,7 +105,7 @@ class ActuatorNode(Node):
             f'{self._preset}: {facts.method} at {facts.step_s:g} s, lumps {facts.lumps}, '
             f'{1.0 / facts.tick_s:g} Hz, clock {self._clock_mode}, plant process '
             f'{self.plant.pid}; publish drive/frequency [Hz] and drive/amplitude [0..1]'
-            + (f'; logging to {self.log.path}' if self.log is not None else ''))
+            + (f'; logging to {self.log.path}' if self.log.path else ''))
 
     @property
     def unsent_at_exit(self):
@@ -129,7 +129,7 @@ class ActuatorNode(Node):
                          read_only=True)
         overwrite = declare(self, 'log.overwrite', False, 'replace an existing log.output; '
                             'false: write <name>_<n>.mcap beside it instead', read_only=True)
-        return NodeLog(self, output, overwrite) if output else None
+        return NodeLog(self, output, overwrite) if output else NO_LOG
 
     def _start_plant(self):
         """Declare the run's parameters, start its plant process (falling back if refused)."""
@@ -239,8 +239,7 @@ class ActuatorNode(Node):
         return SetParametersResult(successful=True)
 
     def _command(self, topic, field, check, msg):
-        if self.log is not None:  # the input as received, taken or refused
-            self.log.write(self.log.resolved[topic], msg)
+        self.log.received(topic, msg)  # the input as received, taken or refused
         try:
             self.plant.command(**{field: check(msg.data)})
         except ValueError as exc:
@@ -301,7 +300,7 @@ class ActuatorNode(Node):
         wall, sim_t = rec[col('commit_wall')], rec[col('t')]
         dropped, lost = int(shared.get('dropped')), self.plant.lost
         refused = sum(self._ticks.refused.values())
-        log = self.log.diagnostic_values() if self.log is not None else NO_LOG_VALUES
+        log = self.log.diagnostic_values()
         log_dropped = log['log_dropped']
         last = self._window or (shared.get('wall_origin'), 0.0, 0, 0, 0, 0)
         self._window = (wall, sim_t, dropped, lost, refused, log_dropped)
@@ -320,7 +319,7 @@ class ActuatorNode(Node):
             refused_in_window=refused - last[4], plant_load=load[0],
             mass_balance_error=balance, mass_balance_limit=facts.mass_balance_limit,
             peaks=peaks, rating=facts.pressure_rating_pa, faults=self._faults_text(),
-            log_failure=self.log.failure_text if self.log is not None else '',
+            log_failure=self.log.failure_text,
             log_dropped_in_window=log_dropped - last[5])
         p50, p99, top = (np.percentile(latencies, [50, 99, 100]) * 1e3 if len(latencies)
                          else (math.nan,) * 3)
@@ -364,10 +363,9 @@ class ActuatorNode(Node):
     def _publish_diagnostics(self, level, text, values=None):
         sim_t = self._ticks.latest[self.plant.facts.layout.column('t')] \
             if self._ticks.latest is not None else 0.0
-        msg = msgs.diagnostics(msgs.stamp(sim_t), level, text,
-                               values or {'plant_pid': self.plant.pid})
-        if self.log is not None:
-            self.log.write(self._pub_diag.topic_name, msg, round(sim_t * 1e9))
+        stamp = msgs.stamp(sim_t)
+        msg = msgs.diagnostics(stamp, level, text, values or {'plant_pid': self.plant.pid})
+        self.log.write(self._pub_diag.topic_name, msg, stamp.sec * 1_000_000_000 + stamp.nanosec)
         self._pub_diag.publish(msg)
 
     def close(self):
@@ -376,8 +374,7 @@ class ActuatorNode(Node):
         self.plant.stop()
         self._ticks.flush()
         self.plant.close()
-        if self.log is not None:
-            self.log_summary = self.log.close(self.plant.lost + self.unsent_at_exit)
+        self.log_summary = self.log.close(self.plant.lost + self.unsent_at_exit)
 
 
 def main(args=None, node_class=None):
@@ -394,7 +391,7 @@ def main(args=None, node_class=None):
           + (f'; refused by the middleware: {refused}' if refused else '')
           + (f'; {unsent} records not published: the middleware held the exit past '
              f'{FLUSH_PUBLISH_S:g} s' if unsent else ''), file=sys.stderr)
-    if node.log is not None:
+    if node.log_summary:
         print(f'actuator_node: {node.log_summary}' + (
             f'\nreview it with: hybrid-actuator-report {node.log.path} --plots plots'
             if node.log.failure is None else ''), file=sys.stderr)
