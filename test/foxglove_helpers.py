@@ -14,7 +14,8 @@ import pytest
 
 from hybrid_actuator_sim.logs.reader import read_messages
 
-REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from ros_helpers import REPO
+
 NPM_CACHE = os.path.join(os.environ.get('XDG_CACHE_HOME', os.path.expanduser('~/.cache')),
                          'hybrid_actuator_sim', 'npm')
 DECODE_JS = os.path.join(REPO, 'test', 'foxglove', 'decode.cjs')
