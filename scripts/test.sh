@@ -44,7 +44,8 @@ ROS_DOMAIN_ID=$domain setsid -w bash -c \
   .venv/bin/python -m pytest -q -n 2 --dist loadfile -m 'not wall_clock and not test_tools' \
   "$@" > "$parallel_log" 2>&1 &
 parallel_pid=$!
-trap 'kill -- -"$parallel_pid" 2>/dev/null; rm -f "$parallel_log"' EXIT
+# The group is gone once the pass has ended: under set -e a failed kill would be the exit code.
+trap 'kill -- -"$parallel_pid" 2>/dev/null || true; rm -f "$parallel_log"' EXIT
 parallel=0 serial=0 tools_pass=0
 export ROS_DOMAIN_ID=$(( (domain + 62) % 233 ))
 .venv/bin/python -m pytest -q -m 'wall_clock and not test_tools' "$@" || serial=$?
