@@ -14,7 +14,9 @@ import functools
 import pytest
 
 from hybrid_actuator_sim.analysis.hardware import ANCHORS, HARDWARE_PRESETS, anchor_table
+from hybrid_actuator_sim.integrators.realtime import realtime_lumps, realtime_step_s
 from hybrid_actuator_sim.model import load_preset
+from hybrid_actuator_sim.model.derived import derive
 from hybrid_actuator_sim.model.parameters import INPUT_FIELDS, amplifier_overrides
 
 _RATIO = ('the 300 V peak: the model delivers 0.97 of the ideal displacement flow at 300 V, '
@@ -95,6 +97,25 @@ def test_a_hardware_preset_keeps_the_measured_values(preset):
         assert p.free_strain == 1475e-6 and p.chamber_length == 2.54e-3
     else:
         assert p.free_strain == 1600e-6
+
+
+@pytest.mark.parametrize('preset', HARDWARE_PRESETS)
+def test_a_hardware_preset_holds_the_lumps_its_anchors_were_met_with(preset):
+    """
+    The description is the model its fit and its anchors ran: its own lumps are those.
+
+    The anchors and the fit run the real-time method, whose lumps are the preset's own
+    capped by what its step keeps stable (``realtime_lumps``). A preset asking for more
+    would be one model in the node and another in an RK4 reference: the 102 mm set at
+    2/8/2/2 runs 6 % faster at 1000 Hz than at the 1/5/1/2 it was fitted with (README,
+    "Hardware presets"). So its own lumps are exactly what its step affords, and the
+    reference checks the method on the model that meets the anchors.
+    """
+    p = load_preset(preset)
+    d = derive(p)
+    own = {name: getattr(p, name) for name in
+           ('lumps_port', 'lumps_tube', 'lumps_exit', 'lumps_return')}
+    assert realtime_lumps(d, realtime_step_s(d)) == own
 
 
 @pytest.mark.parametrize('rod', ['51mm', '102mm'])

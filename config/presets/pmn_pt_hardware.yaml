@@ -110,6 +110,10 @@ parameters:
   chamber_length: 0.00254
   bias_pressure: 2068500.0
   realtime_step: 6.25e-06
+  lumps_port: 1                  # the lumps its fit and anchors ran with: what its step
+  lumps_tube: 3                  # keeps stable (README, "Hardware presets"); an RK4
+  lumps_exit: 1                  # reference of the set is then the model that meets
+  lumps_return: 2                # the anchors
   bulk_modulus: 1793000000.0
   cavitation_pressure: -98325.0
   seal_friction_coefficient: 0.28662749793460307

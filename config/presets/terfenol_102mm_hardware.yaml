@@ -83,6 +83,10 @@ parameters:
                                  # (README, "The Terfenol-D stall")
   bias_pressure: 689500.0
   realtime_step: 5.0e-06
+  lumps_port: 1                  # the lumps its fit and anchors ran with: what its step
+  lumps_tube: 5                  # keeps stable (README, "Hardware presets"); an RK4
+  lumps_exit: 1                  # reference of the set is then the model that meets
+  lumps_return: 2                # the anchors
   air_fraction: 0.04114840803259752
   reed_damping: 0.5690000403762341
   reed_thickness: 0.0004365008519698679
