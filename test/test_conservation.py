@@ -16,7 +16,7 @@ from hybrid_actuator_sim.model import load_preset
 from hybrid_actuator_sim.model.conservation import oil_content
 from hybrid_actuator_sim.simulator import ActuatorSimulator
 from hybrid_actuator_sim.analysis.soak import (CASES, run_case, sealed_chamber_pressure,
-                                               stepped_load_peak)
+                                               stepped_load_peak, stop_equilibrium)
 from hybrid_actuator_sim.model.derived import derive
 from hybrid_actuator_sim.model.oil import P_ATM
 
@@ -187,6 +187,26 @@ def test_the_far_stop_settles_below_the_sealed_chamber_pressure():
     assert max(P_h) < bound
     assert abs(P_h[-1] - P_h[9]) < 0.01 * bound
     assert abs(sim.outputs().P_acc) < 0.05e6
+
+
+@pytest.mark.parametrize('preset', ['terfenol_51mm_hardware', 'terfenol_102mm_hardware'])
+def test_a_bypass_on_the_far_stop_holds_the_converged_pressure(preset):
+    """
+    On the far stop a bypass passes the pump's net flow on through a 2.5 mm lump.
+
+    The shaft is parked, so in the steady state the flow Q the pump delivers goes through
+    the bypass into the driven side's last lumps and on to the accumulator: P_h - P_l1 =
+    f^-1(Q) across the piston, P_l1 - P_acc the lumps' drop. The first lump is a few
+    millimetres long, and the bypass fills it by h beta Q / V (about 0.1 MPa at 5 us)
+    each step. Taken apart from the lumps, the lumps drained it from that top each
+    step, and P_h stood 12-17 % above what the method holds at 1 us (0.93 against 0.80
+    MPa on the 102 mm set). Solved with them, the real-time step holds the converged
+    pressure within 1 %, and the first lump sits at the accumulator's pressure.
+    """
+    params = load_preset(preset)
+    real_time = stop_equilibrium(params, 'far', duration_s=0.2)
+    converged = stop_equilibrium(params, 'far', step_s=1e-6, lumps='preset', duration_s=0.2)
+    assert real_time == pytest.approx(converged, rel=0.01)
 
 
 def test_the_monitor_sees_oil_that_is_made():

@@ -545,7 +545,8 @@ def _piston_leak_drift(d, h, faults):
     leak's own drop, and the shaft's force is wrong at first order. So the two pressures
     are formed again from the contents those flows left, and the leak (implicit in its own
     flow, ``_leak``) moves content between them: the shaft's next step sees the evened-out
-    difference.
+    difference. Near the far stop (no directional valve) the driven side's implicit pass
+    solves the leak with its lumps instead (:func:`_driven_lumps_implicit`).
     """
     gain = _piston_leak_gain(d, faults)
     if not gain:
@@ -556,9 +557,8 @@ def _piston_leak_drift(d, h, faults):
     p3 = d.segment_first[3]
     stiffness = Code(f'B_h / ({_lit(d.A_o)} * x_L) + B{p3} * {_lit(d.n_return / d.A_o)} / '
                      f'({_lit(d.L_o)} - x_L)')
-    return fragment(
+    leak = fragment(
         '''
-        # Past the output piston (the set's bypass, a worn seal), at the step's end.
         {end_pressures}
         dP = E_h - E{p3}
         {leak}
@@ -566,6 +566,19 @@ def _piston_leak_drift(d, h, faults):
         D{p3} += {h} * q_pl / ({A_o} * L_ret)  # ... into the first driven-side lump
         ''', end_pressures=_acting_from_content(['P_h', f'P{p3}'], d, moduli=True), p3=p3,
         leak=_leak('q_pl', 'G_pl', gain, h, stiffness), h=h, A_o=d.A_o)
+    if d.layout.has_directional_valve:
+        return fragment(
+            '''
+            # Past the output piston (the set's bypass, a worn seal), at the step's end.
+            {leak}
+            ''', leak=leak)
+    return fragment(
+        '''
+        # Past the output piston (the set's bypass, a worn seal), at the step's end; near
+        # the far stop the implicit pass of the driven side took it with its lumps.
+        if L_ret >= {L_crit}:
+            {leak}
+        ''', leak=leak, L_crit=_return_lump_critical(d, h))
 
 
 def _shaft(d, h):
@@ -726,7 +739,7 @@ def _driven_lumps_explicit(d, al=None):
     return Code(_acting(_lines(lines)))
 
 
-def _driven_lumps_implicit(d):
+def _driven_lumps_implicit(d, h, faults):
     """
     Return a backward-Euler step of the driven-side lumps (no directional valve).
 
@@ -735,10 +748,34 @@ def _driven_lumps_implicit(d):
     algorithm, written out); q_in and P_acc are the known ends, the end loss ke|Q|Q is
     linearised about the old flow. It damps only the lumps' own acoustic modes (above
     1e5 rad/s here), which no pumping frequency reaches.
+
+    A leak past the output piston (:func:`_piston_leak_gain`) is the system's first
+    unknown here, its orifice law linearised about the step's dP: near the far stop the
+    first lump is a few millimetres long, and the leak's flow fills it within the step
+    while the lumps drain it. Taken apart (the leak at the step's end), each step the
+    leak raised that lump by h beta q / V and the next drained it from there: the lumps
+    worked against that sawtooth's top, and the pressure the pump held on the far stop
+    stood 8-17 % high on the Terfenol-D hardware sets at 5 us (first order in h).
     """
     lumps = list(range(d.segment_first[3], len(d.lump_area)))
     last = lumps[-1]
+    gain = _piston_leak_gain(d, faults)
     out = []
+    if gain:
+        l2 = d.segment_last[2]
+        out.append(fragment(
+            '''
+            # Past the output piston, in the same solve: its flow q_pl into the first lump
+            # (sub-diagonal -w0 there), out of the driving side, whose pressure has the
+            # exit's inflow of this step in it (h beta / V_h: dr's counterpart).
+            dr_h = {h_beta} / ({A_o} * x_L)
+            dP = P_h + dr_h * (Q{l2} - q_in * D_h) - P{p3}
+            {orifice}
+            den = 1.0 + G_pl * (dr_h + dr)
+            c_pl = -G_pl * dr / den
+            d_pl = (q_pl - G_pl * dr * q_ret) / den
+            ''', h_beta=h * d.beta, A_o=d.A_o, l2=l2, p3=lumps[0],
+            orifice=_orifice('q_pl', 'G_pl', Code('1.0'), gain, LEAK_TRANSITION_PA)))
     for i, j in enumerate(lumps):
         p_next = 'P_acc' if j == last else f'P{j + 1}'
         out.append(f'G{i} = g')
@@ -746,22 +783,28 @@ def _driven_lumps_implicit(d):
         al = 'al + ke * (Q{0} if Q{0} > 0.0 else -Q{0})'.format(j) if j == last else 'al'
         diag = f'{al} + w{i}' if j == last else f'{al} + 2.0 * w{i}'
         rhs = f'Q{j} + G{i} * (P{j} - {p_next})' + (' + w0 * q_ret' if i == 0 else '')
-        if i == 0:
+        if i == 0 and not gain:
             out.append(f'den = {diag}')
             out.append(f'c{i} = -w{i} / den')
             out.append(f'd{i} = ({rhs}) / den')
         else:
-            # Forward sweep: eliminate Q_{i-1} (sub-diagonal -w_i).
-            out.append(f'den = {diag} + w{i} * c{i - 1}')
+            # Forward sweep: eliminate the unknown before (sub-diagonal -w_i).
+            before = ('c_pl', 'd_pl') if i == 0 else (f'c{i - 1}', f'd{i - 1}')
+            out.append(f'den = {diag} + w{i} * {before[0]}')
             if j != last:
                 out.append(f'c{i} = -w{i} / den')
-            out.append(f'd{i} = ({rhs} + w{i} * d{i - 1}) / den')
+            out.append(f'd{i} = ({rhs} + w{i} * {before[1]}) / den')
     n = len(lumps)
     out.append(f'Q{last} = d{n - 1}')
     for i in range(n - 2, -1, -1):
         out.append(f'Q{lumps[i]} = d{i} - c{i} * Q{lumps[i + 1]}')
+    if gain:
+        out.append(f'q_pl = d_pl - c_pl * Q{lumps[0]}')
+        # Out of the driving side's volume before the shaft's drift (A_o x_L): the drift
+        # then moves the content that is left into the new volume.
+        out.append(f'D_h -= {_lit(h / d.A_o)} * q_pl / x_L')
     for i, j in enumerate(lumps):
-        q_up = 'q_ret' if i == 0 else f'Q{j - 1}'
+        q_up = ('q_ret + q_pl' if gain else 'q_ret') if i == 0 else f'Q{j - 1}'
         out.append(f'D{j} += drc * ({q_up} - Q{j})')
     out.append(f'Q_l = Q{last}')
     return Code(_acting(_lines(out)))
@@ -808,7 +851,16 @@ def _driven_lumps_sub_cycled(d, h, L_crit):
         effective=_acting_from_content(sub_pressures, d), lumps=_driven_lumps_explicit(d))
 
 
-def _driven_side(d, h):
+def _return_lump_critical(d, h):
+    """
+    Return the driven-side lump length [m] below which its explicit pass is unstable at h.
+
+    Highest driven-side mode: about 2c/L per lump for a ladder, c/L for a single lump.
+    """
+    return (d.c_wave if d.n_return == 1 else 2.0 * d.c_wave) * h / _RETURN_H_OMEGA
+
+
+def _driven_side(d, h, faults):
     """
     MODEL.md §3.8, the driven side: N lumps of length (L_o - x_L)/N that follow the shaft.
 
@@ -817,8 +869,7 @@ def _driven_side(d, h):
     """
     valve = d.layout.has_directional_valve
     p3, l3, n_ret = d.segment_first[3], d.segment_last[3], d.n_return
-    # Highest driven-side mode: about 2c/L per lump for a ladder, c/L for a single lump.
-    L_crit = (d.c_wave if n_ret == 1 else 2.0 * d.c_wave) * h / _RETURN_H_OMEGA
+    L_crit = _return_lump_critical(d, h)
     al = 1.0 + h * float(d.lump_laminar[p3])  # the driven lumps' laminar factor
     return fragment(
         '''
@@ -850,7 +901,8 @@ def _driven_side(d, h):
         ke_h=h * 0.5 * float(d.lump_end_loss[l3]) / d.A_o, L_crit=L_crit,
         setup=_valve_step_setup(d, h, sub_cycled=False) if valve else Code('Q_l = 0.0'),
         explicit=_driven_lumps_explicit(d, al),
-        short=_driven_lumps_sub_cycled(d, h, L_crit) if valve else _driven_lumps_implicit(d))
+        short=(_driven_lumps_sub_cycled(d, h, L_crit) if valve
+               else _driven_lumps_implicit(d, h, faults)))
 
 
 # --- drift: §3.2-3.4 positions and volumes, §7 valves, §3.8 fixed lumps, §3.9 -------------
@@ -985,7 +1037,7 @@ def generate_kernel(d, h, reed_transition, faults=Faults()):
         _contents_to_pressures(d, h), _held_commands(d, faults), _input_lag(d, h),
         _reeds(reed_transition, faults),
         _pump_piston(d, h), _discharge_port(d, h), _intake_path(d, h),
-        _fixed_lump_flows(d, h), _leaks(d, h, faults), _shaft(d, h), _driven_side(d, h),
+        _fixed_lump_flows(d, h), _leaks(d, h, faults), _shaft(d, h), _driven_side(d, h, faults),
         _piston_and_chamber(d, h), _driving_side(d, h), _piston_leak_drift(d, h, faults),
         _valve_motion(d, h), _fixed_lump_contents(d, h), _accumulator(d, h),
         _record(d, h, state)]
