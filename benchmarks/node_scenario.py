@@ -17,8 +17,8 @@ the recorded MCAP and print:
 - the node's publish latency (wall publish time minus the tick's due time), p50 / p99 /
   max over the run (its last ``/diagnostics``) and the worst 1 s window's p99, the
   longest single publish call and its topic (a stall inside DDS shows there), and the
-  delivery latency to the recorder (reception minus due time) from the log itself (only
-  meaningful without dropped ticks, which move the clock origin);
+  delivery latency to the recorder (reception minus due time) from the log itself, with
+  the clock origin each dropped tick moves on (``delivery_latency_ms``);
 - messages recorded against those published (the node's count at exit) from the
   recorder's first tick on: state topics are volatile, so ticks before the recorder
   matched are not its loss; ``commands`` is transient-local and complete.
@@ -128,10 +128,27 @@ def _cpu_shares(procs, duration):
                      for n, pid in named)
 
 
+def delivery_latency_ms(stamps, received, diag_times, origins):
+    """
+    Return each message's reception minus its tick's due time [ms].
+
+    A tick is due at the plant's wall-clock origin plus its stamp, and a dropped tick moves
+    that origin on (``/diagnostics`` carries it each second, at ``diag_times``). A message
+    received between two of them has the origin of one or the other; it is the later one
+    if the tick was due by then (a tick is never published before it is due). Two drops
+    within one second leave the first one's window an upper bound.
+    """
+    diag_times, origins = np.asarray(diag_times), np.asarray(origins)
+    i = np.clip(np.searchsorted(diag_times, received), 0, len(origins) - 1)
+    before, after = origins[np.maximum(i - 1, 0)], origins[i]
+    due = np.where(after + stamps <= received, after + stamps, before + stamps)
+    return (received - due) * 1e3
+
+
 def analyse(mcap, node_log, mono_to_real, writer='recorder'):
     """Return the figures of the module text, as printable lines (``writer``: of the log)."""
     who = 'the recorder' if writer == 'recorder' else "the node's log"
-    stamps, received, diags, counts, first_tick = [], [], [], {}, {}
+    stamps, received, diags, diag_times, counts, first_tick = [], [], [], [], {}, {}
     for topic, log_ns, _, msg in read_messages(mcap):
         counts[topic] = counts.get(topic, 0) + 1
         if topic in STATE_TOPICS and topic not in first_tick:
@@ -145,6 +162,7 @@ def analyse(mcap, node_log, mono_to_real, writer='recorder'):
             values = {kv.key: kv.value for kv in msg.status[0].values}
             if 'real_time_factor' in values:
                 diags.append(values)
+                diag_times.append(log_ns * 1e-9)
     stamps, received = np.array(stamps), np.array(received)
     rtf = (stamps[-1] - stamps[0]) / (received[-1] - received[0])
     windows = [float(d['real_time_factor']) for d in diags[1:]]
@@ -155,8 +173,9 @@ def analyse(mcap, node_log, mono_to_real, writer='recorder'):
     calls = [(float(d['publish_call_max_ms']), d['publish_call_max_topic'])
              for d in diags if 'publish_call_max_ms' in d]  # logs of older nodes lack it
     slowest = max(calls, default=(math.nan, 'not reported'))
-    origin = float(last['wall_clock_origin_s']) + mono_to_real
-    delivery = (received - (origin + stamps)) * 1e3
+    delivery = delivery_latency_ms(stamps, received, diag_times,
+                                   [float(d['wall_clock_origin_s']) + mono_to_real
+                                    for d in diags])
     published, lost = closing_counts(node_log)
     lines = [f'  real-time factor over the run {rtf:.4f}; plant, worst 1 s window '
              f'{min(windows):.3f} (of {len(windows)})',
@@ -170,7 +189,9 @@ def analyse(mcap, node_log, mono_to_real, writer='recorder'):
              f'{top:.3f} ms; worst 1 s window p99 {worst_p99:.3f} ms; longest publish call '
              f'{slowest[0]:.1f} ms ({slowest[1]})',
              f'  delivery latency to {who} p50 {np.percentile(delivery, 50):.3f} ms, '
-             f'p99 {np.percentile(delivery, 99):.3f} ms, max {delivery.max():.3f} ms']
+             f'p99 {np.percentile(delivery, 99):.3f} ms, max {delivery.max():.3f} ms'
+             + (' (with dropped ticks: an upper bound in a second of two drops or more)'
+                if int(last['dropped_ticks']) else '')]
     # State topics are volatile: the recorder holds every tick from its first (its match).
     # commands is transient-local: all of it.
     expected = {t: published[t] - (first_tick[t] - 1 if t != '/commands' else 0)
