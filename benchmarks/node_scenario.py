@@ -191,7 +191,7 @@ def analyse(mcap, node_log, mono_to_real, writer='recorder'):
              f'  delivery latency to {who} p50 {np.percentile(delivery, 50):.3f} ms, '
              f'p99 {np.percentile(delivery, 99):.3f} ms, max {delivery.max():.3f} ms'
              + (' (with dropped ticks: an upper bound in a second of two drops or more)'
-                if int(last['dropped_ticks']) else '')]
+                if float(last['dropped_ticks']) else '')]
     # State topics are volatile: the recorder holds every tick from its first (its match).
     # commands is transient-local: all of it.
     expected = {t: published[t] - (first_tick[t] - 1 if t != '/commands' else 0)
