@@ -120,6 +120,36 @@ def test_a_stiff_piston_bypass_is_taken_at_the_steps_end_pressures(frequency_hz)
     assert v_rt == pytest.approx(v_fine, rel=0.02)
 
 
+def test_a_bypass_does_not_slow_the_last_millimetres_to_the_far_stop():
+    """
+    Near the far stop the bypass is solved with the short driven-side lumps.
+
+    Started 4 mm short of the far stop at 800 Hz, the 51 mm set's shaft lands after
+    49.4 ms with the method at 1 us. The last lumps are under 8.9 mm there, the implicit
+    pass's range. With the leak taken after that pass, each step it raised the first
+    lump by h beta q / V, the lumps worked against that top, and the pressure the shaft
+    pushed against stood high: the shaft took 74.9 ms at 5 us (+52 %), and P_h peaked at
+    1.33 against 1.18 MPa. Solved with the lumps, the real-time step lands within 5 %
+    and peaks within 2 %.
+    """
+    params = load_preset('terfenol_51mm_hardware')
+    arrivals, peaks = [], []
+    for step in (step_of('terfenol_51mm_hardware'), 1e-6):
+        run = RunSpec.of(params, 'staggered', step)
+        d, lay = run.derived, run.derived.layout
+        far = d.x_L0 + d.stroke
+        y0 = run.integrator(Commands.make(800.0, 1.0)).y
+        y0[0, lay.x_L] = far - 4e-3
+        integ = run.integrator(Commands.make(800.0, 1.0), y0=y0)
+        t, y = integ.advance(0.08, record_every=int(round(1e-5 / step)))
+        landed = y[:, 0, lay.x_L] >= far - 1e-9
+        assert landed.any()
+        arrivals.append(t[np.argmax(landed)])
+        peaks.append(y[:, 0, lay.P_h].max())
+    assert arrivals[0] == pytest.approx(arrivals[1], rel=0.05)
+    assert peaks[0] == pytest.approx(peaks[1], rel=0.02)
+
+
 def _physical(d, y):
     lay = d.layout
     assert np.all(np.isfinite(y))
