@@ -197,11 +197,12 @@ def test_a_bypass_on_the_far_stop_holds_the_converged_pressure(preset):
     The shaft is parked, so in the steady state the flow Q the pump delivers goes through
     the bypass into the driven side's last lumps and on to the accumulator: P_h - P_l1 =
     f^-1(Q) across the piston, P_l1 - P_acc the lumps' drop. The first lump is a few
-    millimetres long, and the bypass fills it by h beta Q / V (about 0.1 MPa at 5 us)
+    millimetres long, and the bypass fills it by h beta Q / V (about 0.15 MPa at 5 us)
     each step. Taken apart from the lumps, the lumps drained it from that top each
-    step, and P_h stood 12-17 % above what the method holds at 1 us (0.93 against 0.80
-    MPa on the 102 mm set). Solved with them, the real-time step holds the converged
-    pressure within 1 %, and the first lump sits at the accumulator's pressure.
+    step, and P_h stood 8 % (51 mm) and 17 % (102 mm) above what the method holds at
+    1 us (0.93 against 0.80 MPa on the 102 mm set). Solved with them, the real-time
+    step holds the converged pressure within 1 %, and the first lump sits at the
+    accumulator's pressure.
     """
     params = load_preset(preset)
     real_time = stop_equilibrium(params, 'far', duration_s=0.2)

@@ -125,7 +125,7 @@ def test_a_bypass_does_not_slow_the_last_millimetres_to_the_far_stop():
     Near the far stop the bypass is solved with the short driven-side lumps.
 
     Started 4 mm short of the far stop at 800 Hz, the 51 mm set's shaft lands after
-    49.4 ms with the method at 1 us. The last lumps are under 8.9 mm there, the implicit
+    49.4 ms with the method at 1 us. The last lumps are under 9.4 mm there, the implicit
     pass's range. With the leak taken after that pass, each step it raised the first
     lump by h beta q / V, the lumps worked against that top, and the pressure the shaft
     pushed against stood high: the shaft took 74.9 ms at 5 us (+52 %), and P_h peaked at
