@@ -7,7 +7,7 @@ All run the real-time method, which models them; RK4 refuses them.
 import numpy as np
 import pytest
 
-from hybrid_actuator_sim.integrators import make_integrator
+from hybrid_actuator_sim.integrators import RunSpec, make_integrator
 from hybrid_actuator_sim.model import Commands, derive, load_preset
 from hybrid_actuator_sim.model.state import TRACE_SIGNALS
 from hybrid_actuator_sim.model.derived import G
@@ -133,6 +133,32 @@ def test_a_piston_leak_lets_a_hung_load_sink_at_the_orifice_rate():
     assert v < 0
     assert -v == pytest.approx(leak_flow(diameter, dP, d.rho0) / d.A_o, rel=0.15)
     assert abs(sink(PMN, Faults())[0]) < 0.05 * abs(v)  # a sound seal holds the load
+
+
+def test_a_worn_seal_on_the_far_stop_holds_the_pressure_of_the_converged_method():
+    """
+    Parked on the far stop, a worn seal passes the pump's net flow to the driven side.
+
+    Its 2.5 mm first lump fills by h beta Q / V a step, so the seal is solved with the
+    driven-side lumps there (``_driven_lumps_implicit``), as the sets' own bypass is. On
+    pmn_pt at its 10 us step, with its real-time lumps (1/4/1/2) on both sides, a 0.5 mm
+    seal holds P_h within 2 % of the method at 1 us (+1.3 %); taken after the lumps it
+    stood 2.3 % high.
+    """
+    params = load_preset('pmn_pt', lumps_port=1, lumps_tube=4, lumps_exit=1)
+
+    def far_stop_P_h(step_s):
+        run = RunSpec.of(params, 'staggered', step_s)
+        d = run.derived
+        y0 = run.integrator(Commands.make(600.0, 1.0)).y
+        y0[0, d.layout.x_L] = d.x_L0 + d.stroke
+        integ = run.integrator(Commands.make(600.0, 1.0), y0=y0)
+        integ.set_faults(Faults(piston_leak_diameter=0.5e-3))
+        _, y = integ.advance(0.2, record_every=int(round(1e-5 / run.step_s)))
+        P_h = y[:, 0, d.layout.P_h]
+        return P_h[-len(P_h) // 6:].mean()
+
+    assert far_stop_P_h(None) == pytest.approx(far_stop_P_h(1e-6), rel=0.02)
 
 
 def test_a_worn_seal_is_the_same_orifice_as_the_sets_piston_bypass():
