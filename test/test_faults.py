@@ -7,7 +7,8 @@ All run the real-time method, which models them; RK4 refuses them.
 import numpy as np
 import pytest
 
-from hybrid_actuator_sim.integrators import RunSpec, make_integrator
+from hybrid_actuator_sim.analysis.soak import stop_equilibrium
+from hybrid_actuator_sim.integrators import make_integrator
 from hybrid_actuator_sim.model import Commands, derive, load_preset
 from hybrid_actuator_sim.model.state import TRACE_SIGNALS
 from hybrid_actuator_sim.model.derived import G
@@ -146,19 +147,11 @@ def test_a_worn_seal_on_the_far_stop_holds_the_pressure_of_the_converged_method(
     stood 2.3 % high.
     """
     params = load_preset('pmn_pt', lumps_port=1, lumps_tube=4, lumps_exit=1)
-
-    def far_stop_P_h(step_s):
-        run = RunSpec.of(params, 'staggered', step_s)
-        d = run.derived
-        y0 = run.integrator(Commands.make(600.0, 1.0)).y
-        y0[0, d.layout.x_L] = d.x_L0 + d.stroke
-        integ = run.integrator(Commands.make(600.0, 1.0), y0=y0)
-        integ.set_faults(Faults(piston_leak_diameter=0.5e-3))
-        _, y = integ.advance(0.2, record_every=int(round(1e-5 / run.step_s)))
-        P_h = y[:, 0, d.layout.P_h]
-        return P_h[-len(P_h) // 6:].mean()
-
-    assert far_stop_P_h(None) == pytest.approx(far_stop_P_h(1e-6), rel=0.02)
+    worn = Faults(piston_leak_diameter=0.5e-3)
+    real_time = stop_equilibrium(params, 'far', duration_s=0.2, faults=worn)
+    converged = stop_equilibrium(params, 'far', step_s=1e-6, lumps='preset', duration_s=0.2,
+                                 faults=worn)
+    assert real_time == pytest.approx(converged, rel=0.02)
 
 
 def test_a_worn_seal_is_the_same_orifice_as_the_sets_piston_bypass():

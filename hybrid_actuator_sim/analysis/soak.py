@@ -259,7 +259,7 @@ def rest_equilibrium(case, d):
 
 
 def stop_equilibrium(params, stop, step_s=None, lumps='realtime', duration_s=1.0,
-                     frequency_hz=DRIVE_HZ):
+                     frequency_hz=DRIVE_HZ, faults=None):
     """
     Return the reed-balance pressure [Pa] of the driving side with the shaft on ``stop``.
 
@@ -271,7 +271,8 @@ def stop_equilibrium(params, stop, step_s=None, lumps='realtime', duration_s=1.0
     be the only one). With ``step_s`` 1e-6 and ``lumps='preset'`` the staggered method is
     converged in its step, on MODEL.md's own lump layout: the reference the real-time
     method (``step_s=None``, its real-time lumps) is held to. The shaft never moves, so no
-    other state differs between the two.
+    other state differs between the two. ``faults`` (a Faults) runs it with §7.4 faults
+    set, a worn seal for one.
     """
     if stop not in STOPS:
         raise ValueError(f'stop = {stop!r}: allowed {", ".join(STOPS)}')
@@ -284,6 +285,8 @@ def stop_equilibrium(params, stop, step_s=None, lumps='realtime', duration_s=1.0
         y0[lay.x_L] = d.x_L0 + d.stroke
     integ = run.integrator(Commands.make(frequency_hz, 1.0, external_force_n=force),
                            y0=y0[None, :])
+    if faults is not None:
+        integ.set_faults(faults)
     every = max(1, int(round(1e-5 / run.step_s)))
     _, y = integ.advance(duration_s, record_every=every)
     P_h = y[:, 0, lay.P_h]
