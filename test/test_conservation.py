@@ -156,8 +156,15 @@ def test_the_retracted_stops_pressure_spike_is_the_stepped_loads():
     bit of the arithmetic. Sixteen one-ulp changes of the reed transition put the peak
     between -3.2 % and +1.2 % of each run's own bound (friction and the valves take energy
     out; a ringing driven side puts some in). The 1 % this held before was one trajectory.
+
+    The bound is the driving side's alone, so the line behind it must be resolved: with
+    the tube in the 3 lumps the set runs at 8 us, its last lump is soft enough to take in
+    a sixth of the overshoot (-16 % at 1 us too), where 4, 5 or MODEL.md's 2/8/2/2 lumps
+    give -2.6 to -3.2 % at 1 us. So this runs the 5 lumps at 5 us the set ran before; with
+    its bypass, as shipped, the soak's peaks are the same either way (5.5-5.8 MPa).
     """
-    params = load_preset('terfenol_102mm_hardware', piston_bypass_diameter=0.0)
+    params = load_preset('terfenol_102mm_hardware', piston_bypass_diameter=0.0,
+                         lumps_tube=5, realtime_step=5e-6)
     r = run_case(params, 'retracted_stop_pushed', 0.5)
     assert r['pressure_bound'] > 8e6
     assert r['peak_P_h'] == pytest.approx(r['pressure_bound'], rel=0.05)
@@ -254,6 +261,8 @@ def test_a_pull_the_floor_cannot_hold_yanks_the_shaft_out_without_making_oil(pre
     assert sim.outputs().shaft_position == pytest.approx(d.stroke)
     # Contents of vapour (D = 0), no less, but for one step: a lump that the repair takes
     # lent oil back from, after its own turn, may be short by a millionth of its oil until
-    # the next step repairs it (the hardware preset: -7e-7; the reference sets: exactly 0).
-    assert lowest >= -1e-6
+    # the next step repairs it. That is one step's flow, so it scales with the step: the
+    # hardware presets -7e-7 at 5 us, -1.1e-6 at 8 us (the 102 mm set); the reference sets
+    # exactly 0.
+    assert lowest >= -2e-6
     assert abs(sim.mass_balance_error) < 1e-9

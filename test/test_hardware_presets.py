@@ -48,7 +48,7 @@ KNOWN_MISSES = {
     ('terfenol_51mm_hardware', 'LVC5050, 200 psi', 'frequency_hz'): _BROAD,
     ('terfenol_102mm_hardware', 'LVC623, 100 psi', 'frequency_hz'): _BROAD,
     ('terfenol_102mm_hardware', 'LVC623, 100 psi', 'velocity'): (
-        '-12.4 %: the bypass that gives this rod its 89 N stall (1.40 mm) costs it 3.6 '
+        '-13.1 %: the bypass that gives this rod its 89 N stall (1.40 mm) costs it 3.6 '
         'points of no-load flow, and its two amplifiers\' peaks err in opposite directions '
         '(LVC5050 +6.3 %), so no common flow parameter wins it back'),
     ('terfenol_102mm_hardware', 'LVC5050, 200 psi', 'frequency_hz'): _BROAD,
@@ -108,8 +108,9 @@ def test_a_hardware_preset_holds_the_lumps_its_anchors_were_met_with(preset):
     capped by what its step keeps stable (``realtime_lumps``). A preset asking for more
     would be one model in the node and another in an RK4 reference: the 102 mm set at
     2/8/2/2 runs 6 % faster at 1000 Hz than at the 1/5/1/2 it was fitted with (README,
-    "Hardware presets"). So its own lumps are exactly what its step affords, and the
-    reference checks the method on the model that meets the anchors.
+    "Hardware presets"; since its step became 8 us it runs 1/3/1/2, its anchors re-run).
+    So its own lumps are exactly what its step affords, and the reference checks the method
+    on the model that meets the anchors.
     """
     p = load_preset(preset)
     d = derive(p)

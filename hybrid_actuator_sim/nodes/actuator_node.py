@@ -177,7 +177,7 @@ class ActuatorNode(Node):
                                     f'{", ".join(sorted(METHODS))}; using staggered')
             method = 'staggered'
         step = declare(self, 'integrator.step', 0.0, "integrator step [s]; 0: the preset's "
-                       'real-time step (10 us PMN, 6.25 us Terfenol-D, 5 us the stiffest oils)',
+                       'real-time step (10 us PMN, 6.25 us Terfenol-D, 5-8 us the stiff oils)',
                        0.0, 2e-5, read_only=True)
         lumps = declare(self, 'integrator.lumps', 'realtime', "line lumps: 'realtime' (what "
                         "the step affords) or 'preset'", read_only=True,
