@@ -480,18 +480,32 @@ def _leak(q, G, gain, h, stiffness):
     """
     Return one leak orifice's flow ``q`` [m^3/s] at the local dP, implicit in its ends.
 
-    A §7.4 fault's or the piston bypass's (``gain``: C_d A sqrt(2/rho0)). The §7.1 orifice
-    law, linearised about dP (slope G): the flow's own pressure change over the step,
-    h G (k1 + k2) q with k = dP/dV of each end volume (``stiffness``: a number, or the text
-    of one), is taken implicitly, so a leak into a small volume (a port lump) stays stable
-    at h.
+    A §7.4 fault's or the piston bypass's (``gain``: C_d A sqrt(2/rho0)). Backward Euler in
+    the flow's own pressure change: q = f(dP - h k q), with f the §7.1 orifice law and
+    k = k1 + k2 the dP/dV of the two end volumes (``stiffness``: a number, or the text of
+    one), so a leak into a small volume (a port lump) stays stable at h. A bypass of a
+    millimetre halves the difference across the piston in a step (h k G up to 1.2 on the
+    51 mm hardware set at 6.25 us), so it runs on the balance with the step's other flows:
+    at a steady inflow, backward Euler leaves just the difference that passes it,
+    q = f(dP_end), as the hardware does. Only if it is solved on f: the tangent at dP
+    (slope G) over-passes, f being concave (on a square-root law at h k G = 1, by 21 %). So
+    the tangent's solution takes one Newton step on f at the end difference it leaves. On
+    the 51 mm hardware set (1/3/1/2, 6.25 us) the tangent alone was 1.55 % slow at 100 Hz,
+    first order in h, and the Newton step makes it +0.12 % (a second step changes nothing
+    printed; the exact solution of the leak alone over the step, sub-cycled, passes more
+    still: -5.11 %. README, "Real-time integration").
     """
     return fragment(
         '''
+        k_s = {stiffness}
         {orifice}
-        {q} /= 1.0 + {h} * {G} * ({stiffness})
+        {q} /= 1.0 + {h} * {G} * k_s
+        dP -= {h} * k_s * {q}  # the difference that flow leaves at the step's end
+        {orifice_end}
+        {q} -= ({q} - q_end) / (1.0 + {h} * G_end * k_s)
         ''', orifice=_orifice(q, G, Code('1.0'), gain, LEAK_TRANSITION_PA), q=q, G=G,
-        h=h, stiffness=stiffness)
+        h=h, stiffness=stiffness,
+        orifice_end=_orifice('q_end', 'G_end', Code('1.0'), gain, LEAK_TRANSITION_PA))
 
 
 def _piston_leak_gain(d, faults):
@@ -538,8 +552,8 @@ def _piston_leak_drift(d, h, faults):
     """
     Take the leak past the output piston at the step's end, after every other flow.
 
-    A bypass of a millimetre evens out the driving side and the first driven-side lump in
-    about 2 us, shorter than the step. Taken from the step's start pressures, it would see
+    A bypass of a millimetre halves the difference between the driving side and the first
+    driven-side lump in a step (``_leak``). Taken from the step's start pressures, it would see
     the pump's inflow, the displacement and the driven-side lump flow only one step late:
     that lag stands across the piston as a pressure about h beta Q/V, as large as the
     leak's own drop, and the shaft's force is wrong at first order. So the two pressures
