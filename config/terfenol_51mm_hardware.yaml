@@ -14,7 +14,7 @@
     publish_rate: 1000.0      # Hz, ticks and state messages per simulated second
     integrator:
       method: staggered       # 'staggered' (real time) or 'rk4' (reference, ~400x slower)
-      step: 0.0               # s; 0: the preset's real-time step (5 us here: the aerated oil)
+      step: 0.0               # s; 0: the preset's real-time step (6.25 us here: the aerated oil)
       lumps: realtime         # 'realtime' (what the step affords) or 'preset'
     trace:
       rate: 20000.0           # Hz, high-rate trace topic; 0 turns it off

@@ -43,8 +43,8 @@ KNOWN_MISSES = {
         'the trend has the right direction (the 100 psi peak is below the 300 psi one) but '
         'sits at 363 Hz, 137 Hz below the measured 500-600 Hz'),
     ('terfenol_51mm_hardware', 'LVC623, 100 psi', 'frequency_hz'): (
-        'the LVC623 curve has a local peak of 68 mm/s at 350 Hz and rises on to 91 mm/s at '
-        '700 Hz'),
+        'the LVC623 curve has a local peak of 68 mm/s at 350 Hz and rises on to 92 mm/s near '
+        '725 Hz'),
     ('terfenol_51mm_hardware', 'LVC5050, 200 psi', 'frequency_hz'): _BROAD,
     ('terfenol_102mm_hardware', 'LVC623, 100 psi', 'frequency_hz'): _BROAD,
     ('terfenol_102mm_hardware', 'LVC623, 100 psi', 'velocity'): (
