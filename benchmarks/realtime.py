@@ -4,7 +4,7 @@ Real-time factor and accuracy of the real-time method against RK4 at 1 us (0.5 u
 For the reference and hardware presets at 100, 200, ... 1000 Hz (no load, full amplitude,
 20 cycles from rest): the real-time factor (simulated seconds per wall second, one core) of
 the ``staggered`` method at the preset's real-time step (``realtime_step_s``: 10 us PMN,
-6.25 us Terfenol-D, 5-8 us the hardware sets) with its real-time lump counts, its mean-velocity
+6.25 us Terfenol-D, 6.25-8 us the hardware sets) with its real-time lump counts, its mean-velocity
 error and its peak chamber-pressure error against the reference RK4 at 1 us with the
 preset's own lumps. With entrained air
 (MODEL.md §7.3: the hardware presets) the oil is up to 5x stiffer at pressure, and RK4 at
