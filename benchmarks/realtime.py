@@ -37,11 +37,13 @@ from hybrid_actuator_sim.integrators import RunSpec
 from hybrid_actuator_sim.model import Commands, load_preset
 
 FREQUENCIES = [100.0 * k for k in range(1, 11)]
-# The six reference sets of MODEL.md §4 and the three hardware descriptions (README,
-# "Hardware presets"); the calibrated presets run at their own stable step (see README).
+# The six reference sets of MODEL.md §4 and the three hardware descriptions, the Terfenol-D
+# ones with both amplifiers (README, "Hardware presets"); the calibrated presets run at their
+# own stable step (see README).
 REFERENCE_PRESETS = ['pmn_pt', 'pmn_pt_300v', 'terfenol_51mm_lvc623', 'terfenol_51mm_lvc5050',
                      'terfenol_102mm_lvc623', 'terfenol_102mm_lvc5050', 'pmn_pt_hardware',
-                     'terfenol_51mm_hardware', 'terfenol_102mm_hardware']
+                     'terfenol_51mm_hardware', 'terfenol_102mm_hardware',
+                     'terfenol_51mm_hardware_lvc5050', 'terfenol_102mm_hardware_lvc5050']
 CYCLES = 20
 CACHE = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'rk4_reference.json')
 
