@@ -491,9 +491,9 @@ def _leak(q, G, gain, h, stiffness):
     (slope G) over-passes, f being concave (on a square-root law at h k G = 1, by 21 %). So
     the tangent's solution takes one Newton step on f at the end difference it leaves. On
     the 51 mm hardware set (1/3/1/2, 6.25 us) the tangent alone was 1.55 % slow at 100 Hz,
-    first order in h, and the Newton step makes it +0.12 % (a second step changes nothing
-    printed; the exact solution of the leak alone over the step, sub-cycled, passes more
-    still: -5.11 %. README, "Real-time integration").
+    first order in h, and the Newton step makes it +0.12 % (two more move no point of that
+    set by over 0.01 %; the exact solution of the leak alone over the step, sub-cycled,
+    passes more still: -5.11 %. README, "Real-time integration").
     """
     return fragment(
         '''
