@@ -261,8 +261,8 @@ def test_a_pull_the_floor_cannot_hold_yanks_the_shaft_out_without_making_oil(pre
     assert sim.outputs().shaft_position == pytest.approx(d.stroke)
     # Contents of vapour (D = 0), no less, but for one step: a lump that the repair takes
     # lent oil back from, after its own turn, may be short by a millionth of its oil until
-    # the next step repairs it. That is one step's flow, so it scales with the step: the
-    # hardware presets -7e-7 at 5 us, -1.1e-6 at 8 us (the 102 mm set); the reference sets
-    # exactly 0.
-    assert lowest >= -2e-6
+    # the next step repairs it. That is one step's flow, so the bound scales with the step,
+    # a millionth per 5 us: the hardware preset -7e-7 at 5 us, -1.1e-6 at its 8 us; the
+    # reference sets exactly 0.
+    assert lowest >= -1e-6 * sim.step_s / 5e-6
     assert abs(sim.mass_balance_error) < 1e-9
