@@ -125,12 +125,13 @@ def test_a_bypass_does_not_slow_the_last_millimetres_to_the_far_stop():
     Near the far stop the bypass is solved with the short driven-side lumps.
 
     Started 4 mm short of the far stop at 800 Hz, the 51 mm set's shaft lands after
-    49.4 ms with the method at 1 us. The last lumps are under 9.4 mm there, the implicit
-    pass's range. With the leak taken after that pass, each step it raised the first
-    lump by h beta q / V, the lumps worked against that top, and the pressure the shaft
-    pushed against stood high: the shaft took 74.9 ms at 5 us (+52 %), and P_h peaked at
-    1.33 against 1.18 MPa. Solved with the lumps, the real-time step lands within 5 %
-    and peaks within 2 %.
+    48.5 ms with the method at 1 us. Its two last lumps are then under 11.8 mm long, the
+    implicit pass's range at 6.25 us. With the leak taken after that pass, each step it
+    raised the first lump by h beta q / V, the lumps worked against that top, and the
+    pressure the shaft pushed against stood high: with the set's earlier lumps (1/4/1/2)
+    the shaft took 74.9 ms at 5 us against 49.4 ms (+52 %), and P_h peaked at 1.33
+    against 1.18 MPa. Solved with the lumps, the real-time step lands within 5 % and peaks
+    within 2 % (now 49.9 ms and 1.161 against 1.175 MPa).
     """
     params = load_preset('terfenol_51mm_hardware')
     arrivals, peaks = [], []
