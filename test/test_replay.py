@@ -49,6 +49,10 @@ def recorded(tmp_path_factory):
     probe = Probe('replay_test_probe')
     # The latest sample only: the sim clock can run faster than the probe takes 1 kHz.
     probe.record('joint_states', JointState, qos=LATEST)
+    # Each change is awaited in effect before the next: on a fast host the sim clock runs
+    # several times real time, and two changes 50 ms of sim time apart were otherwise
+    # published within one of the probe's 20 ms polls and applied at the same tick.
+    probe.record('commands', JointState)
 
     def sim_now():
         received = probe.received['joint_states']
@@ -77,11 +81,15 @@ def recorded(tmp_path_factory):
                 for delay, what, value in [*SEQUENCE, (2.2, None, None)]:
                     probe.wait_for(lambda: sim_now() >= start + delay, 60.0,
                                    f'simulation time {start + delay:.2f} s')
+                    applied = len(probe.received['commands'])
                     if what == 'reset':
                         assert probe.call(Trigger, '/hybrid_actuator/reset',
                                           Trigger.Request()).success
                     elif what is not None:
                         probe.publish(what, Float64(data=value))
+                    if what is not None:
+                        probe.wait_for(lambda: len(probe.received['commands']) > applied,
+                                       30.0, f'{what} in effect')
             time.sleep(0.5)
         assert rec.returncode == 0
     finally:
