@@ -11,9 +11,18 @@ of twice the blocked force), the reed-balance pressure of the driving side
 
 It prints both, the real-time error, and the sealed-chamber bound. This is the held
 pressure a blocked force is made of (F = (P_h - P_l) A_o), so its error is the blocked
-force's. Usage::
+force's. ``--frequencies`` drives at other pumping frequencies than 600 Hz: the held
+pressure of a small sealed volume (the retracted stop) follows how the pump's harmonics
+meet its resonance with the lines, so one frequency can hide a large error.
 
-    python benchmarks/stop_equilibrium.py [PRESET ...] [--jobs N]
+``--cross`` splits the error. It adds the converged step on the real-time lumps, from
+rest (against the real-time column: the step's part; against the converged column: the
+lumps' part), and the same from the real-time run's final state. Where that last one
+keeps the real-time pressure while from rest it does not, the converged method has both
+balances, and the real-time step reached the other one. Usage::
+
+    python benchmarks/stop_equilibrium.py [PRESET ...] [--stops far,retracted]
+        [--frequencies 600,550] [--cross] [--jobs N]
 """
 
 import argparse
@@ -22,7 +31,7 @@ import os
 import sys
 
 from hybrid_actuator_sim.analysis.soak import (DRIVE_HZ, STOPS, sealed_chamber_pressure,
-                                               stop_equilibrium)
+                                               stop_balance, stop_equilibrium)
 from hybrid_actuator_sim.integrators import RunSpec
 from hybrid_actuator_sim.model import load_preset
 from hybrid_actuator_sim.model.parameters import preset_names
@@ -31,33 +40,58 @@ CONVERGED = dict(step_s=1e-6, lumps='preset')
 
 
 def _one(job):
-    preset, stop = job
+    preset, stop, frequency_hz, cross = job
     params = load_preset(preset)
     run = RunSpec.of(params, 'staggered')
-    return (preset, stop, run, stop_equilibrium(params, stop),
-            stop_equilibrium(params, stop, **CONVERGED),
-            sealed_chamber_pressure(run.derived, DRIVE_HZ, 1.0, run.derived.P_b))
+    fast, y_end = stop_balance(params, stop, frequency_hz=frequency_hz)
+    split = ()
+    if cross:  # the converged step on the real-time lumps: from rest, from y_end
+        split = tuple(stop_balance(run.params, stop, frequency_hz=frequency_hz, y0=y0,
+                                   **CONVERGED)[0] for y0 in (None, y_end))
+    return (preset, stop, frequency_hz, run, fast,
+            stop_equilibrium(params, stop, frequency_hz=frequency_hz, **CONVERGED),
+            sealed_chamber_pressure(run.derived, frequency_hz, 1.0, run.derived.P_b), split)
+
+
+def _csv(kind):
+    return lambda text: [kind(item) for item in text.split(',') if item]
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     ap.add_argument('presets', nargs='*')
+    ap.add_argument('--stops', type=_csv(str), default=list(STOPS),
+                    help=f'comma-separated, of {", ".join(STOPS)} (default: both)')
+    ap.add_argument('--frequencies', type=_csv(float), default=[DRIVE_HZ],
+                    help=f'pumping frequencies [Hz], comma-separated (default {DRIVE_HZ:g})')
+    ap.add_argument('--cross', action='store_true',
+                    help='split the error into step, lumps and which balance (see above)')
     ap.add_argument('--jobs', type=int, default=os.cpu_count() or 1)
     args = ap.parse_args(argv)
-    jobs = [(p, s) for p in (args.presets or preset_names()) for s in STOPS]
-    print(f'stop equilibrium: mean P_h over the last 1/6 of 1 s at {DRIVE_HZ:g} Hz full drive, '
-          'from the rest pressure; real-time method against 1 us with the preset\'s lumps')
-    print(f'{"preset":34} {"stop":9} {"h [us]":>6} {"lumps":>9} {"real-time":>9} '
-          f'{"converged":>9} {"error":>7} {"sealed":>7}   [MPa]')
+    for stop in args.stops:
+        if stop not in STOPS:
+            ap.error(f'--stops: {stop!r} is not one of {", ".join(STOPS)}')
+    for f in args.frequencies:
+        if not 0.0 < f <= 5000.0:
+            ap.error(f'--frequencies: {f:g} Hz is outside (0, 5000]')
+    jobs = [(p, s, f, args.cross) for p in (args.presets or preset_names())
+            for s in args.stops for f in args.frequencies]
+    print('stop equilibrium: mean P_h over the last 1/6 of 1 s at full drive, from the rest '
+          'pressure; real-time method against 1 us with the preset\'s lumps')
+    print(f'{"preset":34} {"stop":9} {"f [Hz]":>6} {"h [us]":>6} {"lumps":>9} '
+          f'{"real-time":>9} {"converged":>9} {"error":>7} {"sealed":>7}'
+          + (f' {"1us rt-lumps":>12} {"from rt end":>11}' if args.cross else '') + '   [MPa]')
     worst = (0.0, '')
     with ProcessPoolExecutor(args.jobs) as pool:
-        for preset, stop, run, fast, converged, sealed in pool.map(_one, jobs):
+        for preset, stop, f, run, fast, converged, sealed, split in pool.map(_one, jobs):
             error = 100.0 * (fast / converged - 1.0)
             if abs(error) > abs(worst[0]):
-                worst = (error, f'{preset}, {stop} stop')
+                worst = (error, f'{preset}, {stop} stop, {f:g} Hz')
             lumps = '/'.join(str(n) for n in run.derived.layout.lumps)
-            print(f'{preset:34} {stop:9} {run.step_s * 1e6:6g} {lumps:>9} {fast / 1e6:9.4f} '
-                  f'{converged / 1e6:9.4f} {error:+6.2f}% {sealed / 1e6:7.3f}', flush=True)
+            print(f'{preset:34} {stop:9} {f:6g} {run.step_s * 1e6:6g} {lumps:>9} '
+                  f'{fast / 1e6:9.4f} {converged / 1e6:9.4f} {error:+6.2f}% '
+                  f'{sealed / 1e6:7.3f}'
+                  + ''.join(f' {p / 1e6:{w}.4f}' for p, w in zip(split, (12, 11))), flush=True)
     print(f'worst real-time error: {worst[0]:+.2f}% ({worst[1]})')
     return 0
 

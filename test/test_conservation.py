@@ -16,7 +16,7 @@ from hybrid_actuator_sim.model import load_preset
 from hybrid_actuator_sim.model.conservation import oil_content
 from hybrid_actuator_sim.simulator import ActuatorSimulator
 from hybrid_actuator_sim.analysis.soak import (CASES, run_case, sealed_chamber_pressure,
-                                               stepped_load_peak, stop_equilibrium)
+                                               stepped_load_peak, stop_balance, stop_equilibrium)
 from hybrid_actuator_sim.model.derived import derive
 from hybrid_actuator_sim.model.oil import P_ATM
 
@@ -215,6 +215,24 @@ def test_a_bypass_on_the_far_stop_holds_the_converged_pressure(preset):
     real_time = stop_equilibrium(params, 'far', duration_s=0.2)
     converged = stop_equilibrium(params, 'far', step_s=1e-6, lumps='preset', duration_s=0.2)
     assert real_time == pytest.approx(converged, rel=0.01)
+
+
+def test_a_stop_run_started_on_its_balance_stays_there():
+    """
+    ``stop_balance`` can start a parked pump from a state instead of from rest.
+
+    That is how the stop benchmark tells a second balance from a step error: a run
+    started on another run's final state either keeps that balance or leaves it. The
+    pump needs about 0.1 s to fill the driving side from rest, so 12 ms from rest are
+    well below the balance (1.18 against 1.54 MPa on pmn_pt). 12 ms from the state the
+    0.3 s run ended in hold it within the ripple of the window, a few hundredths.
+    """
+    params = load_preset('pmn_pt')
+    balance, end = stop_balance(params, 'far', duration_s=0.3)
+    from_rest, _ = stop_balance(params, 'far', duration_s=0.012)
+    from_end, _ = stop_balance(params, 'far', duration_s=0.012, y0=end)
+    assert from_rest < 0.85 * balance
+    assert from_end == pytest.approx(balance, rel=0.02)
 
 
 def test_the_monitor_sees_oil_that_is_made():

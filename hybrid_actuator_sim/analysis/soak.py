@@ -22,7 +22,7 @@ from ..model.state import initial_state
 from ..simulator import ActuatorSimulator
 
 __all__ = ['CASES', 'run_case', 'rest_equilibrium', 'sealed_chamber_pressure', 'blocked_force',
-           'stepped_load_peak', 'STOPS', 'stop_equilibrium']
+           'stepped_load_peak', 'STOPS', 'stop_balance', 'stop_equilibrium']
 #: The stops a pump can be held against: the far stop, or the retracted stop under a load
 #: twice the blocked force (a small driving-side volume).
 STOPS = ('far', 'retracted')
@@ -274,23 +274,36 @@ def stop_equilibrium(params, stop, step_s=None, lumps='realtime', duration_s=1.0
     other state differs between the two. ``faults`` (a Faults) runs it with §7.4 faults
     set, a worn seal for one.
     """
+    return stop_balance(params, stop, step_s, lumps, duration_s, frequency_hz, faults)[0]
+
+
+def stop_balance(params, stop, step_s=None, lumps='realtime', duration_s=1.0,
+                 frequency_hz=DRIVE_HZ, faults=None, y0=None):
+    """
+    Return :func:`stop_equilibrium`'s pressure [Pa] and the run's final state.
+
+    ``y0`` (a state of the run's layout, its shaft on ``stop``) starts it there instead of
+    at rest: from another run's final state, it shows whether that run's balance is also
+    one of this run's (a parked pump can have more than one).
+    """
     if stop not in STOPS:
         raise ValueError(f'stop = {stop!r}: allowed {", ".join(STOPS)}')
     run = RunSpec.of(params, 'staggered', step_s, lumps)
     d = run.derived
     lay = d.layout
     force = 2.0 * blocked_force(d) if stop == 'retracted' else 0.0
-    y0 = initial_state(d)
-    if stop == 'far':
-        y0[lay.x_L] = d.x_L0 + d.stroke
+    if y0 is None:
+        y0 = initial_state(d)
+        if stop == 'far':
+            y0[lay.x_L] = d.x_L0 + d.stroke
     integ = run.integrator(Commands.make(frequency_hz, 1.0, external_force_n=force),
-                           y0=y0[None, :])
+                           y0=np.asarray(y0, dtype=float)[None, :])
     if faults is not None:
         integ.set_faults(faults)
     every = max(1, int(round(1e-5 / run.step_s)))
     _, y = integ.advance(duration_s, record_every=every)
     P_h = y[:, 0, lay.P_h]
-    return float(P_h[-max(1, len(P_h) // 6):].mean())
+    return float(P_h[-max(1, len(P_h) // 6):].mean()), y[-1, 0].copy()
 
 
 def _event_bound(sim, commands):
