@@ -21,7 +21,10 @@ the recorded MCAP and print:
   the clock origin each dropped tick moves on (``delivery_latency_ms``);
 - messages recorded against those published (the node's count at exit) from the
   recorder's first tick on: state topics are volatile, so ticks before the recorder
-  matched are not its loss; ``commands`` is transient-local and complete.
+  matched are not its loss; ``commands`` is transient-local and complete;
+- the host's speed just before and after the run: pmn_pt's bare tick in this process
+  (600 Hz, the 20 kHz trace, best of 5 x 40 ticks). On these shared machines it moves by
+  a factor of two within minutes, so a run's figures say little without it.
 
 Usage::
 
@@ -52,13 +55,30 @@ os.environ.setdefault('ROS_DOMAIN_ID', str(150 + os.getpid() % 50))
 from ros_helpers import BIN, REPO, closing_counts, ros_env, stop  # noqa: E402
 
 from hybrid_actuator_sim.logs.reader import read_messages  # noqa: E402
+from hybrid_actuator_sim.model import load_preset  # noqa: E402
 from hybrid_actuator_sim.model.parameters import preset_names  # noqa: E402
+from hybrid_actuator_sim.simulator import ActuatorSimulator  # noqa: E402
 
 SEQUENCE = '[0.02, 0.045, 0.01, 0.03, 0.05, 0.015, 0.04, 0.025, 0.055, 0.01, 0.035, 0.02]'
 DWELL_S = 5.0
 TICK_S = 1e-3  # every shipped config publishes at 1 kHz
 STATE_TOPICS = ('/joint_states', '/valves', '/commands', '/pressure/chamber',
                 '/pressure/manifold', '/pressure/return', '/pressure/accumulator', '/trace')
+
+
+def host_tick_ms(rounds=5, ticks=40):
+    """Return pmn_pt's bare 1 ms tick [ms] here: the host's speed now (best of rounds)."""
+    sim = ActuatorSimulator(load_preset('pmn_pt'), trace_rate_hz=20000.0)
+    sim.apply_commands(frequency_hz=600.0, amplitude=1.0)
+    for _ in range(20):
+        sim.tick()
+    best = math.inf
+    for _ in range(rounds):
+        tic = time.perf_counter()
+        for _ in range(ticks):
+            sim.tick()
+        best = min(best, (time.perf_counter() - tic) / ticks)
+    return best * 1e3
 
 
 def _start(cmd, log):
@@ -237,11 +257,15 @@ def main():
             for config, preset in runs:
                 label = os.path.basename(config) + (f' preset:={preset}' if preset else '')
                 extra = [f'preset:={preset}'] if preset else []
+                before = host_tick_ms()
                 mcap, node_log, cpu = run(
                     config, args.duration, folder,
                     [a for p in extra + args.node_params for a in ('-p', p)],
                     name=preset, writer=args.log)
+                after = host_tick_ms()
                 print(f'{label}: cores used: {cpu}')
+                print(f'  host: pmn_pt\'s bare tick {before:.3f} ms before the run, '
+                      f'{after:.3f} ms after')
                 try:
                     lines = analyse(mcap, node_log, mono_to_real, args.log)
                 except Exception as exc:  # one unreadable run must not end the others
