@@ -5,8 +5,10 @@ For the reference and hardware presets at 100, 200, ... 1000 Hz (no load, full a
 20 cycles from rest): the real-time factor (simulated seconds per wall second, one core) of
 the ``staggered`` method at the preset's real-time step (``realtime_step_s``: 10 us PMN,
 6.25 us Terfenol-D, 6.25-8 us the hardware sets) with its real-time lump counts, its mean-velocity
-error and its peak chamber-pressure error against the reference RK4 at 1 us with the
-preset's own lumps. With entrained air
+error and its peak chamber-pressure errors against the reference RK4 at 1 us with the
+preset's own lumps: over the run, which from rest is mostly the first strokes' spike, and
+over its last half, the steady cycle's (``steady_peak_chamber_pressure_pa`` of the sweep).
+With entrained air
 (MODEL.md §7.3: the hardware presets) the oil is up to 5x stiffer at pressure, and RK4 at
 1 us diverges on the short lumps: the reference runs at 0.5 us there (``rk4_step_s``).
 
@@ -74,7 +76,7 @@ def reference_key(params):
 
 
 def reference(presets, refresh):
-    """Return {preset: {f: (mean velocity, peak P_ch)}} from RK4 (cached by key)."""
+    """Return {preset: {f: (mean velocity, peak P_ch, steady peak P_ch)}} from RK4 (cached)."""
     cache = {}
     if os.path.exists(CACHE) and not refresh:
         with open(CACHE, encoding='utf-8') as fh:
@@ -93,7 +95,9 @@ def reference(presets, refresh):
         rows = run_sweep(params, FREQUENCIES, cycles=CYCLES, method='rk4',
                          step_s=rk4_step_s(params), preset=name)
         results[name] = {str(r['frequency_hz']): [r['mean_velocity_m_s'],
-                                                  r['peak_chamber_pressure_pa']] for r in rows}
+                                                  r['peak_chamber_pressure_pa'],
+                                                  r['steady_peak_chamber_pressure_pa']]
+                         for r in rows}
         _store(key, name, results[name])
     return results
 
@@ -113,7 +117,7 @@ def _store(key, name, figures):
 
 
 def fast_run(run, f):
-    """Return (mean velocity, peak P_ch, real-time factor) of one staggered run."""
+    """Return (mean velocity, peak P_ch, its last half's, real-time factor) of a staggered run."""
     d = run.derived
     lay = d.layout
     integ = run.integrator(Commands.make(f, 1.0))
@@ -122,7 +126,9 @@ def fast_run(run, f):
     t, y = integ.advance(duration, record_every=1)
     wall = time.perf_counter() - tic
     v = mean_velocity(np.r_[0.0, t], np.r_[d.x_L0, y[:, 0, lay.x_L]])
-    return v, float(y[:, 0, lay.P_ch].max()), duration / wall
+    P_ch = y[:, 0, lay.P_ch]
+    steady = P_ch[len(P_ch) // 2 - 1:]  # the sweep's last half: steps k >= n // 2
+    return v, float(P_ch.max()), float(steady.max()), duration / wall
 
 
 def pure_speed(run, f, duration=0.1, repeats=3):
@@ -156,29 +162,33 @@ def main(argv=None):
           'recording every step; RTF bare: best of 3 runs without recording (what the node '
           'pays)')
     print(f'{"preset":24} {"h [us]":>6} {"lumps":>9} {"f [Hz]":>6} {"RTF rec":>7} {"RTF bare":>8} '
-          f'{"v_ref [mm/s]":>12} {"v err":>7} {"P_ch err":>8}')
-    worst = {'rtf': (np.inf, ''), 'v': (0.0, ''), 'p': (0.0, '')}
+          f'{"v_ref [mm/s]":>12} {"v err":>7} {"P_ch err":>8} {"steady":>7}')
+    worst = {'rtf': (np.inf, ''), 'v': (0.0, ''), 'p': (0.0, ''), 'ps': (0.0, '')}
     for name in presets:
         run = RunSpec.of(load_preset(name), 'staggered', args.step)
         step = run.step_s
         lump_text = '/'.join(str(v) for v in run.derived.layout.lumps)
         for f in FREQUENCIES:
-            v_ref, p_ref = ref[name][str(f)]
-            v, p, rtf = fast_run(run, f)
+            v_ref, p_ref, ps_ref = ref[name][str(f)]
+            v, p, ps, rtf = fast_run(run, f)
             bare = pure_speed(run, f)
-            ev, ep = 100 * (v / v_ref - 1), 100 * (p / p_ref - 1)
+            ev, ep, eps = 100 * (v / v_ref - 1), 100 * (p / p_ref - 1), 100 * (ps / ps_ref - 1)
             where = f'{name} {f:g} Hz'
             print(f'{name:24} {1e6 * step:6g} {lump_text:>9} {f:6g} {rtf:7.2f} {bare:8.2f} '
-                  f'{1e3 * v_ref:12.2f} {ev:+6.2f}% {ep:+7.2f}%')
+                  f'{1e3 * v_ref:12.2f} {ev:+6.2f}% {ep:+7.2f}% {eps:+6.2f}%')
             if bare < worst['rtf'][0]:
                 worst['rtf'] = (bare, where)
             if abs(ev) > abs(worst['v'][0]):
                 worst['v'] = (ev, where)
             if abs(ep) > abs(worst['p'][0]):
                 worst['p'] = (ep, where)
+            if abs(eps) > abs(worst['ps'][0]):
+                worst['ps'] = (eps, where)
     print(f'worst real-time factor (no recording): {worst["rtf"][0]:.2f} ({worst["rtf"][1]})')
     print(f'worst mean-velocity error: {worst["v"][0]:+.2f}% ({worst["v"][1]})')
     print(f'worst peak chamber-pressure error: {worst["p"][0]:+.2f}% ({worst["p"][1]})')
+    print(f'worst steady peak chamber-pressure error (last half): {worst["ps"][0]:+.2f}% '
+          f'({worst["ps"][1]})')
     return 0
 
 

@@ -8,8 +8,10 @@ import pytest
 
 from hybrid_actuator_sim.analysis import (CSV_COLUMNS, blocked_force, load_line, max_power,
                                           mean_velocity, run_sweep, steady_velocity)
+from hybrid_actuator_sim.analysis.soak import sealed_chamber_pressure
 from hybrid_actuator_sim.cli import sweep as sweep_cli
-from hybrid_actuator_sim.model import load_preset
+from hybrid_actuator_sim.integrators import RunSpec
+from hybrid_actuator_sim.model import Commands, load_preset
 
 from conftest import ONE_LUMP
 
@@ -43,6 +45,30 @@ def test_staggered_sweep_runs_case_by_case(small):
     ref = run_sweep(small, [500.0, 1000.0], **FAST)
     for r, q in zip(rows, ref):
         assert r['mean_velocity_m_s'] == pytest.approx(q['mean_velocity_m_s'], rel=0.03)
+
+
+def test_the_steady_peak_is_the_last_halfs():
+    """
+    The steady peak chamber pressure is the largest P_ch of the run's last half.
+
+    From rest the first strokes push the line's oil from standstill, and the chamber spikes
+    above the cycle that follows; the steady peak leaves them out. Checked against the same
+    run made directly, every step recorded: the sweep's last half is its steps k >= n // 2
+    (1.451 MPa on pmn_pt at 600 Hz, against 1.480 over the run). Mid-stroke the discharge
+    reed opens below the sealed-chamber pressure (2.09 MPa), so the steady peak is below it.
+    """
+    params = load_preset('pmn_pt')
+    row = run_sweep(params, [600.0], cycles=10, method='staggered', step_s=5e-6)[0]
+    run = RunSpec.of(params, 'staggered', 5e-6)
+    n = round(10 / 600.0 / 5e-6)
+    _, y = run.integrator(Commands.make(600.0, 1.0)).advance(n * 5e-6, record_every=1)
+    P_ch = y[:, 0, run.derived.layout.P_ch]
+    assert len(P_ch) == n
+    assert row['peak_chamber_pressure_pa'] == pytest.approx(P_ch.max(), rel=1e-12)
+    steady = row['steady_peak_chamber_pressure_pa']
+    assert steady == pytest.approx(P_ch[n // 2 - 1:].max(), rel=1e-12)
+    assert steady < row['peak_chamber_pressure_pa']
+    assert steady < sealed_chamber_pressure(run.derived, 600.0, 1.0, run.derived.P_b)
 
 
 def test_line_fits_are_exact_on_lines():

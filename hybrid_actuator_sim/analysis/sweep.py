@@ -3,7 +3,9 @@ Frequency and load sweeps: many independent runs from rest, as one vectorised ba
 
 Each case (frequency f, hung load m_L) runs ``cycles`` pumping cycles from the rest state;
 its figures are the mean velocity (slope over the whole run), the steady velocity (slope
-over the last half), the output flow, and the peak chamber and manifold pressures. The cases
+over the last half), the output flow, the peak chamber and manifold pressures, and the
+steady peak chamber pressure (over the last half: from rest the first strokes, against a
+line still at rest, spike above the cycle that follows). The cases
 share one state array of shape (n_cases, n_states): a step costs about as much for ten cases
 as for one, so a sweep is far cheaper as a batch than case by case. Cases are ordered by
 duration and leave the batch when they finish. An engine with several workers (see
@@ -27,7 +29,8 @@ __all__ = ['CSV_COLUMNS', 'SweepTask', 'run_sweep', 'run_sweep_task', 'sweep_cas
 #: Columns of a sweep row, in CSV order.
 CSV_COLUMNS = ('preset', 'frequency_hz', 'load_kg', 'amplitude', 'cycles', 'method', 'step_s',
                'mean_velocity_m_s', 'steady_velocity_m_s', 'flow_m3_s',
-               'peak_chamber_pressure_pa', 'peak_manifold_pressure_pa', 'status', 'wall_s')
+               'peak_chamber_pressure_pa', 'steady_peak_chamber_pressure_pa',
+               'peak_manifold_pressure_pa', 'status', 'wall_s')
 
 _CHUNK_STEPS = 2000  # steps per recorded block (bounds memory; one progress call each)
 
@@ -186,6 +189,7 @@ def _run_batch(run, cases, amplitude, cycles, preset, progress=None):
     full.add([0.0], y0[None, :, lay.x_L])
     half.add([0.0], y0[None, :, lay.x_L], (half_step == 0)[None, :])
     peak_ch = y0[:, lay.P_ch].copy()
+    peak_ch_half = np.where(half_step == 0, y0[:, lay.P_ch], -np.inf)
     peak_h = y0[:, lay.P_h].copy()
     rows = []
     wall_share = np.zeros(n)
@@ -196,10 +200,13 @@ def _run_batch(run, cases, amplitude, cycles, preset, progress=None):
         t, y = integ.advance(steps * integ.h, record_every=1)
         k = first_step + np.arange(len(t))
         x = y[:, :, lay.x_L]
+        in_half = k[:, None] >= half_step[None, :]
         full.add(t, x)
-        half.add(t, x, k[:, None] >= half_step[None, :])
+        half.add(t, x, in_half)
         if len(t):
             np.maximum(peak_ch, y[:, :, lay.P_ch].max(axis=0), out=peak_ch)
+            np.maximum(peak_ch_half, np.where(in_half, y[:, :, lay.P_ch], -np.inf).max(axis=0),
+                       out=peak_ch_half)
             np.maximum(peak_h, y[:, :, lay.P_h].max(axis=0), out=peak_h)
         toc = time.perf_counter()
         wall_share += (toc - tic) / len(f)
@@ -221,6 +228,7 @@ def _run_batch(run, cases, amplitude, cycles, preset, progress=None):
                 'steady_velocity_m_s': float(v_half[i]) if ok else nan,
                 'flow_m3_s': float(d.A_o * v_full[i]) if ok else nan,
                 'peak_chamber_pressure_pa': float(peak_ch[i]) if ok else nan,
+                'steady_peak_chamber_pressure_pa': float(peak_ch_half[i]) if ok else nan,
                 'peak_manifold_pressure_pa': float(peak_h[i]) if ok else nan,
                 'status': 'ok' if ok else integ.message,
                 'wall_s': float(wall_share[i]),
@@ -228,6 +236,7 @@ def _run_batch(run, cases, amplitude, cycles, preset, progress=None):
         keep = ~done
         f, m, end_step, half_step = f[keep], m[keep], end_step[keep], half_step[keep]
         peak_ch, peak_h, wall_share = peak_ch[keep], peak_h[keep], wall_share[keep]
+        peak_ch_half = peak_ch_half[keep]
         full.select(keep)
         half.select(keep)
         if len(f):

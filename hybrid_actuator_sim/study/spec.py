@@ -49,6 +49,7 @@ METRICS = {
     'mean_velocity': ('mean_velocity_m_s', 'm/s', 1e3, 'mm/s'),
     'steady_velocity': ('steady_velocity_m_s', 'm/s', 1e3, 'mm/s'),
     'peak_chamber_pressure': ('peak_chamber_pressure_pa', 'Pa', 1e-6, 'MPa'),
+    'steady_peak_chamber_pressure': ('steady_peak_chamber_pressure_pa', 'Pa', 1e-6, 'MPa'),
     'peak_manifold_pressure': ('peak_manifold_pressure_pa', 'Pa', 1e-6, 'MPa'),
     'blocked_force': ('blocked_force_n', 'N', 1.0, 'N'),
 }
