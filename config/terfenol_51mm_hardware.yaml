@@ -15,8 +15,8 @@
     integrator:
       method: staggered       # 'staggered' (real time) or 'rk4' (reference, ~400x slower)
       step: 0.0               # s; 0: the preset's real-time step (6.25 us here: the aerated oil)
-                              # (a slow host: 8.0e-6 costs 20 % less, its chamber peaks up to 9.5 % off;
-                              # README, "Known gaps")
+                              # (a slow host: 8.0e-6 costs 20 % less, its chamber
+                              # peaks up to 9.5 % off; README, "Known gaps")
       lumps: realtime         # 'realtime' (what the step affords) or 'preset'
     trace:
       rate: 20000.0           # Hz, high-rate trace topic; 0 turns it off
