@@ -32,6 +32,7 @@ import sys
 
 from hybrid_actuator_sim.analysis.soak import (DRIVE_HZ, STOPS, sealed_chamber_pressure,
                                                stop_balance, stop_equilibrium)
+from hybrid_actuator_sim.cli.common import float_list
 from hybrid_actuator_sim.integrators import RunSpec
 from hybrid_actuator_sim.model import load_preset
 from hybrid_actuator_sim.model.parameters import preset_names
@@ -53,17 +54,15 @@ def _one(job):
             sealed_chamber_pressure(run.derived, frequency_hz, 1.0, run.derived.P_b), split)
 
 
-def _csv(kind):
-    return lambda text: [kind(item) for item in text.split(',') if item]
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     ap.add_argument('presets', nargs='*')
-    ap.add_argument('--stops', type=_csv(str), default=list(STOPS),
+    ap.add_argument('--stops', type=lambda text: [s for s in text.split(',') if s],
+                    default=list(STOPS),
                     help=f'comma-separated, of {", ".join(STOPS)} (default: both)')
-    ap.add_argument('--frequencies', type=_csv(float), default=[DRIVE_HZ],
-                    help=f'pumping frequencies [Hz], comma-separated (default {DRIVE_HZ:g})')
+    ap.add_argument('--frequencies', type=float_list, default=[DRIVE_HZ],
+                    help='pumping frequencies [Hz], a,b,c or start:stop:step '
+                    f'(default {DRIVE_HZ:g})')
     ap.add_argument('--cross', action='store_true',
                     help='split the error into step, lumps and which balance (see above)')
     ap.add_argument('--jobs', type=int, default=os.cpu_count() or 1)
