@@ -19,7 +19,13 @@ meet its resonance with the lines, so one frequency can hide a large error.
 rest (against the real-time column: the step's part; against the converged column: the
 lumps' part), and the same from the real-time run's final state. Where that last one
 keeps the real-time pressure while from rest it does not, the converged method has both
-balances, and the real-time step reached the other one. Usage::
+balances, and the real-time step reached the other one.
+
+A run whose discharge reed stays shut over its last cycles is trapped (``*`` after its
+pressure): its driving side holds its own oil, and any pressure above the chamber's peak
+is a balance, so its held pressure is what the approach left (docs/CONSERVATION.md, "A
+trapped balance"). Where the converged run is trapped the error compares the chamber
+peaks instead (``edge``), the lowest of those balances and the pump's own. Usage::
 
     python benchmarks/stop_equilibrium.py [PRESET ...] [--stops far,retracted]
         [--frequencies 600,550] [--cross] [--jobs N]
@@ -31,7 +37,7 @@ import os
 import sys
 
 from hybrid_actuator_sim.analysis.soak import (DRIVE_HZ, STOPS, sealed_chamber_pressure,
-                                               stop_balance, stop_equilibrium)
+                                               stop_balance)
 from hybrid_actuator_sim.cli.common import float_list
 from hybrid_actuator_sim.integrators import RunSpec
 from hybrid_actuator_sim.model import load_preset
@@ -44,13 +50,13 @@ def _one(job):
     preset, stop, frequency_hz, cross = job
     params = load_preset(preset)
     run = RunSpec.of(params, 'staggered')
-    fast, y_end = stop_balance(params, stop, frequency_hz=frequency_hz)
+    fast = stop_balance(params, stop, frequency_hz=frequency_hz)
     split = ()
-    if cross:  # the converged step on the real-time lumps: from rest, from y_end
+    if cross:  # the converged step on the real-time lumps: from rest, from fast's end
         split = tuple(stop_balance(run.params, stop, frequency_hz=frequency_hz, y0=y0,
-                                   **CONVERGED)[0] for y0 in (None, y_end))
+                                   **CONVERGED).pressure_pa for y0 in (None, fast.state))
     return (preset, stop, frequency_hz, run, fast,
-            stop_equilibrium(params, stop, frequency_hz=frequency_hz, **CONVERGED),
+            stop_balance(params, stop, frequency_hz=frequency_hz, **CONVERGED),
             sealed_chamber_pressure(run.derived, frequency_hz, 1.0, run.derived.P_b), split)
 
 
@@ -78,18 +84,23 @@ def main(argv=None):
     print('stop equilibrium: mean P_h over the last 1/6 of 1 s at full drive, from the rest '
           'pressure; real-time method against 1 us with the preset\'s lumps')
     print(f'{"preset":34} {"stop":9} {"f [Hz]":>6} {"h [us]":>6} {"lumps":>9} '
-          f'{"real-time":>9} {"converged":>9} {"error":>7} {"sealed":>7}'
+          f'{"real-time":>10} {"converged":>10} {"error":>12} {"sealed":>7} '
+          f'{"P_ch peak rt / conv":>19}'
           + (f' {"1us rt-lumps":>12} {"from rt end":>11}' if args.cross else '') + '   [MPa]')
     worst = (0.0, '')
     with ProcessPoolExecutor(args.jobs) as pool:
         for preset, stop, f, run, fast, converged, sealed, split in pool.map(_one, jobs):
-            error = 100.0 * (fast / converged - 1.0)
+            edge = converged.trapped
+            error = 100.0 * ((fast.chamber_peak_pa / converged.chamber_peak_pa) if edge else
+                             (fast.pressure_pa / converged.pressure_pa)) - 100.0
             if abs(error) > abs(worst[0]):
                 worst = (error, f'{preset}, {stop} stop, {f:g} Hz')
             lumps = '/'.join(str(n) for n in run.derived.layout.lumps)
             print(f'{preset:34} {stop:9} {f:6g} {run.step_s * 1e6:6g} {lumps:>9} '
-                  f'{fast / 1e6:9.4f} {converged / 1e6:9.4f} {error:+6.2f}% '
-                  f'{sealed / 1e6:7.3f}'
+                  + ''.join(f'{b.pressure_pa / 1e6:10.4f}{"*" if b.trapped else " "}'
+                            for b in (fast, converged))
+                  + f'{error:+6.2f}%{" edge" if edge else "     "} {sealed / 1e6:7.3f} '
+                  f'{fast.chamber_peak_pa / 1e6:9.4f} {converged.chamber_peak_pa / 1e6:9.4f}'
                   + ''.join(f' {p / 1e6:{w}.4f}' for p, w in zip(split, (12, 11))), flush=True)
     print(f'worst real-time error: {worst[0]:+.2f}% ({worst[1]})')
     return 0

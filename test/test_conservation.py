@@ -12,6 +12,7 @@ import math
 import numpy as np
 import pytest
 
+from hybrid_actuator_sim.integrators import RunSpec
 from hybrid_actuator_sim.model import load_preset
 from hybrid_actuator_sim.model.conservation import oil_content
 from hybrid_actuator_sim.simulator import ActuatorSimulator
@@ -19,6 +20,7 @@ from hybrid_actuator_sim.analysis.soak import (CASES, run_case, sealed_chamber_p
                                                stepped_load_peak, stop_balance, stop_equilibrium)
 from hybrid_actuator_sim.model.derived import derive
 from hybrid_actuator_sim.model.oil import P_ATM
+from hybrid_actuator_sim.model.state import initial_state
 
 from conftest import map_in_processes
 
@@ -228,11 +230,44 @@ def test_a_stop_run_started_on_its_balance_stays_there():
     0.3 s run ended in hold it within the ripple of the window, a few hundredths.
     """
     params = load_preset('pmn_pt')
-    balance, end = stop_balance(params, 'far', duration_s=0.3)
-    from_rest, _ = stop_balance(params, 'far', duration_s=0.012)
-    from_end, _ = stop_balance(params, 'far', duration_s=0.012, y0=end)
+    balance, end = stop_balance(params, 'far', duration_s=0.3)[:2]
+    from_rest = stop_balance(params, 'far', duration_s=0.012).pressure_pa
+    from_end = stop_balance(params, 'far', duration_s=0.012, y0=end).pressure_pa
     assert from_rest < 0.85 * balance
     assert from_end == pytest.approx(balance, rel=0.02)
+
+
+def test_a_trapped_driving_side_holds_any_pressure_above_the_chamber_peak():
+    """
+    With the discharge reed shut, a parked pump's held pressure is what its approach left.
+
+    pmn_pt_hardware has no bypass past the piston. On the far stop at 500 Hz, full drive,
+    start the driving side and the discharge lines at k P_sealed (k = 1.05, 1.10), above
+    any pressure the chamber reaches (the sealed-chamber pressure bounds it). The reed's
+    command (P_ch - P_port1) / P_open is then negative all cycle, so the reed stays shut,
+    no oil reaches the driving side, and the parked shaft cannot change its volume: its
+    content, and so P_h, stay as they started, to round-off. Each start is a balance. From
+    rest the pump fills the driving side until the reed stops opening: there it holds a
+    pressure at or just above the chamber's peak (the lowest balance, the pump's own),
+    below the bound. docs/CONSERVATION.md, "A trapped balance".
+    """
+    params = load_preset('pmn_pt_hardware')
+    d = RunSpec.of(params, 'staggered').derived  # the real-time lumps stop_balance runs
+    lay = d.layout
+    sealed = sealed_chamber_pressure(d, 500.0, 1.0, d.P_b)
+    for k in (1.05, 1.10):
+        y0 = initial_state(d)
+        y0[lay.x_L] = d.x_L0 + d.stroke
+        for volume in (lay.P['port'], lay.P['tube'], lay.P['exit'], lay.P_h):
+            y0[volume] = k * sealed
+        held = stop_balance(params, 'far', duration_s=0.2, frequency_hz=500.0, y0=y0)
+        assert held.trapped
+        assert held.pressure_pa == pytest.approx(k * sealed, rel=1e-9)
+        assert held.state[lay.P_h] == pytest.approx(k * sealed, rel=1e-9)
+        assert held.chamber_peak_pa < sealed
+    from_rest = stop_balance(params, 'far', duration_s=0.2, frequency_hz=500.0)
+    assert from_rest.trapped
+    assert from_rest.chamber_peak_pa <= from_rest.pressure_pa * (1.0 + 1e-3) < sealed
 
 
 def test_the_monitor_sees_oil_that_is_made():

@@ -10,6 +10,7 @@ side against :func:`sealed_chamber_pressure`, and the pump piston's drift. Used 
 
 import math
 import time
+from typing import NamedTuple
 
 import numpy as np
 from scipy.integrate import quad
@@ -22,7 +23,7 @@ from ..model.state import initial_state
 from ..simulator import ActuatorSimulator
 
 __all__ = ['CASES', 'run_case', 'rest_equilibrium', 'sealed_chamber_pressure', 'blocked_force',
-           'stepped_load_peak', 'STOPS', 'stop_balance', 'stop_equilibrium']
+           'stepped_load_peak', 'STOPS', 'StopBalance', 'stop_balance', 'stop_equilibrium']
 #: The stops a pump can be held against: the far stop, or the retracted stop under a load
 #: twice the blocked force (a small driving-side volume).
 STOPS = ('far', 'retracted')
@@ -274,17 +275,39 @@ def stop_equilibrium(params, stop, step_s=None, lumps='realtime', duration_s=1.0
     other state differs between the two. ``faults`` (a Faults) runs it with §7.4 faults
     set, a worn seal for one.
     """
-    return stop_balance(params, stop, step_s, lumps, duration_s, frequency_hz, faults)[0]
+    return stop_balance(params, stop, step_s, lumps, duration_s, frequency_hz,
+                        faults).pressure_pa
+
+
+class StopBalance(NamedTuple):
+    """What :func:`stop_balance` returns: a parked pump's held pressure and how it holds it."""
+
+    pressure_pa: float  # mean P_h over the last sixth of the run [Pa]
+    state: np.ndarray  # the run's final state
+    chamber_peak_pa: float  # highest P_ch over the last PARKED_CYCLES cycles [Pa]
+    trapped: bool  # the discharge reed stayed shut (at or below r_min) over those cycles
+
+
+#: Drive cycles at the end of a stop run that are recorded every step for its chamber peak.
+PARKED_CYCLES = 2
 
 
 def stop_balance(params, stop, step_s=None, lumps='realtime', duration_s=1.0,
                  frequency_hz=DRIVE_HZ, faults=None, y0=None):
     """
-    Return :func:`stop_equilibrium`'s pressure [Pa] and the run's final state.
+    Return :func:`stop_equilibrium`'s pressure, the final state and the chamber's peak.
 
     ``y0`` (a state of the run's layout, its shaft on ``stop``) starts it there instead of
     at rest: from another run's final state, it shows whether that run's balance is also
-    one of this run's (a parked pump can have more than one).
+    one of this run's (a parked pump can have more than one). The last
+    :data:`PARKED_CYCLES` drive cycles are recorded every step, for the chamber's peak and
+    whether the discharge reed opened (a :class:`StopBalance`).
+
+    A trapped run's driving side holds its own oil: no flow reaches it through the shut
+    reed, and a bypass past the piston would bleed it until the reed opened again. So any
+    P_h above the chamber's peak holds unchanged, and the held pressure is what the
+    approach left; only the chamber's peak, the lowest of those balances, is the pump's
+    (docs/CONSERVATION.md, "A trapped balance").
     """
     if stop not in STOPS:
         raise ValueError(f'stop = {stop!r}: allowed {", ".join(STOPS)}')
@@ -301,9 +324,13 @@ def stop_balance(params, stop, step_s=None, lumps='realtime', duration_s=1.0,
     if faults is not None:
         integ.set_faults(faults)
     every = max(1, int(round(1e-5 / run.step_s)))
-    _, y = integ.advance(duration_s, record_every=every)
-    P_h = y[:, 0, lay.P_h]
-    return float(P_h[-max(1, len(P_h) // 6):].mean()), y[-1, 0].copy()
+    tail_s = min(PARKED_CYCLES / frequency_hz, duration_s / 6.0)
+    _, y = integ.advance(duration_s - tail_s, record_every=every)
+    _, tail = integ.advance(tail_s, record_every=1)
+    P_h = np.concatenate([y[:, 0, lay.P_h], tail[::every, 0, lay.P_h]])
+    return StopBalance(float(P_h[-max(1, len(P_h) // 6):].mean()), tail[-1, 0].copy(),
+                       float(tail[:, 0, lay.P_ch].max()),
+                       bool(tail[:, 0, lay.r_out].max() <= d.r_min))
 
 
 def _event_bound(sim, commands):
