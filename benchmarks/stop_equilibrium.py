@@ -21,11 +21,13 @@ lumps' part), and the same from the real-time run's final state. Where that last
 keeps the real-time pressure while from rest it does not, the converged method has both
 balances, and the real-time step reached the other one.
 
-A run whose discharge reed stays shut over its last cycles is trapped (``*`` after its
-pressure): its driving side holds its own oil, and any pressure above the chamber's peak
-is a balance, so its held pressure is what the approach left (docs/CONSERVATION.md, "A
-trapped balance"). Where the converged run is trapped the error compares the chamber
-peaks instead (``edge``), the lowest of those balances and the pump's own. Usage::
+The ``shut`` column names the reeds that stayed shut over each run's last two cycles
+(``d`` discharge, ``i`` intake; real-time / converged). With the discharge reed shut the
+run is trapped: its driving side holds its own oil, and any pressure above the chamber's
+peak is a balance, so its held pressure is what the approach left (docs/CONSERVATION.md,
+"A trapped balance"). Where the converged run is trapped the error compares the chamber
+peaks instead (``edge``), the lowest of those balances and the pump's own. With the
+intake shut the pump side's oil is fixed, and its balance is that content's. Usage::
 
     python benchmarks/stop_equilibrium.py [PRESET ...] [--stops far,retracted]
         [--frequencies 600,550] [--cross] [--jobs N]
@@ -60,6 +62,12 @@ def _one(job):
             sealed_chamber_pressure(run.derived, frequency_hz, 1.0, run.derived.P_b), split)
 
 
+def _shut(balance):
+    """Return which reeds stayed shut: d (discharge), i (intake), both, or '-' (neither)."""
+    return (('d' if balance.trapped else '') + ('i' if balance.intake_shut else '')
+            or '-').rjust(2)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     ap.add_argument('presets', nargs='*')
@@ -84,7 +92,7 @@ def main(argv=None):
     print('stop equilibrium: mean P_h over the last 1/6 of 1 s at full drive, from the rest '
           'pressure; real-time method against 1 us with the preset\'s lumps')
     print(f'{"preset":34} {"stop":9} {"f [Hz]":>6} {"h [us]":>6} {"lumps":>9} '
-          f'{"real-time":>10} {"converged":>10} {"error":>12} {"sealed":>7} '
+          f'{"real-time":>9} {"converged":>9} {"shut":>5} {"error":>12} {"sealed":>7} '
           f'{"P_ch peak rt / conv":>19}'
           + (f' {"1us rt-lumps":>12} {"from rt end":>11}' if args.cross else '') + '   [MPa]')
     worst = (0.0, '')
@@ -97,9 +105,9 @@ def main(argv=None):
                 worst = (error, f'{preset}, {stop} stop, {f:g} Hz')
             lumps = '/'.join(str(n) for n in run.derived.layout.lumps)
             print(f'{preset:34} {stop:9} {f:6g} {run.step_s * 1e6:6g} {lumps:>9} '
-                  + ''.join(f'{b.pressure_pa / 1e6:10.4f}{"*" if b.trapped else " "}'
-                            for b in (fast, converged))
-                  + f'{error:+6.2f}%{" edge" if edge else "     "} {sealed / 1e6:7.3f} '
+                  f'{fast.pressure_pa / 1e6:9.4f} {converged.pressure_pa / 1e6:9.4f} '
+                  f'{_shut(fast)}/{_shut(converged)} '
+                  f'{error:+6.2f}%{" edge" if edge else "     "} {sealed / 1e6:7.3f} '
                   f'{fast.chamber_peak_pa / 1e6:9.4f} {converged.chamber_peak_pa / 1e6:9.4f}'
                   + ''.join(f' {p / 1e6:{w}.4f}' for p, w in zip(split, (12, 11))), flush=True)
     print(f'worst real-time error: {worst[0]:+.2f}% ({worst[1]})')

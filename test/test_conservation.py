@@ -13,11 +13,12 @@ import numpy as np
 import pytest
 
 from hybrid_actuator_sim.integrators import RunSpec
-from hybrid_actuator_sim.model import load_preset
-from hybrid_actuator_sim.model.conservation import oil_content
+from hybrid_actuator_sim.model import Commands, load_preset
+from hybrid_actuator_sim.model.conservation import oil_content, pump_side_content
 from hybrid_actuator_sim.simulator import ActuatorSimulator
-from hybrid_actuator_sim.analysis.soak import (CASES, run_case, sealed_chamber_pressure,
-                                               stepped_load_peak, stop_balance, stop_equilibrium)
+from hybrid_actuator_sim.analysis.soak import (CASES, DRIVE_HZ, run_case,
+                                               sealed_chamber_pressure, stepped_load_peak,
+                                               stop_balance, stop_equilibrium)
 from hybrid_actuator_sim.model.derived import derive
 from hybrid_actuator_sim.model.oil import P_ATM
 from hybrid_actuator_sim.model.state import initial_state
@@ -268,6 +269,39 @@ def test_a_trapped_driving_side_holds_any_pressure_above_the_chamber_peak():
     from_rest = stop_balance(params, 'far', duration_s=0.2, frequency_hz=500.0)
     assert from_rest.trapped
     assert from_rest.chamber_peak_pa <= from_rest.pressure_pa * (1.0 + 1e-3) < sealed
+
+
+def test_a_landing_traps_the_oil_it_rams_into_the_pump_side():
+    """
+    Once the intake no longer opens, the pump side keeps the oil a landing rammed into it.
+
+    pmn_pt_calibrated (fast reeds, no bypass) driven from rest at 600 Hz lands on the far
+    stop at 0.2 s, and the discharge line's momentum rams the driving side to about
+    2.05 MPa. From 0.24 s on its intake reed stays shut: the chamber's trough never falls
+    to P_acc again. Then the chamber, the discharge lines and the driving side exchange oil
+    among themselves only, so their content (``pump_side_content``, the same law the
+    method moves) must stay what it was, to round-off, while every pressure in them
+    swings with the pump. The landing's surplus has no way out, so the pump holds more
+    than it does pumping up on the stop from rest (1.75 against 1.72 MPa): its balance is
+    that content's, above the quasi-static sealed pressure (1.71 MPa).
+    """
+    params = load_preset('pmn_pt_calibrated')
+    run = RunSpec.of(params, 'staggered')
+    d, lay = run.derived, run.derived.layout
+    integ = run.integrator(Commands.make(DRIVE_HZ, 1.0))
+    t, y = integ.advance(0.6, record_every=2)
+    y = y[:, 0]
+    landed = y[:, lay.x_L] >= d.x_L0 + d.stroke - 1e-12
+    assert landed.any() and t[np.argmax(landed)] < 0.25
+    after = t >= 0.3
+    assert y[after, lay.r_in].max() <= d.r_min
+    content = pump_side_content(y[after], d)
+    assert np.ptp(content) < 1e-12 * content[0]
+    assert np.ptp(y[after, lay.P_ch]) > 1e6  # the pump works on: only the content holds
+    held = y[t >= 0.5, lay.P_h].mean()
+    from_rest = stop_balance(params, 'far', duration_s=0.6).pressure_pa
+    assert held > 1.01 * from_rest
+    assert held > 1.01 * sealed_chamber_pressure(d, DRIVE_HZ, 1.0, d.P_b)
 
 
 def test_the_monitor_sees_oil_that_is_made():

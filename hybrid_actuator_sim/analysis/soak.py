@@ -286,6 +286,7 @@ class StopBalance(NamedTuple):
     state: np.ndarray  # the run's final state
     chamber_peak_pa: float  # highest P_ch over the last PARKED_CYCLES cycles [Pa]
     trapped: bool  # the discharge reed stayed shut (at or below r_min) over those cycles
+    intake_shut: bool  # so did the intake reed: the pump side's oil is fixed (see below)
 
 
 #: Drive cycles at the end of a stop run that are recorded every step for its chamber peak.
@@ -301,13 +302,18 @@ def stop_balance(params, stop, step_s=None, lumps='realtime', duration_s=1.0,
     at rest: from another run's final state, it shows whether that run's balance is also
     one of this run's (a parked pump can have more than one). The last
     :data:`PARKED_CYCLES` drive cycles are recorded every step, for the chamber's peak and
-    whether the discharge reed opened (a :class:`StopBalance`).
+    whether each reed opened (a :class:`StopBalance`).
 
     A trapped run's driving side holds its own oil: no flow reaches it through the shut
     reed, and a bypass past the piston would bleed it until the reed opened again. So any
     P_h above the chamber's peak holds unchanged, and the held pressure is what the
     approach left; only the chamber's peak, the lowest of those balances, is the pump's
     (docs/CONSERVATION.md, "A trapped balance").
+
+    With the intake shut (``intake_shut``) no oil leaves or enters the chamber, the
+    discharge lines and the driving side together: their balance is that content's, also
+    set by the history. A shaft landing on the far stop rams in more than pumping up on it
+    from rest does, and the pump can never give the surplus back.
     """
     if stop not in STOPS:
         raise ValueError(f'stop = {stop!r}: allowed {", ".join(STOPS)}')
@@ -330,7 +336,8 @@ def stop_balance(params, stop, step_s=None, lumps='realtime', duration_s=1.0,
     P_h = np.concatenate([y[:, 0, lay.P_h], tail[::every, 0, lay.P_h]])
     return StopBalance(float(P_h[-max(1, len(P_h) // 6):].mean()), tail[-1, 0].copy(),
                        float(tail[:, 0, lay.P_ch].max()),
-                       bool(tail[:, 0, lay.r_out].max() <= d.r_min))
+                       bool(tail[:, 0, lay.r_out].max() <= d.r_min),
+                       bool(tail[:, 0, lay.r_in].max() <= d.r_min))
 
 
 def _event_bound(sim, commands):

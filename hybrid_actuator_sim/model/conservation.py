@@ -26,7 +26,7 @@ a vapour cavity of V (P_cav - P)/beta. Flows and forces see the floor
 
 import numpy as np
 
-__all__ = ['acting_state', 'oil_content', 'pressure_indices']
+__all__ = ['acting_state', 'oil_content', 'pressure_indices', 'pump_side_content']
 
 
 def pressure_indices(layout):
@@ -46,6 +46,29 @@ def acting_state(y, d):
     return y
 
 
+def _content(d, P, V):
+    """Return the oil content [m^3] of volume(s) ``V`` [m^3] at pressure(s) ``P`` [Pa]."""
+    return V * d.oil.content(P)
+
+
+def pump_side_content(y, d):
+    """
+    Return the oil of the pump side, mass / rho0 [m^3]: chamber, fixed lumps, driving side.
+
+    What the two reeds and the piston enclose: with both reeds shut, the return valve
+    shut and no flow past the piston, this content is fixed, however the oil moves inside
+    (docs/CONSERVATION.md). A directional valve's ports (§7.2) are not in it.
+    """
+    lay = d.layout
+    y = np.asarray(y, dtype=float)
+    total = _content(d, y[..., lay.P_ch], d.A_ch * (d.L_ch - y[..., lay.x_p]))
+    total = total + _content(d, y[..., lay.P_h], d.A_o * y[..., lay.x_L])
+    first_return = d.segment_first[3]
+    fixed = d.lump_area[:first_return] * d.lump_length[:first_return]
+    return total + np.sum(_content(d, y[..., lay.P_lines][..., :first_return], fixed),
+                          axis=-1)
+
+
 def oil_content(y, d):
     """
     Return the oil in the circuit, mass / rho0 [m^3], of state(s) ``y`` (module text).
@@ -54,20 +77,12 @@ def oil_content(y, d):
     """
     lay = d.layout
     y = np.asarray(y, dtype=float)
-
-    def content(P, V):
-        return V * d.oil.content(P)
-
-    x_L = y[..., lay.x_L]
-    total = content(y[..., lay.P_ch], d.A_ch * (d.L_ch - y[..., lay.x_p]))
-    total = total + content(y[..., lay.P_h], d.A_o * x_L)
+    total = pump_side_content(y, d)
     first_return = d.segment_first[3]
-    P = y[..., lay.P_lines]
-    fixed = d.lump_area[:first_return] * d.lump_length[:first_return]
-    total = total + np.sum(content(P[..., :first_return], fixed), axis=-1)
-    V_return = np.asarray(d.A_o * (d.L_o - x_L) / d.n_return)
-    total = total + np.sum(content(P[..., first_return:], V_return[..., None]), axis=-1)
+    V_return = np.asarray(d.A_o * (d.L_o - y[..., lay.x_L]) / d.n_return)
+    total = total + np.sum(_content(d, y[..., lay.P_lines][..., first_return:],
+                                    V_return[..., None]), axis=-1)
     if lay.has_directional_valve:
-        total = total + content(y[..., lay.P_vp], d.V_port) + content(y[..., lay.P_vb],
-                                                                      d.V_port)
+        total = total + _content(d, y[..., lay.P_vp], d.V_port) + _content(
+            d, y[..., lay.P_vb], d.V_port)
     return total + d.A_acc ** 2 / d.K_acc * y[..., lay.P_acc]
