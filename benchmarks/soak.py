@@ -16,11 +16,14 @@ Usage::
 
 Default: 600 s per case, every shipped preset, one process per core. Targets: mass balance
 within 1e-6; nothing below the floor; P_h settled at or below the bound and its drift
-within 1 % of it; a case that ends at rest (the retracted case, and the random sequence
-for its last quarter) back at the rest pressure (``rest_equilibrium``) within 1 % of that
-bound; the pump piston's and the shaft's drift under 1 um; everything finite. Drifts are
-between the two halves of the final state: the last two quarters, or the random
-sequence's last two eighths.
+within 1 % of it, unless the pump side is trapped (``shut``: the reeds that stayed shut
+over the last window, d discharge and i intake; with the intake shut the chamber, lines
+and driving side keep the oil the case's history left them, docs/CONSERVATION.md); a
+case that ends at rest (the retracted case, and the random sequence for its last quarter)
+back at the rest pressure (``rest_equilibrium``) within 1 % of that bound; the pump
+piston's and the shaft's drift under 1 um; everything finite. Drifts are between the two
+halves of the final state: the last two quarters, or the random sequence's last two
+eighths.
 """
 
 import argparse
@@ -31,6 +34,12 @@ import sys
 from hybrid_actuator_sim.analysis.soak import CASES, run_case
 from hybrid_actuator_sim.model import load_preset
 from hybrid_actuator_sim.model.parameters import preset_names
+
+
+def _shut(result):
+    """Return the reeds that stayed shut over the last window: d, i, di, or '-'."""
+    return (('d' if result['discharge_shut'] else '')
+            + ('i' if result['intake_shut'] else '')) or '-'
 
 
 def _one(job):
@@ -57,7 +66,8 @@ def main(argv=None):
     print(f'{"preset":34} {"case":22} {"mass bal.":>10} {"min P":>8} {"floor":>8} '
           f'{"peak P_h":>8} {"settled":>8} {"equil.":>8} {"bound":>8} {"rating":>7} '
           f'{"drift P_h":>9} '
-          f'{"x_p drift":>9} {"x_L drift":>9} {"rest off":>9} {"ok":>3} {"RTF":>5}   '
+          f'{"x_p drift":>9} {"x_L drift":>9} {"rest off":>9} {"shut":>4} {"ok":>3} '
+          f'{"RTF":>5}   '
           '[pressures MPa; rest off: settled less equil., Pa]')
     worst = 0.0
     with ProcessPoolExecutor(args.jobs) as pool:
@@ -71,7 +81,7 @@ def main(argv=None):
                   f'{r["P_h_drift"] / 1e6:9.5f} {r["piston_drift"] * 1e6:8.3f}u '
                   f'{r["shaft_drift"] * 1e6:8.3f}u '
                   f'{r["P_h_settled"] - r["equilibrium"]:9.3g} '
-                  f'{"yes" if r["finite"] else "NO":>3} '
+                  f'{_shut(r):>4} {"yes" if r["finite"] else "NO":>3} '
                   f'{r["duration_s"] / r["wall_s"]:5.2f}', flush=True)
     print(f'worst mass-balance error: {worst:.2e}')
     return 0

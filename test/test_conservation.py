@@ -66,10 +66,12 @@ def test_a_long_run_makes_no_oil_and_settles(soak_runs, preset, case):
       lossless overshoot). Within 10 %: the pump working against the retracted stop's small
       volume rams its manifold past the quasi-static sealed pressure, by 7.5 % on pmn_pt's
       random sequence (the discharge flow's inertia; a dynamic bound is not derived).
-    - Settled: between the two halves of the final state (the last two quarters; the
-      last two eighths of the random sequence, which ends at rest for its last quarter)
-      the mean driving-side pressure moves by less than 1 % of the sealed-chamber
-      pressure, and neither the pump piston nor the shaft drifts (their means move less
+    - Settled: at or below that bound where the intake still opens (a shut intake
+      leaves the pump side holding the oil its history gave it, docs/CONSERVATION.md, "A
+      trapped balance"). Between the two halves of the final state (the last two
+      quarters; the last two eighths of the random sequence, which ends at rest for its
+      last quarter) the mean driving-side pressure moves by less than 1 % of the
+      sealed-chamber pressure, and neither the pump piston nor the shaft drifts (their means move less
       than 1 um). A case that ends at rest (drive off, valve open, the shaft still) is back
       at the rest pressure P_b, driving side and accumulator, within 10 Pa
       (``rest_equilibrium``: the oil is what it was at rest; 10 Pa is 0.05 mm^3 of oil in
@@ -81,6 +83,8 @@ def test_a_long_run_makes_no_oil_and_settles(soak_runs, preset, case):
     assert r['min_pressure'] >= r['floor'] - 1e-6
     assert r['peak_P_h'] <= r['pressure_bound'] * 1.10
     assert abs(r['P_h_drift']) < 0.01 * r['pressure_bound']
+    if not r['intake_shut']:
+        assert r['P_h_settled'] <= r['pressure_bound']
     assert abs(r['piston_drift']) < 1e-6
     assert abs(r['shaft_drift']) < 1e-6
     if not math.isnan(r['equilibrium']):  # ends at rest: back at the rest pressure

@@ -192,7 +192,10 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
     ``P_h_settled`` and ``P_acc_settled`` [Pa] (means over the last settling window: the
     last quarter, or the last eighth where the final state begins at 3/4, SETTLE_FROM),
     ``P_h_drift`` [Pa] (that mean less the window's before it), ``piston_drift`` and
-    ``shaft_drift`` [m] (the same for x_p and x_L), ``finite``, ``healthy`` and ``wall_s``.
+    ``shaft_drift`` [m] (the same for x_p and x_L), ``discharge_shut`` and
+    ``intake_shut`` (that reed never open past r_min in the last window's trace: with the
+    intake shut the pump side holds the oil its history left, docs/CONSERVATION.md, "A
+    trapped balance"), ``finite``, ``healthy`` and ``wall_s``.
     """
     sim = ActuatorSimulator(params, trace_rate_hz=trace_rate_hz)
     events = _timeline(case, sim.derived, duration_s, seed)
@@ -201,6 +204,7 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
     half = (n_ticks - start) // 2  # the settling windows: [start, start + half), the rest
     sums = {'P_h': [0.0, 0.0], 'P_acc': [0.0, 0.0], 'x_p': [0.0, 0.0], 'x_L': [0.0, 0.0]}
     min_p, peak_h, finite = math.inf, -math.inf, True
+    reed_peak = np.zeros(2)  # the largest r_out, r_in of the last window's trace
     tic = time.perf_counter()
     k_event = 0
     bound = -math.inf
@@ -219,6 +223,8 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
         window = (k - start) // half  # 0: the first settling window, 1: the last
         if window in (0, 1):
             out = sim.outputs()
+            if window == 1 and rows is not None and len(rows):
+                np.maximum(reed_peak, rows[:, 7:9].max(axis=0), out=reed_peak)  # r_out, r_in
             sums['P_h'][window] += out.P_h
             sums['P_acc'][window] += out.P_acc
             sums['x_p'][window] += out.piston_position
@@ -233,7 +239,9 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
         equilibrium=rest_equilibrium(case, d), P_h_settled=mean['P_h'][1],
         P_acc_settled=mean['P_acc'][1], P_h_drift=mean['P_h'][1] - mean['P_h'][0],
         piston_drift=mean['x_p'][1] - mean['x_p'][0],
-        shaft_drift=mean['x_L'][1] - mean['x_L'][0], finite=finite and sim.healthy,
+        shaft_drift=mean['x_L'][1] - mean['x_L'][0],
+        discharge_shut=bool(reed_peak[0] <= d.r_min), intake_shut=bool(reed_peak[1] <= d.r_min),
+        finite=finite and sim.healthy,
         healthy=sim.healthy, wall_s=wall)
 
 
