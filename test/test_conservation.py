@@ -71,11 +71,11 @@ def test_a_long_run_makes_no_oil_and_settles(soak_runs, preset, case):
       trapped balance"). Between the two halves of the final state (the last two
       quarters; the last two eighths of the random sequence, which ends at rest for its
       last quarter) the mean driving-side pressure moves by less than 1 % of the
-      sealed-chamber pressure, and neither the pump piston nor the shaft drifts (their means move less
-      than 1 um). A case that ends at rest (drive off, valve open, the shaft still) is back
-      at the rest pressure P_b, driving side and accumulator, within 10 Pa
-      (``rest_equilibrium``: the oil is what it was at rest; 10 Pa is 0.05 mm^3 of oil in
-      pmn_pt's accumulator, and pmn_pt's cases reach 0.02 Pa).
+      sealed-chamber pressure, and neither the pump piston nor the shaft drifts (their
+      means move less than 1 um). A case that ends at rest (drive off, valve open, the
+      shaft still) is back at the rest pressure P_b, driving side and accumulator, within
+      10 Pa (``rest_equilibrium``: the oil is what it was at rest; 10 Pa is 0.05 mm^3 of
+      oil in pmn_pt's accumulator, and pmn_pt's cases reach 0.02 Pa).
     """
     r = soak_runs[preset, case]
     assert r['finite']
@@ -248,7 +248,7 @@ def test_a_trapped_driving_side_holds_any_pressure_above_the_chamber_peak():
 
     pmn_pt_hardware has no bypass past the piston. On the far stop at 500 Hz, full drive,
     start the driving side and the discharge lines at k P_sealed (k = 1.05, 1.10), above
-    any pressure the chamber reaches (the sealed-chamber pressure bounds it). The reed's
+    any pressure the chamber reaches (it peaks 2 % below the sealed pressure). The reed's
     command (P_ch - P_port1) / P_open is then negative all cycle, so the reed stays shut,
     no oil reaches the driving side, and the parked shaft cannot change its volume: its
     content, and so P_h, stay as they started, to round-off. Each start is a balance. From

@@ -19,7 +19,7 @@ from scipy.optimize import brentq
 from ..integrators import RunSpec
 from ..model.commands import Commands
 from ..model.derived import input_gains
-from ..model.state import initial_state
+from ..model.state import TRACE_SIGNALS, initial_state
 from ..simulator import ActuatorSimulator
 
 __all__ = ['CASES', 'run_case', 'rest_equilibrium', 'sealed_chamber_pressure', 'blocked_force',
@@ -33,6 +33,8 @@ FAR_STOP = 'far_stop'
 #: The soak cases, each a command timeline (see :func:`_timeline`).
 CASES = ('far_stop', 'retracted_stop_pushed', 'push_above_blocked', 'pull_above_blocked',
          'pull_runaway', 'random_commands')
+#: The trace's reed openings, r_out and r_in (TRACE_SIGNALS columns).
+_REED_COLUMNS = [TRACE_SIGNALS.index('r_out'), TRACE_SIGNALS.index('r_in')]
 #: Pumping frequency of the held cases [Hz].
 DRIVE_HZ = 600.0
 #: The largest pushing load of each case that pushes, as a fraction of the blocked force.
@@ -224,7 +226,7 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
         if window in (0, 1):
             out = sim.outputs()
             if window == 1 and rows is not None and len(rows):
-                np.maximum(reed_peak, rows[:, 7:9].max(axis=0), out=reed_peak)  # r_out, r_in
+                np.maximum(reed_peak, rows[:, _REED_COLUMNS].max(axis=0), out=reed_peak)
             sums['P_h'][window] += out.P_h
             sums['P_acc'][window] += out.P_acc
             sums['x_p'][window] += out.piston_position
