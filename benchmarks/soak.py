@@ -31,15 +31,9 @@ from concurrent.futures import ProcessPoolExecutor
 import os
 import sys
 
-from hybrid_actuator_sim.analysis.soak import CASES, run_case
+from hybrid_actuator_sim.analysis.soak import CASES, run_case, shut_label
 from hybrid_actuator_sim.model import load_preset
 from hybrid_actuator_sim.model.parameters import preset_names
-
-
-def _shut(result):
-    """Return the reeds that stayed shut over the last window: d, i, di, or '-'."""
-    return (('d' if result['discharge_shut'] else '')
-            + ('i' if result['intake_shut'] else '')) or '-'
 
 
 def _one(job):
@@ -81,7 +75,8 @@ def main(argv=None):
                   f'{r["P_h_drift"] / 1e6:9.5f} {r["piston_drift"] * 1e6:8.3f}u '
                   f'{r["shaft_drift"] * 1e6:8.3f}u '
                   f'{r["P_h_settled"] - r["equilibrium"]:9.3g} '
-                  f'{_shut(r):>4} {"yes" if r["finite"] else "NO":>3} '
+                  f'{shut_label(r["discharge_shut"], r["intake_shut"]):>4} '
+                  f'{"yes" if r["finite"] else "NO":>3} '
                   f'{r["duration_s"] / r["wall_s"]:5.2f}', flush=True)
     print(f'worst mass-balance error: {worst:.2e}')
     return 0

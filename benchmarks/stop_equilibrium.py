@@ -39,7 +39,7 @@ import os
 import sys
 
 from hybrid_actuator_sim.analysis.soak import (DRIVE_HZ, STOPS, sealed_chamber_pressure,
-                                               stop_balance)
+                                               shut_label, stop_balance)
 from hybrid_actuator_sim.cli.common import float_list
 from hybrid_actuator_sim.integrators import RunSpec
 from hybrid_actuator_sim.model import load_preset
@@ -60,12 +60,6 @@ def _one(job):
     return (preset, stop, frequency_hz, run, fast,
             stop_balance(params, stop, frequency_hz=frequency_hz, **CONVERGED),
             sealed_chamber_pressure(run.derived, frequency_hz, 1.0, run.derived.P_b), split)
-
-
-def _shut(balance):
-    """Return which reeds stayed shut: d (discharge), i (intake), both, or '-' (neither)."""
-    return (('d' if balance.trapped else '') + ('i' if balance.intake_shut else '')
-            or '-').rjust(2)
 
 
 def main(argv=None):
@@ -104,9 +98,10 @@ def main(argv=None):
             if abs(error) > abs(worst[0]):
                 worst = (error, f'{preset}, {stop} stop, {f:g} Hz')
             lumps = '/'.join(str(n) for n in run.derived.layout.lumps)
+            shut = '/'.join(shut_label(b.trapped, b.intake_shut).rjust(2)
+                            for b in (fast, converged))
             print(f'{preset:34} {stop:9} {f:6g} {run.step_s * 1e6:6g} {lumps:>9} '
-                  f'{fast.pressure_pa / 1e6:9.4f} {converged.pressure_pa / 1e6:9.4f} '
-                  f'{_shut(fast)}/{_shut(converged)} '
+                  f'{fast.pressure_pa / 1e6:9.4f} {converged.pressure_pa / 1e6:9.4f} {shut} '
                   f'{error:+6.2f}%{" edge" if edge else "     "} {sealed / 1e6:7.3f} '
                   f'{fast.chamber_peak_pa / 1e6:9.4f} {converged.chamber_peak_pa / 1e6:9.4f}'
                   + ''.join(f' {p / 1e6:{w}.4f}' for p, w in zip(split, (12, 11))), flush=True)

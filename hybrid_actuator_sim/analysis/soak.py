@@ -23,7 +23,8 @@ from ..model.state import TRACE_SIGNALS, initial_state
 from ..simulator import ActuatorSimulator
 
 __all__ = ['CASES', 'run_case', 'rest_equilibrium', 'sealed_chamber_pressure', 'blocked_force',
-           'stepped_load_peak', 'STOPS', 'StopBalance', 'stop_balance', 'stop_equilibrium']
+           'stepped_load_peak', 'STOPS', 'StopBalance', 'shut_label', 'stop_balance',
+           'stop_equilibrium']
 #: The stops a pump can be held against: the far stop, or the retracted stop under a load
 #: twice the blocked force (a small driving-side volume).
 STOPS = ('far', 'retracted')
@@ -348,6 +349,11 @@ def stop_balance(params, stop, step_s=None, lumps='realtime', duration_s=1.0,
                        float(tail[:, 0, lay.P_ch].max()),
                        bool(tail[:, 0, lay.r_out].max() <= d.r_min),
                        bool(tail[:, 0, lay.r_in].max() <= d.r_min))
+
+
+def shut_label(discharge_shut, intake_shut):
+    """Return which reeds stayed shut, as the benchmarks print it: d, i, di, or '-'."""
+    return ('d' if discharge_shut else '') + ('i' if intake_shut else '') or '-'
 
 
 def _event_bound(sim, commands):
