@@ -6,12 +6,13 @@ sealed-chamber bound in ``benchmarks/soak_results.txt``), two runs of the real-t
 (the preset's real-time step and lumps, every step recorded), full drive:
 
 - **Landing**: from rest at 600 Hz until the shaft has been on the far stop for 25 ms. For
-  the landing before the highest driving-side pressure it prints the shaft's speed, P_h
-  then, the peak and how long after the landing it came, and the lossless estimate of the
-  discharge line's oil running on into the trapped driving side: the kinetic energy of its
-  lump flows, sum of rho0 L_j Q_j^2 / (2 A_j), stored in the driving side's compliance
-  A_o x_L / beta, so P_h + sqrt(2 E beta / (A_o x_L)). The pump's stroke after the landing
-  is not in it.
+  the landing before the highest driving-side pressure after the first landing (the
+  start-up spike may be higher) it prints the shaft's speed, P_h then, the peak and how
+  long after the landing it came, and
+  ``analysis.soak.landing_peak``, the lossless estimate of the discharge line's oil
+  running on into the trapped driving side while the pump delivers at its sealed-chamber
+  pressure: from the line's lump flows then, and from the displacement flow A_o v_L alone,
+  as the soak takes it (its trace has no lump flows).
 - **Held**: started on the far stop (no landing) at each frequency given, 0.6 s; over the
   last half, the highest chamber pressure and the mean and highest P_h, against
   ``sealed_chamber_pressure``. With the pump's own mode (MODEL.md §3.2:
@@ -28,7 +29,7 @@ import math
 
 import numpy as np
 
-from hybrid_actuator_sim.analysis.soak import sealed_chamber_pressure
+from hybrid_actuator_sim.analysis.soak import landing_peak, sealed_chamber_pressure
 from hybrid_actuator_sim.integrators import RunSpec
 from hybrid_actuator_sim.model import load_preset
 from hybrid_actuator_sim.model.commands import Commands
@@ -61,18 +62,19 @@ def landing(name, run):
         print(f'{name}: no landing within 2 s')
         return
     end = min(len(t), lands[0] + int(round(ON_STOP_S / run.step_s)))
-    peak = int(np.argmax(y[:end, lay.P_h]))
-    i = lands[lands <= peak][-1] if np.any(lands <= peak) else lands[0]
+    # After the first landing: before it the start-up spike may be higher.
+    peak = lands[0] + int(np.argmax(y[lands[0]:end, lay.P_h]))
+    i = lands[lands <= peak][-1]
     before = y[i - 1]
-    p3 = d.segment_first[3]  # the line: port, tube and exit lumps
-    inertance = d.rho0 * d.lump_length[:p3] / d.lump_area[:p3]
-    energy = 0.5 * float(np.sum(inertance * before[lay.Q_lines][:p3] ** 2))
-    estimate = before[lay.P_h] + math.sqrt(2.0 * energy * d.beta / (d.A_o * x_far))
     sealed = sealed_chamber_pressure(d, LANDING_HZ, 1.0, d.P_b)
+    lumps = before[lay.Q_lines][:d.segment_first[3]]  # the line: port, tube and exit lumps
+    from_lumps = landing_peak(d, before[lay.P_h], lumps, sealed)
+    from_shaft = landing_peak(d, before[lay.P_h], d.A_o * before[lay.v_L], sealed)
     print(f'{name}: landing at {t[i] * 1e3:.3f} ms at {before[lay.v_L]:.3f} m/s, '
           f'P_h {before[lay.P_h] / 1e6:.3f} MPa; peak {y[peak, lay.P_h] / 1e6:.3f} MPa '
           f'{(t[peak] - t[i]) * 1e3:.2f} ms after it (sealed bound {sealed / 1e6:.3f}); '
-          f"the line's kinetic energy alone: {estimate / 1e6:.3f} MPa")
+          f'landing_peak {from_lumps / 1e6:.3f} MPa from the lump flows, '
+          f'{from_shaft / 1e6:.3f} from A_o v_L')
 
 
 def held(name, run, frequencies):

@@ -6,19 +6,21 @@ For every shipped preset (or those given) and every case of
 pushed back to the retracted stop, pushed and pulled above the blocked force, a seeded
 random command sequence that ends at rest), ROS-free and as fast as the kernel runs.
 Prints the oil mass-balance error, the lowest acting pressure against the cavitation
-floor, the peak and settled driving-side pressure against the bound (what the case's
-commands can lead to: the sealed-chamber pressure, a held load's lift-off, a stepped
-load's peak) and the rating, the pump piston's and the shaft's drift and whether
-everything stayed finite.
+floor, the settled driving-side pressure against the bound (what the case's commands can
+lead to: the sealed-chamber pressure, a held load's lift-off, a stepped load's peak), the
+peak against ``ram`` (the larger of that bound and what a landing on a stop can ram up,
+``analysis.soak.landing_peak``) and the rating, the pump piston's and the shaft's drift and
+whether everything stayed finite.
 Usage::
 
     python benchmarks/soak.py [SECONDS] [PRESET ...] [--jobs N] [--cases a,b]
 
 Default: 600 s per case, every shipped preset, one process per core. Targets: mass balance
-within 1e-6; nothing below the floor; P_h settled at or below the bound and its drift
-within 1 % of it, unless the pump side is trapped (``shut``: the reeds that stayed shut
-over the last window, d discharge and i intake; with the intake shut the chamber, lines
-and driving side keep the oil the case's history left them, docs/CONSERVATION.md); a
+within 1e-6; nothing below the floor; the peak at or below ``ram``; P_h settled at or
+below the bound and its drift within 1 % of it, unless the pump side is trapped
+(``shut``: the reeds that stayed shut over the last window, d discharge and i intake;
+with the intake shut the chamber, lines and driving side keep the oil the case's history
+left them, docs/CONSERVATION.md); a
 case that ends at rest (the retracted case, and the random sequence for its last quarter)
 back at the rest pressure (``rest_equilibrium``) within 1 % of that bound; the pump
 piston's and the shaft's drift under 1 um; everything finite. Drifts are between the two
@@ -58,7 +60,7 @@ def main(argv=None):
     print(f'soak: {args.seconds:g} s simulated per case, staggered at each preset\'s '
           f'real-time step, {args.jobs} process(es)')
     print(f'{"preset":34} {"case":22} {"mass bal.":>10} {"min P":>8} {"floor":>8} '
-          f'{"peak P_h":>8} {"settled":>8} {"equil.":>8} {"bound":>8} {"rating":>7} '
+          f'{"peak P_h":>8} {"ram":>7} {"settled":>8} {"equil.":>8} {"bound":>8} {"rating":>7} '
           f'{"drift P_h":>9} '
           f'{"x_p drift":>9} {"x_L drift":>9} {"rest off":>9} {"shut":>4} {"ok":>3} '
           f'{"RTF":>5}   '
@@ -69,7 +71,8 @@ def main(argv=None):
             worst = max(worst, abs(r['mass_balance_error']))
             print(f'{preset:34} {r["case"]:22} {r["mass_balance_error"]:10.2e} '
                   f'{r["min_pressure"] / 1e6:8.3f} {r["floor"] / 1e6:8.3f} '
-                  f'{r["peak_P_h"] / 1e6:8.3f} {r["P_h_settled"] / 1e6:8.3f} '
+                  f'{r["peak_P_h"] / 1e6:8.3f} {r["peak_bound"] / 1e6:7.3f} '
+                  f'{r["P_h_settled"] / 1e6:8.3f} '
                   f'{r["equilibrium"] / 1e6:8.3f} '
                   f'{r["pressure_bound"] / 1e6:8.3f} {r["rating"] / 1e6:7.2f} '
                   f'{r["P_h_drift"] / 1e6:9.5f} {r["piston_drift"] * 1e6:8.3f}u '

@@ -16,7 +16,7 @@ from hybrid_actuator_sim.integrators import RunSpec
 from hybrid_actuator_sim.model import Commands, load_preset
 from hybrid_actuator_sim.model.conservation import oil_content, pump_side_content
 from hybrid_actuator_sim.simulator import ActuatorSimulator
-from hybrid_actuator_sim.analysis.soak import (CASES, DRIVE_HZ, run_case,
+from hybrid_actuator_sim.analysis.soak import (CASES, DRIVE_HZ, landing_peak, run_case,
                                                sealed_chamber_pressure, stepped_load_peak,
                                                stop_balance, stop_equilibrium)
 from hybrid_actuator_sim.model.derived import derive
@@ -63,9 +63,10 @@ def test_a_long_run_makes_no_oil_and_settles(soak_runs, preset, case):
       compressing the chamber oil from the rest pressure: the pump cannot push harder); a
       pushing load's lift-off pressure (held on the retracted stop, the shaft cannot relieve
       the pump below it); a load's stepped peak (``stepped_load_peak``: the trapped column's
-      lossless overshoot). Within 10 %: the pump working against the retracted stop's small
-      volume rams its manifold past the quasi-static sealed pressure, by 7.5 % on pmn_pt's
-      random sequence (the discharge flow's inertia; a dynamic bound is not derived).
+      lossless overshoot). The peak may pass it after a landing on a stop, where the
+      discharge line's oil rams the trapped side: it is held to ``peak_bound``, which
+      adds ``landing_peak`` at each landing (the line's energy measured from the pump's
+      pressure).
     - Settled: at or below that bound where the intake still opens (a shut intake
       leaves the pump side holding the oil its history gave it, docs/CONSERVATION.md, "A
       trapped balance"). Between the two halves of the final state (the last two
@@ -81,7 +82,7 @@ def test_a_long_run_makes_no_oil_and_settles(soak_runs, preset, case):
     assert r['finite']
     assert abs(r['mass_balance_error']) < 1e-9
     assert r['min_pressure'] >= r['floor'] - 1e-6
-    assert r['peak_P_h'] <= r['pressure_bound'] * 1.10
+    assert r['peak_P_h'] <= r['peak_bound']
     assert abs(r['P_h_drift']) < 0.01 * r['pressure_bound']
     if not r['intake_shut']:
         assert r['P_h_settled'] <= r['pressure_bound']
@@ -306,6 +307,42 @@ def test_a_landing_traps_the_oil_it_rams_into_the_pump_side():
     from_rest = stop_balance(params, 'far', duration_s=0.6).pressure_pa
     assert held > 1.01 * from_rest
     assert held > 1.01 * sealed_chamber_pressure(d, DRIVE_HZ, 1.0, d.P_b)
+
+
+@pytest.mark.parametrize('preset', ['pmn_pt_calibrated', 'pmn_pt_300v_calibrated'])
+def test_a_landing_rams_past_the_sealed_pressure_but_not_past_its_energy(preset):
+    """
+    The fast-reed fits' far-stop peak is the landing's ram, within ``landing_peak``.
+
+    Driven from rest at 600 Hz, each lands on the far stop and the discharge line's oil
+    runs on into the trapped driving side: within 25 ms P_h peaks at 2.05 and 1.33 MPa,
+    far past the quasi-static sealed pressure (1.71, 0.86 MPa). The energy of the line
+    measured from the pump's pressure P_pump, W = sum I Q^2/2 + sum C (P - P_pump)^2/2,
+    does not grow while the chamber delivers at or below P_pump (Tellegen: the flows
+    between the volumes pass on what they carry), so C_h (P_peak - P_pump)^2/2 <= W at the
+    landing. Checked from the state before the landing: with the lump flows, and with the
+    displacement flow A_o v_L the soak takes. The line's kinetic energy alone,
+    P_h + sqrt(sum I Q^2/C_h), falls short on pmn_pt_calibrated (1.21 MPa): the pump's
+    pressure term, its water-hammer doubling, is what holds it.
+    """
+    run = RunSpec.of(load_preset(preset), 'staggered')
+    d, lay = run.derived, run.derived.layout
+    integ = run.integrator(Commands.make(DRIVE_HZ, 1.0))
+    t, y = integ.advance(0.3, record_every=1)
+    y = y[:, 0]
+    on = y[:, lay.x_L] >= d.x_L0 + d.stroke - 1e-12
+    landing = int(np.argmax(on))
+    assert on[landing] and not on[landing - 1]
+    before = y[landing - 1]
+    peak = y[landing:landing + int(round(0.025 / run.step_s)), lay.P_h].max()
+    sealed = sealed_chamber_pressure(d, DRIVE_HZ, 1.0, d.P_b)
+    assert peak > 1.15 * sealed
+    lumps = before[lay.Q_lines][:d.segment_first[3]]
+    assert peak <= landing_peak(d, before[lay.P_h], lumps, sealed)
+    assert peak <= landing_peak(d, before[lay.P_h], d.A_o * before[lay.v_L], sealed)
+    if preset == 'pmn_pt_calibrated':
+        no_pump = landing_peak(d, before[lay.P_h], lumps, before[lay.P_h])
+        assert no_pump < peak
 
 
 def test_the_monitor_sees_oil_that_is_made():

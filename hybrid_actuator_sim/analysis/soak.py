@@ -23,8 +23,8 @@ from ..model.state import TRACE_SIGNALS, initial_state
 from ..simulator import ActuatorSimulator
 
 __all__ = ['CASES', 'run_case', 'rest_equilibrium', 'sealed_chamber_pressure', 'blocked_force',
-           'stepped_load_peak', 'STOPS', 'StopBalance', 'shut_label', 'stop_balance',
-           'stop_equilibrium']
+           'stepped_load_peak', 'landing_peak', 'STOPS', 'StopBalance', 'shut_label',
+           'stop_balance', 'stop_equilibrium']
 #: The stops a pump can be held against: the far stop, or the retracted stop under a load
 #: twice the blocked force (a small driving-side volume).
 STOPS = ('far', 'retracted')
@@ -36,6 +36,7 @@ CASES = ('far_stop', 'retracted_stop_pushed', 'push_above_blocked', 'pull_above_
          'pull_runaway', 'random_commands')
 #: The trace's reed openings, r_out and r_in (TRACE_SIGNALS columns).
 _REED_COLUMNS = [TRACE_SIGNALS.index('r_out'), TRACE_SIGNALS.index('r_in')]
+_X_L_COLUMN, _V_L_COLUMN, _P_H_COLUMN = (TRACE_SIGNALS.index(n) for n in ('x_L', 'v_L', 'P_h'))
 #: Pumping frequency of the held cases [Hz].
 DRIVE_HZ = 600.0
 #: The largest pushing load of each case that pushes, as a fraction of the blocked force.
@@ -121,6 +122,48 @@ def stepped_load_peak(d, force_n, P_start, v_start=0.0, x_L=None, moving_mass=No
     return brentq(lambda P: stored(P) - target, low, high, xtol=1.0, rtol=1e-10)
 
 
+def landing_peak(d, P_h, flow, P_pump, stop='far'):
+    """
+    Return the highest driving-side pressure [Pa] a landing on a stop can ram up.
+
+    The shaft lands on ``stop`` (one of :data:`STOPS`) with the driving side at ``P_h``
+    [Pa], pumped by a chamber that
+    delivers at ``P_pump`` [Pa] at most (:func:`sealed_chamber_pressure` at the drive in
+    effect). The stop halts the shaft in a step, but the discharge line's oil runs on into
+    the now fixed driving side. ``flow`` [m^3/s] is the line's flow then: one value for
+    every lump (the shaft's displacement flow A_o v_L, what the line carried on average),
+    or one per port, tube and exit lump (the discharge port carries the first). With the
+    line's inertances I_j = rho0 L_j/A_j (the discharge port's rho0 L_port,out/A_port
+    with them) and its compliances, C_h = A_o x_L/beta on the stop (x_L0 + stroke or
+    x_L0: the retracted stop's small volume gives the larger peak) and C_j = A_j L_j/beta
+    (beta the largest modulus up to the rating, the stiffest: the highest peak), take the
+    energy measured from the pump's pressure,
+
+        W = sum I_j Q_j^2/2 + sum C (P - P_pump)^2/2.
+
+    Its rate is (P_ch - P_pump) times the reed's flow, less the losses: the flows between
+    the volumes only pass on what they carry (Tellegen). So the pump adds nothing while it
+    delivers at or below P_pump, friction only takes, and C_h (P_h,peak - P_pump)^2/2 <= W
+    at the landing (the line's volumes taken at P_h then):
+
+        P_h,peak <= P_pump + sqrt((1 + C_line/C_h) (P_h - P_pump)^2 + sum I_j Q_j^2 / C_h).
+
+    With no flow that is 2 P_pump - P_h for a side below the pump's pressure: the line's
+    own overshoot, twice the step, as a water hammer's. Like :func:`stepped_load_peak` it
+    is the lossless estimate, not a strict bound: it assumes the chamber at or below
+    P_pump while its reed is open, and no oil leaving the driving side, neither of which
+    the model guarantees, and with one ``flow`` it leaves out the line's ripple.
+    """
+    fixed = slice(0, d.segment_first[3])  # port, tube and exit lumps: the pump side
+    length, area = d.lump_length[fixed], d.lump_area[fixed]
+    Q = np.broadcast_to(np.asarray(flow, dtype=float), length.shape)
+    kinetic = d.rho0 * (d.L_port_out / d.A_port * Q[0] ** 2
+                        + float(np.sum(length / area * Q ** 2)))  # twice the line's energy
+    C_h = d.A_o * (d.x_L0 + (d.stroke if stop == 'far' else 0.0)) / d.beta
+    C_line = float(np.sum(area * length)) / d.beta
+    return P_pump + math.sqrt((1.0 + C_line / C_h) * (P_h - P_pump) ** 2 + kinetic / C_h)
+
+
 def blocked_force(d, frequency_hz=DRIVE_HZ, amplitude=1.0):
     """Return the force the sealed-chamber pressure holds on the shaft [N]."""
     return sealed_chamber_pressure(d, frequency_hz, amplitude) * d.A_o
@@ -190,7 +233,9 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
     Keys: ``mass_balance_error`` [1], ``min_pressure`` and ``peak_P_h`` [Pa] (acting
     pressures from the 20 kHz trace), ``floor`` and ``rating`` [Pa], ``pressure_bound``
     [Pa] (the largest ``_event_bound`` of the case's commands: what each can lead to
-    from the state it was given in),
+    from the state it was given in, which the settled pressure is held to),
+    ``peak_bound`` [Pa] (the larger of that and of ``_landing_bound`` at each landing on a
+    stop, what the discharge line's oil can ram up: the peak is held to it),
     ``equilibrium`` [Pa] (:func:`rest_equilibrium`, NaN where the pump holds the state),
     ``P_h_settled`` and ``P_acc_settled`` [Pa] (means over the last settling window: the
     last quarter, or the last eighth where the final state begins at 3/4, SETTLE_FROM),
@@ -210,7 +255,8 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
     reed_peak = np.zeros(2)  # the largest r_out, r_in of the last window's trace
     tic = time.perf_counter()
     k_event = 0
-    bound = -math.inf
+    bound = ram = -math.inf
+    last_row = None  # the trace row before this tick's, to catch a landing between ticks
     for k in range(n_ticks):
         t = k * sim.tick_s
         while k_event < len(events) and _due(events[k_event][0], t, sim):
@@ -223,6 +269,10 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
             finite &= bool(np.all(np.isfinite(rows)))
             min_p = min(min_p, float(pressures.min()))
             peak_h = max(peak_h, float(rows[:, 4].max()))
+            before = rows if last_row is None else np.vstack([last_row, rows])
+            for landed, stop in _landings(sim.derived, before):
+                ram = max(ram, _landing_bound(sim, before[landed - 1], stop))
+            last_row = rows[-1:]
         window = (k - start) // half  # 0: the first settling window, 1: the last
         if window in (0, 1):
             out = sim.outputs()
@@ -238,7 +288,7 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
     return dict(
         case=case, duration_s=duration_s, mass_balance_error=sim.mass_balance_error,
         min_pressure=min_p, peak_P_h=peak_h, floor=d.P_floor, rating=d.P_rated,
-        pressure_bound=bound,
+        pressure_bound=bound, peak_bound=max(bound, ram),
         equilibrium=rest_equilibrium(case, d), P_h_settled=mean['P_h'][1],
         P_acc_settled=mean['P_acc'][1], P_h_drift=mean['P_h'][1] - mean['P_h'][0],
         piston_drift=mean['x_p'][1] - mean['x_p'][0],
@@ -356,6 +406,35 @@ def shut_label(discharge_shut, intake_shut):
     return ('d' if discharge_shut else '') + ('i' if intake_shut else '') or '-'
 
 
+def _landings(d, rows):
+    """Yield (index, stop) of the trace ``rows`` where the shaft has just reached a stop."""
+    x_L = rows[:, _X_L_COLUMN]
+    for stop, on in (('far', x_L >= d.x_L0 + d.stroke - 1e-12),
+                     ('retracted', x_L <= d.x_L0 + 1e-12)):
+        for index in np.nonzero(on[1:] & ~on[:-1])[0] + 1:
+            yield index, stop
+
+
+def _landing_bound(sim, row, stop):
+    """
+    Return :func:`landing_peak` for a landing on ``stop`` whose trace row before it is ``row``.
+
+    The line's flow is taken as the shaft's displacement flow A_o v_L (the trace has no
+    lump flows); the pump delivers at the sealed-chamber pressure of the drive in effect.
+    """
+    d, now = sim.derived, sim.command_values()
+    pump = _pump_pressure(d, now['frequency_hz'], now['amplitude'])
+    return landing_peak(d, float(row[_P_H_COLUMN]), d.A_o * float(row[_V_L_COLUMN]), pump,
+                        stop)
+
+
+def _pump_pressure(d, frequency_hz, amplitude):
+    """Return the highest pressure [Pa] the pump makes at a drive: sealed, or P_b when off."""
+    if frequency_hz <= 0:
+        return d.P_b
+    return sealed_chamber_pressure(d, frequency_hz, amplitude, d.P_b)
+
+
 def _event_bound(sim, commands):
     """
     Return the highest driving-side pressure [Pa] a command can lead to, from the state now.
@@ -368,7 +447,7 @@ def _event_bound(sim, commands):
     d, out, now = sim.derived, sim.outputs(), sim.command_values()
     frequency = commands.get('frequency', now['frequency_hz'])
     amplitude = commands.get('amplitude', now['amplitude'])
-    bound = sealed_chamber_pressure(d, frequency, amplitude, d.P_b) if frequency > 0 else d.P_b
+    bound = _pump_pressure(d, frequency, amplitude)
     force = commands.get('force', now['external_force_n'])
     if force > 0.0:
         lift_off = d.P_b + (force + d.F_s) / ((1.0 - d.mu_seal) * d.A_o)
