@@ -316,12 +316,14 @@ def test_a_landing_rams_past_the_sealed_pressure_but_not_past_its_energy(preset)
 
     Driven from rest at 600 Hz, each lands on the far stop and the discharge line's oil
     runs on into the trapped driving side: within 25 ms P_h peaks at 2.05 and 1.33 MPa,
-    far past the quasi-static sealed pressure (1.71, 0.86 MPa). The energy of the line
+    far past the quasi-static sealed pressure (1.71, 0.86 MPa), 0.35 and 0.16 ms after
+    the landing before the peak (pmn_pt_calibrated bounces once). The energy of the line
     measured from the pump's pressure P_pump, W = sum I Q^2/2 + sum C (P - P_pump)^2/2,
     does not grow while the chamber delivers at or below P_pump (Tellegen: the flows
     between the volumes pass on what they carry), so C_h (P_peak - P_pump)^2/2 <= W at the
-    landing. Checked from the state before the landing: with the lump flows, and with the
-    displacement flow A_o v_L the soak takes. The line's kinetic energy alone,
+    landing. Checked from the state before that landing (3.17 and 2.66 MPa): with the
+    lump flows, and with the displacement flow A_o v_L the soak takes. The line's kinetic
+    energy alone,
     P_h + sqrt(sum I Q^2/C_h), falls short on pmn_pt_calibrated (1.21 MPa): the pump's
     pressure term, its water-hammer doubling, is what holds it.
     """
@@ -331,10 +333,12 @@ def test_a_landing_rams_past_the_sealed_pressure_but_not_past_its_energy(preset)
     t, y = integ.advance(0.3, record_every=1)
     y = y[:, 0]
     on = y[:, lay.x_L] >= d.x_L0 + d.stroke - 1e-12
-    landing = int(np.argmax(on))
-    assert on[landing] and not on[landing - 1]
-    before = y[landing - 1]
-    peak = y[landing:landing + int(round(0.025 / run.step_s)), lay.P_h].max()
+    landings = np.nonzero(on[1:] & ~on[:-1])[0] + 1
+    assert len(landings)
+    first = landings[0]  # the shaft may bounce: the peak's own landing is the last before it
+    at_peak = first + int(np.argmax(y[first:first + int(round(0.025 / run.step_s)), lay.P_h]))
+    before = y[landings[landings <= at_peak][-1] - 1]
+    peak = y[at_peak, lay.P_h]
     sealed = sealed_chamber_pressure(d, DRIVE_HZ, 1.0, d.P_b)
     assert peak > 1.15 * sealed
     lumps = before[lay.Q_lines][:d.segment_first[3]]

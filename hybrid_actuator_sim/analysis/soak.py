@@ -127,17 +127,17 @@ def landing_peak(d, P_h, flow, P_pump, stop='far'):
     Return the highest driving-side pressure [Pa] a landing on a stop can ram up.
 
     The shaft lands on ``stop`` (one of :data:`STOPS`) with the driving side at ``P_h``
-    [Pa], pumped by a chamber that
-    delivers at ``P_pump`` [Pa] at most (:func:`sealed_chamber_pressure` at the drive in
-    effect). The stop halts the shaft in a step, but the discharge line's oil runs on into
-    the now fixed driving side. ``flow`` [m^3/s] is the line's flow then: one value for
-    every lump (the shaft's displacement flow A_o v_L, what the line carried on average),
-    or one per port, tube and exit lump (the discharge port carries the first). With the
-    line's inertances I_j = rho0 L_j/A_j (the discharge port's rho0 L_port,out/A_port
-    with them) and its compliances, C_h = A_o x_L/beta on the stop (x_L0 + stroke or
-    x_L0: the retracted stop's small volume gives the larger peak) and C_j = A_j L_j/beta
-    (beta the largest modulus up to the rating, the stiffest: the highest peak), take the
-    energy measured from the pump's pressure,
+    [Pa], pumped by a chamber that delivers at ``P_pump`` [Pa] at most
+    (:func:`sealed_chamber_pressure` at the drive in effect). The stop halts the shaft in
+    a step, but the discharge line's oil runs on into the now fixed driving side.
+    ``flow`` [m^3/s] is the line's flow then: one value for every lump (the shaft's
+    displacement flow A_o v_L, what the line carried on average), or one per port, tube
+    and exit lump (the discharge port carries the first). With the line's inertances
+    I_j = rho0 L_j/A_j (the discharge port's rho0 L_port,out/A_port with them) and its
+    compliances, C_h = A_o x_L/beta on the stop (x_L0 + stroke or x_L0: the retracted
+    stop's small volume gives the larger peak) and C_j = A_j L_j/beta (beta the largest
+    modulus up to the rating, the stiffest: the highest peak), take the energy measured
+    from the pump's pressure,
 
         W = sum I_j Q_j^2/2 + sum C (P - P_pump)^2/2.
 
@@ -154,6 +154,8 @@ def landing_peak(d, P_h, flow, P_pump, stop='far'):
     P_pump while its reed is open, and no oil leaving the driving side, neither of which
     the model guarantees, and with one ``flow`` it leaves out the line's ripple.
     """
+    if stop not in STOPS:
+        raise ValueError(f'stop = {stop!r}: allowed {", ".join(STOPS)}')
     fixed = slice(0, d.segment_first[3])  # port, tube and exit lumps: the pump side
     length, area = d.lump_length[fixed], d.lump_area[fixed]
     Q = np.broadcast_to(np.asarray(flow, dtype=float), length.shape)
