@@ -16,12 +16,13 @@ from hybrid_actuator_sim.integrators import RunSpec
 from hybrid_actuator_sim.model import Commands, load_preset
 from hybrid_actuator_sim.model.conservation import oil_content, pump_side_content
 from hybrid_actuator_sim.simulator import ActuatorSimulator
-from hybrid_actuator_sim.analysis.soak import (CASES, DRIVE_HZ, landing_peak, run_case,
-                                               sealed_chamber_pressure, stepped_load_peak,
-                                               stop_balance, stop_equilibrium)
+from hybrid_actuator_sim.analysis.soak import (CASES, DRIVE_HZ, _landings, landing_peak,
+                                               run_case, sealed_chamber_pressure,
+                                               stepped_load_peak, stop_balance,
+                                               stop_equilibrium)
 from hybrid_actuator_sim.model.derived import derive
 from hybrid_actuator_sim.model.oil import P_ATM
-from hybrid_actuator_sim.model.state import initial_state
+from hybrid_actuator_sim.model.state import TRACE_SIGNALS, initial_state
 
 from conftest import map_in_processes
 
@@ -347,6 +348,28 @@ def test_a_landing_rams_past_the_sealed_pressure_but_not_past_its_energy(preset)
     if preset == 'pmn_pt_calibrated':
         no_pump = landing_peak(d, before[lay.P_h], lumps, before[lay.P_h])
         assert no_pump < peak
+
+
+def test_the_soak_holds_a_landing_peak_to_its_ram():
+    """
+    The soak's peak bound takes in the landings it sees in the trace.
+
+    pmn_pt_calibrated's far-stop case lands at 0.2 s and peaks at 2.07 MPa, 21 % past its
+    command bound (the sealed 1.71 MPa), which the settled pressure is still held to; at
+    the landing, from the trace row before it, ``landing_peak`` gives about 3.1 MPa.
+    The landing detection itself: a trace that reaches the far stop, leaves it, comes
+    back and then retracts to the retracted stop has three landings, at the rows where
+    each stop is first reached.
+    """
+    r = run_case(load_preset('pmn_pt_calibrated'), 'far_stop', 0.5)
+    assert r['peak_P_h'] > 1.15 * r['pressure_bound']
+    assert r['pressure_bound'] < r['peak_P_h'] <= r['peak_bound']
+    d = derive(load_preset('pmn_pt'))
+    far, rest = d.x_L0 + d.stroke, d.x_L0
+    x_L = [rest + 1e-3, far - 1e-4, far, far, far - 1e-5, far, rest + 1e-4, rest, rest]
+    rows = np.zeros((len(x_L), len(TRACE_SIGNALS)))
+    rows[:, TRACE_SIGNALS.index('x_L')] = x_L
+    assert sorted(_landings(d, rows)) == [(2, 'far'), (5, 'far'), (7, 'retracted')]
 
 
 def test_the_monitor_sees_oil_that_is_made():
