@@ -8,8 +8,9 @@ random command sequence that ends at rest), ROS-free and as fast as the kernel r
 Prints the oil mass-balance error, the lowest acting pressure against the cavitation
 floor, the settled driving-side pressure against the bound (what the case's commands can
 lead to: the sealed-chamber pressure, a held load's lift-off, a stepped load's peak), the
-peak against ``ram`` (the larger of that bound and what a landing on a stop can ram up,
-``analysis.soak.landing_peak``) and the rating, the pump piston's and the shaft's drift and
+peak against ``ram`` (the same bound with the discharge line's energy added to a stepped
+load's, or what a landing on a stop can ram up, ``analysis.soak.landing_peak``, whichever
+is largest) and the rating, the pump piston's and the shaft's drift and
 whether everything stayed finite.
 Usage::
 

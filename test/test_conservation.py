@@ -17,9 +17,9 @@ from hybrid_actuator_sim.model import Commands, load_preset
 from hybrid_actuator_sim.model.conservation import oil_content, pump_side_content
 from hybrid_actuator_sim.simulator import ActuatorSimulator
 from hybrid_actuator_sim.analysis.soak import (CASES, DRIVE_HZ, _landings, landing_peak,
-                                               run_case, sealed_chamber_pressure,
+                                               line_energy, run_case, sealed_chamber_pressure,
                                                stepped_load_peak, stop_balance,
-                                               stop_equilibrium)
+                                               stop_equilibrium, stored_energy)
 from hybrid_actuator_sim.model.derived import derive
 from hybrid_actuator_sim.model.oil import P_ATM
 from hybrid_actuator_sim.model.state import TRACE_SIGNALS, initial_state
@@ -370,6 +370,70 @@ def test_the_soak_holds_a_landing_peak_to_its_ram():
     rows = np.zeros((len(x_L), len(TRACE_SIGNALS)))
     rows[:, TRACE_SIGNALS.index('x_L')] = x_L
     assert sorted(_landings(d, rows)) == [(2, 'far'), (5, 'far'), (7, 'retracted')]
+
+
+def test_the_energy_a_volume_stores_follows_its_oil_law():
+    """
+    U(P) = V times the integral from P_ref to P of (p - P_ref)/beta_eff(p) dp.
+
+    For a constant modulus that is V (P - P_ref)^2/(2 beta) (pmn_pt). With entrained air
+    (the 102 mm hardware set) per unit of liquid v(p) = A0 - k p + c/p, p absolute, so
+    1/beta_eff = (k + c/p^2)/v(p): integrated here by the trapezoid rule on that formula,
+    not on the oil law's modulus. From the rest pressure to 5 MPa the soft air stores
+    more than the stiffest (largest) modulus would, and below the floor a pressure acts as
+    the floor.
+    """
+    d = derive(load_preset('pmn_pt'))
+    V, P, P_ref = 2e-6, 3e6, 1e6
+    assert stored_energy(d, V, P, P_ref) == pytest.approx(V * (P - P_ref) ** 2 / (2 * d.beta))
+    assert stored_energy(d, V, -P, P_ref) == stored_energy(d, V, d.P_floor, P_ref)
+    d = derive(load_preset('terfenol_102mm_hardware'))
+    oil = d.oil
+    k, c = (1 - oil.alpha) / oil.beta_l, oil.alpha * P_ATM
+    A0 = (1 - oil.alpha) * (1 + P_ATM / oil.beta_l)
+    P_ref, P = d.P_b, 5e6
+    p = np.linspace(P_ref, P, 200001) + P_ATM
+    f = (p - P_ref - P_ATM) * (k + c / p ** 2) / (A0 - k * p + c / p)
+    expected = V * float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(p)))
+    assert stored_energy(d, V, P, P_ref) == pytest.approx(expected, rel=1e-6)
+    assert expected > 1.2 * V * (P - P_ref) ** 2 / (2 * d.beta)
+
+
+def test_the_line_energy_is_its_flows_motion_and_its_lumps_compression():
+    """
+    At rest on P_ref the line holds nothing; one lump flow Q adds rho0 L Q^2/(2 A).
+
+    And a lump at P holds its volume's :func:`stored_energy` from P_ref (pmn_pt: for a
+    constant modulus A L (P - P_ref)^2/(2 beta)).
+    """
+    d = derive(load_preset('pmn_pt'))
+    lay = d.layout
+    y = initial_state(d)
+    y[lay.P_lines] = d.P_b
+    assert line_energy(d, y, d.P_b) == pytest.approx(0.0, abs=1e-15)
+    j = d.segment_first[1]  # the tube's first lump
+    y[lay.Q_lines.start + j] = 2e-5
+    L, A = d.lump_length[j], d.lump_area[j]
+    assert line_energy(d, y, d.P_b) == pytest.approx(0.5 * d.rho0 * L / A * 2e-5 ** 2)
+    y[lay.P_lines.start + j] = d.P_b + 1e6
+    assert line_energy(d, y, d.P_b) == pytest.approx(
+        0.5 * d.rho0 * L / A * 2e-5 ** 2 + A * L * 1e12 / (2 * d.beta))
+
+
+def test_a_load_stepped_onto_a_moving_line_is_held_to_the_line_s_energy():
+    """
+    The 51 mm LVC623 fit's retracted case: drive off and a push stepped on at 0.3 s.
+
+    The shaft then vibrates with the pump (0.18 m/s) and the discharge line sits near
+    -0.25 MPa, well below the load's static pressure P_F (1.10 MPa). The trapped column's
+    own overshoot from that state, ``stepped_load_peak``, is 2.57 MPa; P_h peaks at
+    2.88. In the energy measured from P_F the line counts as well, the motion of its oil
+    and the compression it lacks, which the column swings against (for a constant
+    modulus its volume adds to the start's (P - P_F)^2 term, as in ``landing_peak``): with
+    it the peak's bound is 3.03 MPa. The command bound stays the column's own.
+    """
+    r = run_case(load_preset('terfenol_51mm_lvc623_calibrated'), 'retracted_stop_pushed', 0.6)
+    assert r['pressure_bound'] < r['peak_P_h'] <= r['peak_bound']
 
 
 def test_the_monitor_sees_oil_that_is_made():

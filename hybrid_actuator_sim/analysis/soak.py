@@ -23,8 +23,8 @@ from ..model.state import TRACE_SIGNALS, initial_state
 from ..simulator import ActuatorSimulator
 
 __all__ = ['CASES', 'run_case', 'rest_equilibrium', 'sealed_chamber_pressure', 'blocked_force',
-           'stepped_load_peak', 'landing_peak', 'STOPS', 'StopBalance', 'shut_label',
-           'stop_balance', 'stop_equilibrium']
+           'stepped_load_peak', 'stored_energy', 'line_energy', 'landing_peak', 'STOPS',
+           'StopBalance', 'shut_label', 'stop_balance', 'stop_equilibrium']
 #: The stops a pump can be held against: the far stop, or the retracted stop under a load
 #: twice the blocked force (a small driving-side volume).
 STOPS = ('far', 'retracted')
@@ -71,7 +71,7 @@ def sealed_chamber_pressure(d, frequency_hz, amplitude, P_start=0.0):
 
 
 def stepped_load_peak(d, force_n, P_start, v_start=0.0, x_L=None, moving_mass=None,
-                      P_driven=None):
+                      P_driven=None, line_energy_j=0.0):
     """
     Return the highest pressure [Pa] a load stepped onto the trapped driving side reaches.
 
@@ -90,9 +90,12 @@ def stepped_load_peak(d, force_n, P_start, v_start=0.0, x_L=None, moving_mass=No
     modulus -1/D is linear in P to O(P/beta), and P_peak = 2 P_F - P_start: twice the
     static rise from rest. Entrained air (MODEL.md §7.3) makes the oil a hardening spring,
     soft near vacuum and stiff at the rating, and a step from a low pressure reaches far
-    more. The shaft stops on the retracted stop at the latest, where the trapped oil fills
-    A_o x_L0: the peak is at most that pressure (the stop takes the load's remaining energy),
-    and a load stepped onto a shaft already on the stop compresses nothing.
+    more. ``line_energy_j`` [J] adds what the discharge line behind the driving side holds,
+    measured from P_F (:func:`line_energy`): its oil's motion, and a line below P_F that
+    the column swings against. The shaft stops on the retracted stop at the latest, where
+    the trapped oil fills A_o x_L0: the peak is at most that pressure (the stop takes the
+    load's remaining energy), and a load stepped onto a shaft already on the stop
+    compresses nothing.
     Friction and valve losses take energy out; oil let in (the pump, a valve below
     the accumulator's pressure) or a driven side that rings push in more, so it is the
     lossless estimate of the trapped column, not a strict bound.
@@ -108,7 +111,7 @@ def stepped_load_peak(d, force_n, P_start, v_start=0.0, x_L=None, moving_mass=No
         integral = quad(lambda s: 1.0 / float(oil.content(s)), P_start, P)[0]
         return ((P_start - P_F) / D_start - (P - P_F) / float(oil.content(P)) + integral)
 
-    target = 0.5 * mass * v_start * v_start / (d.A_o * x_L * D_start)
+    target = (0.5 * mass * v_start * v_start + line_energy_j) / (d.A_o * x_L * D_start)
     low = max(P_start, P_F)
     # The retracted stop ends the travel: there the oil fills A_o x_L0, D = D_start x_L/x_L0.
     at_stop = float(oil.pressure(D_start * x_L / d.x_L0))
@@ -122,6 +125,43 @@ def stepped_load_peak(d, force_n, P_start, v_start=0.0, x_L=None, moving_mass=No
     return brentq(lambda P: stored(P) - target, low, high, xtol=1.0, rtol=1e-10)
 
 
+def stored_energy(d, volume, P, P_ref):
+    """
+    Return the energy [J] a fixed ``volume`` [m^3] of oil at ``P`` holds, measured from ``P_ref``.
+
+    Oil let into a fixed volume V raises its pressure as (V/beta_eff(P)) dP/dt = Q (the
+    content law, model/oil.py), so U = V times the integral from P_ref to P of
+    (p - P_ref)/beta_eff(p) dp has dU/dt = (P - P_ref) Q: the work the inflow does
+    against P_ref. It is never negative, on either side of P_ref. For a constant modulus
+    U = V (P - P_ref)^2/(2 beta); entrained air (MODEL.md §7.3) makes the oil soft near
+    vacuum, where the same swing stores far more. Pressures below the cavitation floor
+    act as the floor.
+    """
+    P, P_ref = max(P, d.P_floor), max(P_ref, d.P_floor)
+    if d.params.air_fraction == 0.0:
+        return volume * (P - P_ref) ** 2 / (2.0 * d.beta)
+    modulus = d.oil.modulus
+    return volume * abs(quad(lambda p: (p - P_ref) / float(modulus(p)), P_ref, P)[0])
+
+
+def line_energy(d, y, P_ref):
+    """
+    Return the energy [J] of the discharge line in state ``y``, measured from ``P_ref``.
+
+    The kinetic energy of its flows, sum I_j Q_j^2/2 over the discharge port (I = rho0
+    L_port,out/A_port, its flow m_out/rho0) and the port, tube and exit lumps (I_j = rho0
+    L_j/A_j), and the :func:`stored_energy` of each lump's volume A_j L_j at its pressure.
+    """
+    lay = d.layout
+    fixed = slice(0, d.segment_first[3])  # port, tube and exit lumps: the pump side
+    length, area = d.lump_length[fixed], d.lump_area[fixed]
+    Q, P = y[lay.Q_lines][fixed], y[lay.P_lines][fixed]
+    kinetic = 0.5 * d.rho0 * (d.L_port_out / d.A_port * (y[lay.m_out] / d.rho0) ** 2
+                              + float(np.sum(length / area * Q ** 2)))
+    return kinetic + sum(stored_energy(d, a * L, float(p), P_ref)
+                         for a, L, p in zip(area, length, P))
+
+
 def landing_peak(d, P_h, flow, P_pump, stop='far'):
     """
     Return the highest driving-side pressure [Pa] a landing on a stop can ram up.
@@ -133,18 +173,18 @@ def landing_peak(d, P_h, flow, P_pump, stop='far'):
     ``flow`` [m^3/s] is the line's flow then: one value for every lump (the shaft's
     displacement flow A_o v_L, what the line carried on average), or one per port, tube
     and exit lump (the discharge port carries the first). With the line's inertances
-    I_j = rho0 L_j/A_j (the discharge port's rho0 L_port,out/A_port with them) and its
-    compliances, C_h = A_o x_L/beta on the stop (x_L0 + stroke or x_L0: the retracted
-    stop's small volume gives the larger peak) and C_j = A_j L_j/beta (beta the largest
-    modulus up to the rating, the stiffest: the highest peak), take the energy measured
-    from the pump's pressure,
+    I_j = rho0 L_j/A_j (the discharge port's rho0 L_port,out/A_port with them), take the
+    energy measured from the pump's pressure,
 
-        W = sum I_j Q_j^2/2 + sum C (P - P_pump)^2/2.
+        W = sum I_j Q_j^2/2 + sum U_k(P_k),
 
-    Its rate is (P_ch - P_pump) times the reed's flow, less the losses: the flows between
-    the volumes only pass on what they carry (Tellegen). So the pump adds nothing while it
-    delivers at or below P_pump, friction only takes, and C_h (P_h,peak - P_pump)^2/2 <= W
-    at the landing (the line's volumes taken at P_h then):
+    U_k the :func:`stored_energy` of each volume (the driving side's A_o x_L on the stop,
+    x_L0 + stroke or x_L0, and the line's lumps), for a constant modulus C_k (P_k -
+    P_pump)^2/2 with C_k = V_k/beta. Its rate is (P_ch - P_pump) times the reed's flow, less
+    the losses: the flows between the volumes only pass on what they carry (Tellegen). So
+    the pump adds nothing while it delivers at or below P_pump, friction only takes, and
+    the driving side's U_h(P_h,peak) <= W at the landing (the line's volumes taken at P_h
+    then). For a constant modulus that is
 
         P_h,peak <= P_pump + sqrt((1 + C_line/C_h) (P_h - P_pump)^2 + sum I_j Q_j^2 / C_h).
 
@@ -159,11 +199,16 @@ def landing_peak(d, P_h, flow, P_pump, stop='far'):
     fixed = slice(0, d.segment_first[3])  # port, tube and exit lumps: the pump side
     length, area = d.lump_length[fixed], d.lump_area[fixed]
     Q = np.broadcast_to(np.asarray(flow, dtype=float), length.shape)
-    kinetic = d.rho0 * (d.L_port_out / d.A_port * Q[0] ** 2
-                        + float(np.sum(length / area * Q ** 2)))  # twice the line's energy
-    C_h = d.A_o * (d.x_L0 + (d.stroke if stop == 'far' else 0.0)) / d.beta
-    C_line = float(np.sum(area * length)) / d.beta
-    return P_pump + math.sqrt((1.0 + C_line / C_h) * (P_h - P_pump) ** 2 + kinetic / C_h)
+    kinetic = 0.5 * d.rho0 * (d.L_port_out / d.A_port * Q[0] ** 2
+                              + float(np.sum(length / area * Q ** 2)))
+    V_h = d.A_o * (d.x_L0 + (d.stroke if stop == 'far' else 0.0))
+    W = kinetic + stored_energy(d, V_h + float(np.sum(area * length)), P_h, P_pump)
+    low = max(P_pump, d.P_floor)
+    high = low + math.sqrt(2.0 * W * d.beta / V_h) + 1e5  # the stiffest oil's: a bracket
+    while stored_energy(d, V_h, high, P_pump) < W:
+        high = low + 2.0 * (high - low)
+    return brentq(lambda P: stored_energy(d, V_h, P, P_pump) - W, low, high, xtol=1.0,
+                  rtol=1e-10)
 
 
 def blocked_force(d, frequency_hz=DRIVE_HZ, amplitude=1.0):
@@ -236,8 +281,9 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
     pressures from the 20 kHz trace), ``floor`` and ``rating`` [Pa], ``pressure_bound``
     [Pa] (the largest ``_event_bound`` of the case's commands: what each can lead to
     from the state it was given in, which the settled pressure is held to),
-    ``peak_bound`` [Pa] (the larger of that and of ``_landing_bound`` at each landing on a
-    stop, what the discharge line's oil can ram up: the peak is held to it),
+    ``peak_bound`` [Pa] (what the discharge line's oil adds, which the peak is held to:
+    the largest of the same bounds with the line's energy in a stepped load's, and of
+    ``_landing_bound`` at each landing on a stop),
     ``equilibrium`` [Pa] (:func:`rest_equilibrium`, NaN where the pump holds the state),
     ``P_h_settled`` and ``P_acc_settled`` [Pa] (means over the last settling window: the
     last quarter, or the last eighth where the final state begins at 3/4, SETTLE_FROM),
@@ -263,6 +309,7 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
         t = k * sim.tick_s
         while k_event < len(events) and _due(events[k_event][0], t, sim):
             bound = max(bound, _event_bound(sim, events[k_event][1]))
+            ram = max(ram, _event_bound(sim, events[k_event][1], with_line=True))
             _apply(sim, events[k_event][1])
             k_event += 1
         rows = sim.tick()
@@ -437,14 +484,16 @@ def _pump_pressure(d, frequency_hz, amplitude):
     return sealed_chamber_pressure(d, frequency_hz, amplitude, d.P_b)
 
 
-def _event_bound(sim, commands):
+def _event_bound(sim, commands, with_line=False):
     """
     Return the highest driving-side pressure [Pa] a command can lead to, from the state now.
 
     The largest of: the sealed-chamber pressure at the drive in effect after it; for a
     pushing load, the pressure that lifts it off the retracted stop,
     P_b + (F + F_s)/((1 - mu_seal) A_o) (held there, the shaft cannot relieve the pump
-    below that); and the load's :func:`stepped_load_peak` from the present state.
+    below that); and the load's :func:`stepped_load_peak` from the present state. That
+    is the trapped column's own overshoot; ``with_line`` adds the discharge line's
+    :func:`line_energy`, measured from the load's static pressure, for the peak's bound.
     """
     d, out, now = sim.derived, sim.outputs(), sim.command_values()
     frequency = commands.get('frequency', now['frequency_hz'])
@@ -453,7 +502,9 @@ def _event_bound(sim, commands):
     force = commands.get('force', now['external_force_n'])
     if force > 0.0:
         lift_off = d.P_b + (force + d.F_s) / ((1.0 - d.mu_seal) * d.A_o)
+        line = (line_energy(d, sim.integrator.y[0], out.P_l + force / d.A_o) if with_line
+                else 0.0)
         bound = max(bound, lift_off, stepped_load_peak(
             d, force, out.P_h, out.shaft_velocity, out.shaft_position + d.x_L0,
-            d.m_L0 + now['load_mass_kg'], out.P_l))
+            d.m_L0 + now['load_mass_kg'], out.P_l, line))
     return bound
