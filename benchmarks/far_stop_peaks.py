@@ -8,11 +8,10 @@ sealed-chamber bound in ``benchmarks/soak_results.txt``), two runs of the real-t
 - **Landing**: from rest at 600 Hz until the shaft has been on the far stop for 25 ms. For
   the landing before the highest driving-side pressure after the first landing (the
   start-up spike may be higher) it prints the shaft's speed, P_h then, the peak and how
-  long after the landing it came, and
-  ``analysis.soak.landing_peak``, the lossless estimate of the discharge line's oil
-  running on into the trapped driving side while the pump delivers at its sealed-chamber
-  pressure: from the line's lump flows then, and from the displacement flow A_o v_L alone,
-  as the soak takes it (its trace has no lump flows).
+  long after the landing it came, and ``analysis.soak.landing_peak``, the lossless
+  estimate of the discharge line's oil running on into the trapped driving side while the
+  pump delivers at its sealed-chamber pressure: from the line's lump flows then, and from
+  the displacement flow A_o v_L alone, as the soak takes it (its trace has no lump flows).
 - **Held**: started on the far stop (no landing) at each frequency given, 0.6 s; over the
   last half, the highest chamber pressure and the mean and highest P_h, against
   ``sealed_chamber_pressure``. With the pump's own mode (MODEL.md §3.2:

@@ -10,8 +10,8 @@ floor, the settled driving-side pressure against the bound (what the case's comm
 lead to: the sealed-chamber pressure, a held load's lift-off, a stepped load's peak), the
 peak against ``ram`` (the same bound with the discharge line's energy added to a stepped
 load's, or what a landing on a stop can ram up, ``analysis.soak.landing_peak``, whichever
-is largest) and the rating, the pump piston's and the shaft's drift and
-whether everything stayed finite.
+is largest) and the rating, the pump piston's and the shaft's drift and whether everything
+stayed finite.
 Usage::
 
     python benchmarks/soak.py [SECONDS] [PRESET ...] [--jobs N] [--cases a,b]
@@ -21,10 +21,10 @@ within 1e-6; nothing below the floor; the peak at or below ``ram``; P_h settled 
 below the bound and its drift within 1 % of it, unless the pump side is trapped
 (``shut``: the reeds that stayed shut over the last window, d discharge and i intake;
 with the intake shut the chamber, lines and driving side keep the oil the case's history
-left them, docs/CONSERVATION.md); a
-case that ends at rest (the retracted case, and the random sequence for its last quarter)
-back at the rest pressure (``rest_equilibrium``) within 1 % of that bound; the pump
-piston's and the shaft's drift under 1 um; everything finite. Drifts are between the two
+left them, docs/CONSERVATION.md); a case that ends at rest (the retracted case, and the
+random sequence for its last quarter) back at the rest pressure (``rest_equilibrium``)
+within 1 % of that bound; the pump piston's and the shaft's drift under 1 um; everything
+finite. Drifts are between the two
 halves of the final state: the last two quarters, or the random sequence's last two
 eighths.
 """
