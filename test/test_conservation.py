@@ -348,6 +348,8 @@ def test_a_landing_rams_past_the_sealed_pressure_but_not_past_its_energy(preset)
     if preset == 'pmn_pt_calibrated':
         no_pump = landing_peak(d, before[lay.P_h], lumps, before[lay.P_h])
         assert no_pump < peak
+        with pytest.raises(ValueError, match="stop = 'middle': allowed far, retracted"):
+            landing_peak(d, before[lay.P_h], lumps, sealed, stop='middle')
 
 
 def test_the_soak_holds_a_landing_peak_to_its_ram():
