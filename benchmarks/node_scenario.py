@@ -239,6 +239,10 @@ def main():
     # A SIGTERM (a timeout, a kill) runs the finally blocks too, so no node is left behind.
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(128 + signal.SIGTERM))
     configs = args.configs or [os.path.join(REPO, 'config', 'actuator.yaml')]
+    missing = [c for c in configs if not os.path.isfile(c)]
+    if missing:  # before a minute of running nodes for nothing
+        parser.error(f'config {", ".join(missing)}: no such file (the shipped ones are in '
+                     f'{os.path.join(REPO, "config")})')
     presets = preset_names() if args.presets is None else \
         [p for p in args.presets.split(',') if p]
     mono_to_real = time.time() - time.monotonic()
