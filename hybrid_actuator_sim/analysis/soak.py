@@ -289,8 +289,8 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
 
     Keys: ``mass_balance_error`` [1], ``min_pressure`` and ``peak_P_h`` [Pa] (acting
     pressures from the 20 kHz trace), ``floor`` and ``rating`` [Pa], ``pressure_bound``
-    [Pa] (the largest ``_event_bound`` of the case's commands: what each can lead to
-    from the state it was given in, which the settled pressure is held to),
+    [Pa] (the largest command bound of the case's commands, ``_event_bounds``: what each
+    can lead to from the state it was given in, which the settled pressure is held to),
     ``peak_bound`` [Pa] (what the discharge line's oil adds, which the peak is held to:
     the largest of the same bounds with the line's energy in a stepped load's, and of
     ``_landing_bound`` at each landing on a stop),
@@ -318,8 +318,8 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
     for k in range(n_ticks):
         t = k * sim.tick_s
         while k_event < len(events) and _due(events[k_event][0], t, sim):
-            bound = max(bound, _event_bound(sim, events[k_event][1]))
-            ram = max(ram, _event_bound(sim, events[k_event][1], with_line=True))
+            command, with_line = _event_bounds(sim, events[k_event][1])
+            bound, ram = max(bound, command), max(ram, with_line)
             _apply(sim, events[k_event][1])
             k_event += 1
         rows = sim.tick()
@@ -494,27 +494,28 @@ def _pump_pressure(d, frequency_hz, amplitude):
     return sealed_chamber_pressure(d, frequency_hz, amplitude, d.P_b)
 
 
-def _event_bound(sim, commands, with_line=False):
+def _event_bounds(sim, commands):
     """
-    Return the highest driving-side pressure [Pa] a command can lead to, from the state now.
+    Return the highest driving-side pressures [Pa] a command can lead to, from the state now.
 
-    The largest of: the sealed-chamber pressure at the drive in effect after it; for a
-    pushing load, the pressure that lifts it off the retracted stop,
+    The first is the largest of: the sealed-chamber pressure at the drive in effect after
+    it; for a pushing load, the pressure that lifts it off the retracted stop,
     P_b + (F + F_s)/((1 - mu_seal) A_o) (held there, the shaft cannot relieve the pump
-    below that); and the load's :func:`stepped_load_peak` from the present state. That
-    is the trapped column's own overshoot; ``with_line`` adds the discharge line's
-    :func:`line_energy`, measured from the load's static pressure, for the peak's bound.
+    below that); and the load's :func:`stepped_load_peak` from the present state, the
+    trapped column's own overshoot. The second, for the peak's bound, is the same with
+    the discharge line's :func:`line_energy`, measured from the load's static pressure,
+    in the stepped load's.
     """
     d, out, now = sim.derived, sim.outputs(), sim.command_values()
     frequency = commands.get('frequency', now['frequency_hz'])
     amplitude = commands.get('amplitude', now['amplitude'])
     bound = _pump_pressure(d, frequency, amplitude)
     force = commands.get('force', now['external_force_n'])
-    if force > 0.0:
-        lift_off = d.P_b + (force + d.F_s) / ((1.0 - d.mu_seal) * d.A_o)
-        line = (line_energy(d, sim.integrator.y[0], out.P_l + force / d.A_o) if with_line
-                else 0.0)
-        bound = max(bound, lift_off, stepped_load_peak(
-            d, force, out.P_h, out.shaft_velocity, out.shaft_position + d.x_L0,
-            d.m_L0 + now['load_mass_kg'], out.P_l, line))
-    return bound
+    if force <= 0.0:
+        return bound, bound
+    bound = max(bound, d.P_b + (force + d.F_s) / ((1.0 - d.mu_seal) * d.A_o))  # lift-off
+    line = line_energy(d, sim.integrator.y[0], out.P_l + force / d.A_o)
+    column, with_line = (stepped_load_peak(
+        d, force, out.P_h, out.shaft_velocity, out.shaft_position + d.x_L0,
+        d.m_L0 + now['load_mass_kg'], out.P_l, energy) for energy in (0.0, line))
+    return max(bound, column), max(bound, with_line)
