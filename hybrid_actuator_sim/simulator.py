@@ -62,6 +62,12 @@ class Outputs:
 OUTPUT_FIELDS = tuple(f.name for f in fields(Outputs))
 
 
+def _whole(ratio):
+    """Return ``ratio`` as a whole number (>= 1) if it is one to round-off, else 0."""
+    n = round(ratio)
+    return int(n) if n >= 1 and abs(ratio - n) < 1e-6 else 0
+
+
 class ActuatorSimulator:
     """
     One actuator stepped in ticks.
@@ -89,8 +95,8 @@ class ActuatorSimulator:
                  tick_s=1e-3, trace_rate_hz=0.0):
         run = RunSpec.of(params, method, step_s, lumps)
         step_s = run.step_s
-        n = tick_s / step_s
-        if not (n >= 1 and abs(n - round(n)) < 1e-6):
+        n = _whole(tick_s / step_s)
+        if not n:
             raise ValueError(f'tick {tick_s:g} s must be a whole number of steps of '
                              f'{step_s:g} s')
         self.run = run
@@ -99,7 +105,7 @@ class ActuatorSimulator:
         self.method = method
         self.step_s = step_s
         self.tick_s = float(tick_s)
-        self.steps_per_tick = int(round(n))
+        self.steps_per_tick = n
         if trace_rate_hz < 0:
             raise ValueError(f'trace rate = {trace_rate_hz!r} Hz: must be >= 0')
         self.trace_every = max(1, int(round(1.0 / (trace_rate_hz * step_s)))) \
@@ -183,6 +189,31 @@ class ActuatorSimulator:
         self.faults = faults
 
     # --- stepping -------------------------------------------------------------------
+    def set_step(self, step_s):
+        """
+        Integrate at the step ``step_s`` [s] from the next tick on (the overload step).
+
+        See ``plant/governor.py``. ``step_s`` must keep the tick a whole number of steps,
+        and the trace's sample period too, so that every tick keeps its trace rows. The
+        lumps stay those in use, and it must be stable with them. A reset keeps the step.
+        Refused with a ValueError naming the step; nothing changes then.
+        """
+        step_s = float(step_s)
+        if step_s == self.step_s:
+            return
+        if self.method != 'staggered':
+            raise ValueError(f'step {step_s:g} s: only the staggered method changes its step '
+                             f'in a run (method {self.method})')
+        steps, period = _whole(self.tick_s / step_s), self.trace_every * self.step_s
+        every = _whole(period / step_s) if self.trace_every else 0
+        if not steps or (self.trace_every and not every):
+            raise ValueError(
+                f'step {step_s:g} s: the tick ({self.tick_s:g} s)'
+                + (f' and the trace period ({period:g} s) must each be' if self.trace_every
+                   else ' must be') + ' a whole number of steps')
+        self.integrator.set_step(step_s)
+        self.step_s, self.steps_per_tick, self.trace_every = step_s, steps, every
+
     @property
     def t(self):
         """Return the simulation time [s]."""
@@ -263,6 +294,8 @@ class ActuatorSimulator:
         self._t_offset = 0.0 if t is None else self.t
         self.integrator = self.run.integrator(self._commands)
         self.integrator.set_faults(self.faults)
+        if self.step_s != self.run.step_s:  # the overload step holds through a reset
+            self.integrator.set_step(self.step_s)
         self._halted_state = None
         self.last_error = ''
         y0 = self.integrator.y[0]

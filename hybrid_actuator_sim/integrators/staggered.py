@@ -32,6 +32,7 @@ import math
 
 import numpy as np
 
+from ..model.commands import CommandLimits
 from ..model.derived import input_gains
 from ..model.faults import effective_derived
 from ..model.state import TRACE_SIGNALS
@@ -92,7 +93,7 @@ class Staggered(FixedStepIntegrator):
 
     def __init__(self, derived, commands, step_s, y0=None):
         self._d_run = derived  # with the faults' air ingress (the oil's beta) folded in
-        self._kernels = {}  # Faults -> compiled loop: a fault set again costs nothing
+        self._kernels = {}  # (Faults, step) -> compiled loop: set again, it costs nothing
         super().__init__(derived, commands, step_s, y0)
         self._kernel = self._compile(self.faults)
 
@@ -137,16 +138,44 @@ class Staggered(FixedStepIntegrator):
             self._valve_command = float(c.return_valve[0])
         self._direction = float(c.direction[0])
 
+    def set_step(self, step_s):
+        """
+        Go on at the step ``step_s`` [s] from the next step, with the same state and lumps.
+
+        The plant's overload step (``plant/governor.py``): a host too slow for the set's
+        step keeps real time at a coarser one. The state carries over as it stands. The
+        contents are exact at any step, so no oil is made. The flows sit half a step from
+        the pressures, so the switch shifts them by (h' - h)/2 once: a first-order error
+        of one step. A step this set is unstable at, or one under which a command in
+        effect is no longer resolved, is refused (ValueError) and nothing changes.
+        """
+        step_s = float(step_s)
+        if step_s == self.h:
+            return
+        self.check_setup(self.d, step_s)
+        limits = CommandLimits.of(self.d, step_s)
+        limits.commands(self.commands, self.n_cases)  # refuse before anything changes
+        t = self.t
+        self.h = step_s
+        self.limits = limits
+        self._valve_decay = math.exp(-step_s / self.d.rv_tau)
+        self._spool_travel = 2.0 * step_s / self.d.dv_switch_time
+        self.nstep = int(round(t / step_s))  # the kernel stamps (nstep + k) h
+        self.t = self.nstep * step_s
+        self._on_commands(self.commands)  # the phase advance per step
+        self._kernel = self._compile(self.faults)
+
     def _compile(self, faults):
         """Generate and compile the hot loop for this parameter set, step and faults."""
-        if faults not in self._kernels:
+        key = (faults, self.h)
+        if key not in self._kernels:
             source, namespace = generate_kernel(
                 self._d_run, self.h, _reed_transition(self.d.omega_r, self.d.zeta_r, self.h),
                 faults)
             exec(compile(source, f'<staggered kernel {self.d.layout.lumps}>', 'exec'),
                  namespace)
-            self._kernels[faults] = (source, namespace['kernel'])
-        self.kernel_source, kernel = self._kernels[faults]
+            self._kernels[key] = (source, namespace['kernel'])
+        self.kernel_source, kernel = self._kernels[key]
         return kernel
 
     def _trace_run(self, n_steps, every):
