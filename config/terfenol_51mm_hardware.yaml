@@ -15,8 +15,11 @@
     integrator:
       method: staggered       # 'staggered' (real time) or 'rk4' (reference, ~400x slower)
       step: 0.0               # s; 0: the preset's real-time step (6.25 us here: the aerated oil)
-                              # (a slow host: 8.0e-6 costs 20 % less, its chamber
-                              # peaks up to 9.5 % off; README, "Known gaps")
+      # A host too slow for 6.25 us (the plant's load past 0.9 of a tick): the plant keeps
+      # real time at this coarser step, 30 % cheaper, instead of dropping ticks, and
+      # /diagnostics warns while it does. 1/120 ms: whole steps per tick and per trace row.
+      # Velocity within 1.5 % of RK4, chamber peaks less accurate (README, "Known gaps").
+      overload_step: 8.333333333333333e-06  # s; 0: none, drop ticks instead
       lumps: realtime         # 'realtime' (what the step affords) or 'preset'
     trace:
       rate: 20000.0           # Hz, high-rate trace topic; 0 turns it off

@@ -415,6 +415,33 @@ def test_a_plant_crash_is_an_error_and_a_nonzero_exit(probe, tmp_path):
 
 @keeps_time
 @pytest.mark.ros
+def test_a_node_on_its_overload_step_warns_and_keeps_every_tick(probe, tmp_path):
+    """
+    Through ROS: a plant past its overload load runs coarser, and /diagnostics says so.
+
+    With ``integrator.overload_load`` at 1 % any host overloads pmn_pt's 10 us step
+    within the first 250 ms (test_overload_step.py has the policy). Then the node's
+    windows report the step in use (12.5 us, 80 steps a tick) beside the overload step
+    and the ticks at it, at WARN with the reason. The stream goes on: every tick in order.
+    """
+    with running(NODE, '--params-file', CONFIG, '-p', 'integrator.overload_step:=1.25e-5',
+                 '-p', 'integrator.overload_load:=0.01', '-p', 'drive.frequency:=600.0',
+                 '-p', 'drive.amplitude:=1.0', log_path=tmp_path / 'node.log'):
+        _wait_running(probe)
+        probe.wait_for(lambda: int(_diagnostics(probe)[-1][0].get('overload_ticks', 0)) > 500,
+                       30.0, 'a /diagnostics window on the overload step')
+    values, status = _diagnostics(probe)[-1]
+    assert status.level == DiagnosticStatus.WARN
+    assert 'overload step 1.25e-05 s' in status.message and 'step 1e-05 s' in status.message
+    assert (values['step_s'], values['substeps_per_tick']) == ('1.25e-05', '80')
+    assert values['overload_step_s'] == '1.25e-05'
+    assert abs(float(values['mass_balance_error'])) < 1e-9
+    steps = np.diff([stamp_s(m) for _, m in probe.received['joint_states']]) / TICK_S
+    assert np.all(steps >= 1.0 - 1e-6) and np.allclose(steps, np.round(steps))
+
+
+@keeps_time
+@pytest.mark.ros
 def test_a_sigterm_to_the_whole_group_is_a_clean_stop(probe, tmp_path):
     """
     A systemd stop, or ``kill -TERM -- -PGID``: node and plant get SIGTERM at once.

@@ -111,7 +111,7 @@ def diagnostics(time_msg, level, message, values):
 def diagnostic_level(healthy, error, dropped_in_window, mass_balance_error,
                      mass_balance_limit, peaks, rating, lost_in_window=0, faults='',
                      plant_load=math.nan, refused_in_window=0, log_failure='',
-                     log_dropped_in_window=0):
+                     log_dropped_in_window=0, overload_step=0.0, step=0.0):
     """
     Return ``(level, message)`` of the simulator's status, the worst condition first.
 
@@ -121,9 +121,10 @@ def diagnostic_level(healthy, error, dropped_in_window, mass_balance_error,
     side stalled longer than the ring holds, or publishes the middleware refused
     (``refused_in_window``; all three only while it happens), or the node's own log failed
     (``log_failure``, for the rest of the run) or dropped messages in this window, or an
-    injected fault active (``faults``, their list). OK otherwise. ``plant_load`` (the median of the
-    plant's compute time per tick over the tick) says whether dropped ticks are the plant's
-    own cost or the host's.
+    injected fault active (``faults``, their list), or the plant at its overload step
+    (``overload_step`` [s], not the run's ``step``: the host is too slow for it). OK
+    otherwise. ``plant_load`` (the median of the plant's compute time per tick over the
+    tick) says whether dropped ticks are the plant's own cost or the host's.
     """
     if not healthy:
         return ERROR, f'integration diverged: {error}'
@@ -135,11 +136,15 @@ def diagnostic_level(healthy, error, dropped_in_window, mass_balance_error,
         return WARN, f'pressure above the {rating / 1e6:.3g} MPa rating: {", ".join(over)}'
     if dropped_in_window:
         why = (f'; the plant needs {plant_load:.0%} of each tick to compute it: too slow on '
-               'this host for this step (integrator.step), or run on simulation time '
-               '(clock_mode sim)' if plant_load > 0.8 else
+               'this host for this step (integrator.step, integrator.overload_step), or '
+               'run on simulation time (clock_mode sim)' if plant_load > 0.8 else
                '; the host held the plant up (other load)')
         return WARN, (f'cannot keep up with the wall clock: {dropped_in_window} ticks '
                       f'dropped in the last second{why}')
+    if overload_step:
+        return WARN, (f'the host is too slow for the step {step:g} s: the plant keeps real '
+                      f'time at its overload step {overload_step:g} s '
+                      '(integrator.overload_step), less accurate')
     if lost_in_window:
         return WARN, (f'{lost_in_window} ticks not published in the last second: the ROS '
                       'side stalled longer than the plant ring holds')

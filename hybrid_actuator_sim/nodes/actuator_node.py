@@ -140,9 +140,10 @@ class ActuatorNode(Node):
             # E.g. a publish_rate whose tick is no whole number of steps: fall back to what
             # always works, and say so.
             self.get_logger().error(f'integrator: {exc}; using staggered at its real-time step '
-                                    'and publish_rate 1000 Hz')
+                                    'and publish_rate 1000 Hz, no overload step')
             return PlantProcess(PlantSpec(**{**spec.__dict__, 'method': 'staggered',
-                                             'step_s': 0.0, 'tick_s': 1e-3}))
+                                             'step_s': 0.0, 'tick_s': 1e-3,
+                                             'overload_step_s': 0.0}))
 
     def _declare_resolved(self, facts):
         """Serve what the plant resolved (read-only, no override): logs and replays read it."""
@@ -179,6 +180,14 @@ class ActuatorNode(Node):
         step = declare(self, 'integrator.step', 0.0, "integrator step [s]; 0: the preset's "
                        'real-time step (10 us PMN, 6.25 us Terfenol-D, 5-8 us the stiff oils)',
                        0.0, 2e-5, read_only=True)
+        overload = declare(self, 'integrator.overload_step', 0.0, 'a coarser step [s] the '
+                           'plant takes while the host is too slow for integrator.step, '
+                           'rather than drop ticks; 0: none (README, "Known gaps")',
+                           0.0, 2e-5, read_only=True)
+        overload_load = declare(self, 'integrator.overload_load', PlantSpec.overload_load,
+                                "the plant's mean load (compute time over the tick) past "
+                                'which it takes the overload step', 0.01, 1.0,
+                                read_only=True)
         lumps = declare(self, 'integrator.lumps', 'realtime', "line lumps: 'realtime' (what "
                         "the step affords) or 'preset'", read_only=True,
                         constraints="'realtime' or 'preset'")
@@ -215,7 +224,8 @@ class ActuatorNode(Node):
         return PlantSpec(params, method=method, step_s=step, lumps=lumps, tick_s=1.0 / rate,
                          trace_rate_hz=trace_rate, clock_mode=self._clock_mode,
                          max_catchup_ticks=max_catchup, ring_duration_s=ring,
-                         realtime_priority=priority, commands=commands)
+                         realtime_priority=priority, overload_step_s=overload,
+                         overload_load=overload_load, commands=commands)
 
     # --- callbacks ------------------------------------------------------------------
     def _on_set_parameters(self, params):
@@ -312,7 +322,7 @@ class ActuatorNode(Node):
         # real time whatever ROS does.
         load = (np.percentile(compute, [50, 99, 100]) / facts.tick_s if len(compute)
                 else (math.nan,) * 3)
-        balance = rec[col('mass_balance_error')]
+        balance, step = rec[col('mass_balance_error')], rec[col('step_s')]
         level, text = msgs.diagnostic_level(
             healthy=rec[col('healthy')] == 1.0, error='drive stopped, call ~/reset',
             dropped_in_window=dropped - last[2], lost_in_window=lost - last[3],
@@ -320,12 +330,16 @@ class ActuatorNode(Node):
             mass_balance_error=balance, mass_balance_limit=facts.mass_balance_limit,
             peaks=peaks, rating=facts.pressure_rating_pa, faults=self._faults_text(),
             log_failure=self.log.failure_text,
-            log_dropped_in_window=log_dropped - last[5])
+            log_dropped_in_window=log_dropped - last[5],
+            overload_step=step if step != facts.step_s else 0.0, step=facts.step_s)
         p50, p99, top = (np.percentile(latencies, [50, 99, 100]) * 1e3 if len(latencies)
                          else (math.nan,) * 3)
         values = {'real_time_factor': f'{(sim_t - last[1]) / max(wall - last[0], 1e-9):.3f}',
                   'clock_mode': self._clock_mode, 'method': facts.method,
-                  'step_s': f'{facts.step_s:g}', 'substeps_per_tick': facts.steps_per_tick,
+                  'step_s': f'{step:g}',  # the step of the last tick (the overload step?)
+                  'substeps_per_tick': round(facts.tick_s / step),
+                  'overload_step_s': f'{self.plant.spec.overload_step_s:g}',
+                  'overload_ticks': int(rec[col('overload_ticks')]),
                   'ticks': int(rec[col('tick')]), 'overruns': int(shared.get('overruns')),
                   'dropped_ticks': dropped, 'dropped_ticks_window': dropped - last[2],
                   'lost_messages': lost, 'lost_messages_window': lost - last[3],

@@ -36,6 +36,7 @@ import time
 import numpy as np
 
 from ..simulator import ActuatorSimulator, COMMAND_FIELDS, MONITORED_PRESSURES, OUTPUT_FIELDS
+from .governor import StepGovernor
 from .priority import hold_cpus_awake, raise_priority
 from .ring import STATUS, RecordLayout, SharedTicks
 from .spec import PlantFacts
@@ -71,6 +72,7 @@ class _Plant:
                                 trace_rate_hz=spec.trace_rate_hz)
         sim.apply_commands(**spec.commands)
         self.sim = sim
+        self.governor = self._governor(spec, sim)
         rows = -(-sim.steps_per_tick // sim.trace_every) + 1 if sim.trace_every else 0
         self.layout = RecordLayout(rows)
         self.shared = SharedTicks.create(self.layout, spec.ring_capacity)
@@ -82,6 +84,24 @@ class _Plant:
         self._balance = 0.0
         self.stop = False
         self.stop_at = float('inf')  # monotonic time [s] a SIGTERM stops the loop at
+
+    @staticmethod
+    def _governor(spec, sim):
+        """Return the overload step's StepGovernor (None: off), its step checked here."""
+        if not spec.overload_step_s:
+            return None
+        per_tick = 1.0 / spec.tick_s  # the governor's windows, in ticks
+        try:
+            governor = StepGovernor(
+                sim.step_s, spec.overload_step_s, spec.max_catchup_ticks,
+                high=spec.overload_load, window_ticks=round(0.25 * per_tick),
+                dwell_ticks=round(2.0 * per_tick), relapse_ticks=round(10.0 * per_tick),
+                max_dwell_ticks=round(64.0 * per_tick))
+            sim.set_step(spec.overload_step_s)  # compiled now, not in an overloaded tick
+        except ValueError as exc:
+            raise ValueError(f'integrator.overload_step: {exc}') from None
+        sim.set_step(governor.fine_s)
+        return governor if spec.clock_mode == 'wall' else None  # sim time has no deadline
 
     def facts(self, priority_note):
         sim = self.sim
@@ -135,6 +155,8 @@ class _Plant:
         if k % _BALANCE_EVERY == 0 or k == 1 or not sim.healthy:
             self._balance = sim.mass_balance_error
         rec[col['mass_balance_error']] = self._balance
+        rec[col['step_s']] = sim.step_s
+        rec[col['overload_ticks']] = self.governor.coarse_ticks if self.governor else 0
         rec[lay.outputs] = [getattr(out, name) for name in OUTPUT_FIELDS]
         values = sim.command_values()
         rec[lay.commands] = [values[name] for name in COMMAND_FIELDS]
@@ -157,6 +179,18 @@ class _Plant:
             pass
         except BrokenPipeError:  # the node is gone
             self.stop = True
+
+    def _govern(self, late_s):
+        """Give the governor this tick's load and lag; switch the step for the next tick."""
+        step = self.governor.observe(self.record[self.layout.col['compute_s']] / self.spec.tick_s,
+                                     max(late_s, 0.0) / self.spec.tick_s)
+        if step is not None:
+            try:
+                self.sim.set_step(step)
+            except ValueError as exc:  # a command the coarse step cannot resolve: stay
+                print(f'hybrid_actuator plant: overload step off: {exc}', file=sys.stderr,
+                      flush=True)
+                self.governor = None
 
     # --- the loop ---------------------------------------------------------------------
     def run(self, parent_pid):
@@ -191,6 +225,8 @@ class _Plant:
                 else:
                     time.sleep(due - now)
                     now = time.monotonic()
+                if self.governor:
+                    self._govern(now - due)
             else:
                 while k - shared.get('read') > shared.capacity and not shared.get('stop'):
                     time.sleep(_FULL_RING_POLL_S)

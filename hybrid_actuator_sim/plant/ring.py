@@ -48,16 +48,18 @@ class RecordLayout:
     The columns of one tick record, for ``trace_rows`` trace rows at most.
 
     ``tick, t, due_wall, commit_wall, command_sequence, resets, healthy, mass_balance_error,
-    compute_s, <OUTPUT_FIELDS>, <COMMAND_FIELDS>, peak_<MONITORED_PRESSURES>, trace_count,
-    <trace_rows x TRACE_SIGNALS>``: SI units; wall times in seconds of CLOCK_MONOTONIC.
-    ``due_wall`` is when the tick's outputs are due (its end, in wall mode); ``compute_s``
-    is how long the plant took to compute the tick (commands, integration, record).
+    compute_s, step_s, overload_ticks, <OUTPUT_FIELDS>, <COMMAND_FIELDS>,
+    peak_<MONITORED_PRESSURES>, trace_count, <trace_rows x TRACE_SIGNALS>``: SI units; wall
+    times in seconds of CLOCK_MONOTONIC. ``due_wall`` is when the tick's outputs are due
+    (its end, in wall mode); ``compute_s`` is how long the plant took to compute the tick
+    (commands, integration, record). ``step_s`` is the step the tick ran at, and
+    ``overload_ticks`` how many ticks so far ran at the overload step (plant/governor.py).
     """
 
     trace_rows: int
 
     SCALARS = ('tick', 't', 'due_wall', 'commit_wall', 'command_sequence', 'resets',
-               'healthy', 'mass_balance_error', 'compute_s')
+               'healthy', 'mass_balance_error', 'compute_s', 'step_s', 'overload_ticks')
 
     def slice(self, block):
         """Return the column slice of ``'outputs'``, ``'commands'``, ``'peaks'`` or ``'trace'``."""

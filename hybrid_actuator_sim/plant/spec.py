@@ -33,6 +33,8 @@ class PlantSpec:
     max_catchup_ticks: int = 50
     ring_duration_s: float = 5.0
     realtime_priority: int = 0
+    overload_step_s: float = 0.0  # the step a too slow host runs at (0: none; governor.py)
+    overload_load: float = 0.9  # the mean load [1, of the tick] that gives the step up
     commands: dict = field(default_factory=dict)
 
     @property
