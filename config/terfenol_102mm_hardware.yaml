@@ -15,6 +15,11 @@
     integrator:
       method: staggered       # 'staggered' (real time) or 'rk4' (reference, ~400x slower)
       step: 0.0               # s; 0: the preset's real-time step (8 us here: the aerated oil)
+      # A host too slow for 8 us (the plant's load past 0.9 of a tick): the plant keeps real
+      # time at 10 us, 20 % cheaper, instead of dropping ticks, and /diagnostics warns while
+      # it does. Velocity within 2 % of RK4 (its LVC5050 variant 3.6 %), chamber peaks less
+      # accurate (README, "Known gaps").
+      overload_step: 1.0e-05  # s; 0: none, drop ticks instead
       lumps: realtime         # 'realtime' (what the step affords) or 'preset'
     trace:
       rate: 20000.0           # Hz, high-rate trace topic; 0 turns it off

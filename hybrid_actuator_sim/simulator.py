@@ -108,8 +108,8 @@ class ActuatorSimulator:
         self.steps_per_tick = n
         if trace_rate_hz < 0:
             raise ValueError(f'trace rate = {trace_rate_hz!r} Hz: must be >= 0')
-        self.trace_every = max(1, int(round(1.0 / (trace_rate_hz * step_s)))) \
-            if trace_rate_hz else 0
+        self.trace_rate_hz = float(trace_rate_hz)
+        self.trace_every = self.trace_steps(step_s)
         self.limits = CommandLimits.of(self.derived, step_s, device=True)
         self._commands = Commands.make(0.0, 0.0, n_cases=1)
         self.faults = Faults()
@@ -193,10 +193,10 @@ class ActuatorSimulator:
         """
         Integrate at the step ``step_s`` [s] from the next tick on (the overload step).
 
-        See ``plant/governor.py``. ``step_s`` must keep the tick a whole number of steps,
-        and the trace's sample period too, so that every tick keeps its trace rows. The
-        lumps stay those in use, and it must be stable with them. A reset keeps the step.
-        Refused with a ValueError naming the step; nothing changes then.
+        See ``plant/governor.py``. ``step_s`` must keep the tick a whole number of steps.
+        The trace keeps its rate to the nearest whole step (:meth:`trace_steps`), as at the
+        start. The lumps stay those in use, and it must be stable with them. A reset keeps
+        the step. Refused with a ValueError naming the step; nothing changes then.
         """
         step_s = float(step_s)
         if step_s == self.step_s:
@@ -204,15 +204,24 @@ class ActuatorSimulator:
         if self.method != 'staggered':
             raise ValueError(f'step {step_s:g} s: only the staggered method changes its step '
                              f'in a run (method {self.method})')
-        steps, period = _whole(self.tick_s / step_s), self.trace_every * self.step_s
-        every = _whole(period / step_s) if self.trace_every else 0
-        if not steps or (self.trace_every and not every):
-            raise ValueError(
-                f'step {step_s:g} s: the tick ({self.tick_s:g} s)'
-                + (f' and the trace period ({period:g} s) must each be' if self.trace_every
-                   else ' must be') + ' a whole number of steps')
+        steps = _whole(self.tick_s / step_s)
+        if not steps:
+            raise ValueError(f'step {step_s:g} s: the tick ({self.tick_s:g} s) must be a '
+                             'whole number of steps')
         self.integrator.set_step(step_s)
-        self.step_s, self.steps_per_tick, self.trace_every = step_s, steps, every
+        self.step_s, self.steps_per_tick = step_s, steps
+        self.trace_every = self.trace_steps(step_s)
+
+    def trace_steps(self, step_s):
+        """Return the steps of ``step_s`` [s] per trace row, nearest the rate (0: no trace)."""
+        return max(1, int(round(1.0 / (self.trace_rate_hz * step_s)))) \
+            if self.trace_rate_hz else 0
+
+    def trace_rows_per_tick(self, step_s=None):
+        """Return the most trace rows a tick at ``step_s`` [s] (default: the step) gives."""
+        step_s = step_s or self.step_s
+        every = self.trace_steps(step_s)
+        return -(-round(self.tick_s / step_s) // every) + 1 if every else 0
 
     @property
     def t(self):

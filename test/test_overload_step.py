@@ -84,7 +84,7 @@ def test_a_run_that_switches_its_step_keeps_its_oil_time_and_trajectory():
     - The oil's content is exact at any step (model/conservation.py), so the balance
       closes to round-off across every switch, the far stop included.
     - Time is whole ticks: 12 000 ticks are 12 s, and the last tick's trace still has 20
-      rows 50 us apart (4 steps a row at 12.5 us, 5 at 10).
+      rows 50 us apart (4 steps a row at 12.5 us, 5 at 10: the rate's nearest).
     - Both steps are the same method on the same lumps. Each 0.1 s runs one of them, so
       the switched run settles between the two: the mean velocity from 50 to 250 ms, and
       the far stop's reed balance (P_h over the last 3 s), lie between the fine-only and
@@ -113,12 +113,23 @@ def test_a_run_that_switches_its_step_keeps_its_oil_time_and_trajectory():
 
 
 def test_a_step_the_run_cannot_take_is_refused_and_changes_nothing():
-    """The tick and the trace period must stay whole steps; the lumps must stay stable."""
+    """
+    The tick must stay whole steps, and the lumps stable; the trace keeps its rate.
+
+    At 20 kHz a trace row is due every 50 us: 6.25 steps of 8 us, taken as 6 (48 us), as
+    a run started at 8 us does, so a tick gives 20 or 21 rows, 22 at most with its end.
+    """
     sim = ActuatorSimulator(load_preset('pmn_pt'), tick_s=1e-3, trace_rate_hz=20000.0)
     with pytest.raises(ValueError, match=r'step 7e-06 s: the tick .* whole number of steps'):
         sim.set_step(7e-6)  # 142.9 steps a tick
     with pytest.raises(ValueError, match='stable up to'):
-        sim.set_step(25e-6)  # 40 steps a tick, 2 a trace row, but past the method's bound
+        sim.set_step(25e-6)  # 40 steps a tick, but past the method's bound
+    assert sim.trace_rows_per_tick() == 21 and sim.trace_rows_per_tick(8e-6) == 22
+    sim.set_step(8e-6)
+    assert (sim.steps_per_tick, sim.trace_every) == (125, 6)
+    rows = sim.tick()
+    assert len(rows) in (20, 21) and np.allclose(np.diff(rows[:, 0]), 48e-6, atol=1e-12)
+    sim.set_step(1e-5)
     hardware = ActuatorSimulator(load_preset('pmn_pt_hardware'), tick_s=1e-3)
     with pytest.raises(ValueError, match='chamber-port mode .* is unstable'):
         hardware.set_step(1e-5)
@@ -128,7 +139,7 @@ def test_a_step_the_run_cannot_take_is_refused_and_changes_nothing():
         reference.set_step(2e-6)
     assert (sim.step_s, sim.steps_per_tick, sim.trace_every) == (1e-5, 100, 5)
     sim.tick()
-    assert sim.t == pytest.approx(1e-3)
+    assert sim.t == pytest.approx(2e-3)
 
 
 @pytest.mark.wall_clock
@@ -139,8 +150,9 @@ def test_a_plant_over_its_load_takes_the_overload_step_and_says_so_per_tick():
     pmn_pt at 10 us takes 20-60 % of a tick on this host, so the first window's mean is
     over 1 %: tick 251 on runs at 12.5 us, and ``overload_ticks`` counts them. Nothing is
     lost for it, and every tick keeps its 20 trace rows. A 1 % load is never predicted at
-    the fine step again (the return needs 0.75 %), so it stays coarse. An overload step
-    the set cannot take is refused before the plant runs, naming the parameter.
+    the fine step again (the return needs 0.75 %), so it stays coarse. A plant pumping at
+    a frequency the coarse step does not resolve stays on its step. An overload step the
+    set cannot take is refused before the plant runs, naming the parameter.
     """
     start = dict(frequency_hz=600.0, amplitude=1.0, external_force_n=0.0, load_mass_kg=0.0,
                  return_valve=0.0, direction=1.0)
@@ -158,6 +170,22 @@ def test_a_plant_over_its_load_takes_the_overload_step_and_says_so_per_tick():
         assert records[-1, col('overload_ticks')] == len(records) - 251
         assert np.all(records[:, plant.facts.layout.slice('trace_count')] == 20)
         assert np.abs(records[:, col('mass_balance_error')]).max() < 1e-12
+    finally:
+        plant.close()
+    # 4.5 kHz is within the 5 kHz the 10 us step resolves (20 steps a cycle), not the
+    # 4 kHz of 12.5 us: the plant stays on its step, pumping, and stops governing.
+    plant = PlantProcess(PlantSpec(load_preset('pmn_pt'), tick_s=1e-3, commands=start,
+                                   overload_step_s=1.25e-5, overload_load=0.01,
+                                   max_catchup_ticks=1000))
+    try:
+        plant.start()
+        plant.command(frequency_hz=4500.0)  # well before the first window's end
+        time.sleep(0.6)
+        records = plant.take()
+        col = plant.facts.layout.column
+        assert len(records) > 400 and np.all(records[:, col('step_s')] == 1e-5)
+        assert records[-1, plant.facts.layout.slice('commands')][0] == 4500.0
+        assert plant.status == 'running'
     finally:
         plant.close()
     with pytest.raises(ValueError, match=r'integrator.overload_step: step 1.2e-05 s: the tick'):

@@ -70,11 +70,13 @@ class _Plant:
         sim = ActuatorSimulator(spec.params, method=spec.method, step_s=spec.step_s or None,
                                 lumps=spec.lumps, tick_s=spec.tick_s,
                                 trace_rate_hz=spec.trace_rate_hz)
-        sim.apply_commands(**spec.commands)
         self.sim = sim
-        self.governor = self._governor(spec, sim)
-        rows = -(-sim.steps_per_tick // sim.trace_every) + 1 if sim.trace_every else 0
-        self.layout = RecordLayout(rows)
+        self.governor = self._governor(spec, sim)  # at rest: it checks the step, not them
+        sim.apply_commands(**spec.commands)
+        self._governing = self.governor is not None
+        # Room for the trace rows of a tick at either step: their count may differ by one.
+        self.layout = RecordLayout(max(sim.trace_rows_per_tick(), sim.trace_rows_per_tick(
+            spec.overload_step_s) if self.governor else 0))
         self.shared = SharedTicks.create(self.layout, spec.ring_capacity)
         self.notify_fd = notify_fd
         os.set_blocking(notify_fd, False)
@@ -190,7 +192,7 @@ class _Plant:
             except ValueError as exc:  # a command the coarse step cannot resolve: stay
                 print(f'hybrid_actuator plant: overload step off: {exc}', file=sys.stderr,
                       flush=True)
-                self.governor = None
+                self._governing = False  # its count of coarse ticks stays in the records
 
     # --- the loop ---------------------------------------------------------------------
     def run(self, parent_pid):
@@ -225,7 +227,7 @@ class _Plant:
                 else:
                     time.sleep(due - now)
                     now = time.monotonic()
-                if self.governor:
+                if self._governing:
                     self._govern(now - due)
             else:
                 while k - shared.get('read') > shared.capacity and not shared.get('stop'):
