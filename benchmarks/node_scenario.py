@@ -19,6 +19,8 @@ the recorded MCAP and print:
   longest single publish call and its topic (a stall inside DDS shows there), and the
   delivery latency to the recorder (reception minus due time) from the log itself, with
   the clock origin each dropped tick moves on (``delivery_latency_ms``);
+- with ``integrator.overload_step`` set, the ticks the plant ran at it (a host too
+  slow for the step: plant/governor.py);
 - messages recorded against those published (the node's count at exit) from the
   recorder's first tick on: state topics are volatile, so ticks before the recorder
   matched are not its loss; ``commands`` is transient-local and complete;
@@ -212,6 +214,10 @@ def analyse(mcap, node_log, mono_to_real, writer='recorder'):
              f'p99 {np.percentile(delivery, 99):.3f} ms, max {delivery.max():.3f} ms'
              + (' (with dropped ticks: an upper bound in a second of two drops or more)'
                 if float(last['dropped_ticks']) else '')]
+    if float(last.get('overload_step_s', '0')):  # logs of older nodes lack it
+        lines.append(f'  overload step {last["overload_step_s"]} s: '
+                     f'{last["overload_ticks"]} ticks at it '
+                     f'({int(last["overload_ticks"]) / int(last["ticks"]):.1%} of the run)')
     # State topics are volatile: the recorder holds every tick from its first (its match).
     # commands is transient-local: all of it.
     expected = {t: published[t] - (first_tick[t] - 1 if t != '/commands' else 0)

@@ -17,9 +17,10 @@ cached in ``benchmarks/rk4_reference.json`` under a key that hashes the paramete
 settings and the model's code (``reference_key``), so it is recomputed when any of them
 changes, or with ``--refresh``. Usage::
 
-    python benchmarks/realtime.py [--presets a,b] [--step 1e-5] [--refresh]
+    python benchmarks/realtime.py [--presets a,b] [--step 1e-5] [--lumps preset] [--refresh]
 
-``--step`` forces one step for every preset.
+``--step`` forces one step for every preset, and ``--lumps preset`` the presets' own lumps
+at it.
 """
 
 import argparse
@@ -36,6 +37,7 @@ import hybrid_actuator_sim
 from hybrid_actuator_sim.analysis.metrics import mean_velocity
 from hybrid_actuator_sim.analysis.sweep import run_sweep
 from hybrid_actuator_sim.integrators import RunSpec
+from hybrid_actuator_sim.integrators.spec import LUMP_SETTINGS
 from hybrid_actuator_sim.model import Commands, load_preset
 
 FREQUENCIES = [100.0 * k for k in range(1, 11)]
@@ -153,6 +155,10 @@ def main(argv=None):
     ap.add_argument('--step', type=float, default=None,
                     help="staggered step [s] for every preset (default: each preset's "
                     'real-time step)')
+    ap.add_argument('--lumps', choices=LUMP_SETTINGS, default='realtime',
+                    help="'realtime': what the step affords; 'preset': the set's own (those "
+                    'of its real-time step on the hardware sets: how the plant runs at an '
+                    'integrator.overload_step)')
     ap.add_argument('--refresh', action='store_true', help='recompute the RK4 reference')
     args = ap.parse_args(argv)
     presets = args.presets.split(',')
@@ -165,7 +171,7 @@ def main(argv=None):
           f'{"v_ref [mm/s]":>12} {"v err":>7} {"P_ch err":>8} {"steady":>7}')
     worst = {'rtf': (np.inf, ''), 'v': (0.0, ''), 'p': (0.0, ''), 'ps': (0.0, '')}
     for name in presets:
-        run = RunSpec.of(load_preset(name), 'staggered', args.step)
+        run = RunSpec.of(load_preset(name), 'staggered', args.step, args.lumps)
         step = run.step_s
         lump_text = '/'.join(str(v) for v in run.derived.layout.lumps)
         for f in FREQUENCIES:
