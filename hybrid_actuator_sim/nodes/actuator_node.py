@@ -101,8 +101,11 @@ class ActuatorNode(Node):
             note = raise_process_priority(max(self.plant.spec.realtime_priority - 1, 0))
             if note:
                 self.get_logger().warning(note)
+        overload = self.plant.spec.overload_step_s
         self.get_logger().info(
-            f'{self._preset}: {facts.method} at {facts.step_s:g} s, lumps {facts.lumps}, '
+            f'{self._preset}: {facts.method} at {facts.step_s:g} s'
+            + (f' ({overload:g} s on a host too slow for it)' if overload else '')
+            + f', lumps {facts.lumps}, '
             f'{1.0 / facts.tick_s:g} Hz, clock {self._clock_mode}, plant process '
             f'{self.plant.pid}; publish drive/frequency [Hz] and drive/amplitude [0..1]'
             + (f'; logging to {self.log.path}' if self.log.path else ''))
