@@ -15,6 +15,10 @@ stayed finite.
 Usage::
 
     python benchmarks/soak.py [SECONDS] [PRESET ...] [--jobs N] [--cases a,b]
+        [--overload-step S [--switch-every T]]
+
+``--overload-step`` switches each run between its step and S every T seconds (1 s), the
+plant's overload step at its worst (plant/governor.py): the same targets hold.
 
 Default: 600 s per case, every shipped preset, one process per core. Targets: mass balance
 within 1e-6; nothing below the floor; the peak at or below ``ram``; P_h settled at or
@@ -40,8 +44,9 @@ from hybrid_actuator_sim.model.parameters import preset_names
 
 
 def _one(job):
-    preset, case, seconds = job
-    return preset, run_case(load_preset(preset), case, seconds)
+    preset, case, seconds, overload_step, switch_every = job
+    return preset, run_case(load_preset(preset), case, seconds, overload_step_s=overload_step,
+                            switch_every_s=switch_every)
 
 
 def main(argv=None):
@@ -51,15 +56,22 @@ def main(argv=None):
     ap.add_argument('--jobs', type=int, default=os.cpu_count() or 1)
     ap.add_argument('--cases', default=','.join(CASES),
                     help=f'comma-separated subset of {",".join(CASES)}')
+    ap.add_argument('--overload-step', type=float, default=0.0,
+                    help='switch between the step and this one [s] (0: never)')
+    ap.add_argument('--switch-every', type=float, default=1.0,
+                    help='simulated seconds between switches (with --overload-step)')
     args = ap.parse_args(argv)
     presets = args.presets or preset_names()
     cases = args.cases.split(',')
     unknown = sorted(set(cases) - set(CASES))
     if unknown:
         ap.error(f'--cases {",".join(unknown)}: allowed {",".join(CASES)}')
-    jobs = [(p, c, args.seconds) for p in presets for c in cases]
+    jobs = [(p, c, args.seconds, args.overload_step, args.switch_every)
+            for p in presets for c in cases]
+    switching = (f', switched to {args.overload_step:g} s and back every '
+                 f'{args.switch_every:g} s' if args.overload_step else '')
     print(f'soak: {args.seconds:g} s simulated per case, staggered at each preset\'s '
-          f'real-time step, {args.jobs} process(es)')
+          f'real-time step{switching}, {args.jobs} process(es)')
     print(f'{"preset":34} {"case":22} {"mass bal.":>10} {"min P":>8} {"floor":>8} '
           f'{"peak P_h":>8} {"ram":>7} {"settled":>8} {"equil.":>8} {"bound":>8} {"rating":>7} '
           f'{"drift P_h":>9} '

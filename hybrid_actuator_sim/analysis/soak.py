@@ -283,9 +283,14 @@ def _apply(sim, commands):
         setters[name](value)
 
 
-def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
+def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0, overload_step_s=0.0,
+             switch_every_s=1.0):
     """
     Run one soak case; return a dict of what it kept (module docstring).
+
+    With ``overload_step_s`` [s] the run switches between its step and that one every
+    ``switch_every_s`` [s] (``ActuatorSimulator.set_step``): the plant's overload step,
+    at its worst, flapping through every state of the case.
 
     Keys: ``mass_balance_error`` [1], ``min_pressure`` and ``peak_P_h`` [Pa] (acting
     pressures from the 20 kHz trace), ``floor`` and ``rating`` [Pa], ``pressure_bound``
@@ -306,6 +311,8 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
     sim = ActuatorSimulator(params, trace_rate_hz=trace_rate_hz)
     events = _timeline(case, sim.derived, duration_s, seed)
     n_ticks = int(round(duration_s / sim.tick_s))
+    steps = (sim.step_s, overload_step_s)
+    switch_every = int(round(switch_every_s / sim.tick_s)) if overload_step_s else 0
     start = int(round(SETTLE_FROM.get(case, 0.5) * n_ticks))
     half = (n_ticks - start) // 2  # the settling windows: [start, start + half), the rest
     sums = {'P_h': [0.0, 0.0], 'P_acc': [0.0, 0.0], 'x_p': [0.0, 0.0], 'x_L': [0.0, 0.0]}
@@ -322,6 +329,8 @@ def run_case(params, case, duration_s, seed=1, trace_rate_hz=20000.0):
             bound, ram = max(bound, command), max(ram, with_line)
             _apply(sim, events[k_event][1])
             k_event += 1
+        if switch_every and k % switch_every == 0:
+            sim.set_step(steps[(k // switch_every) % 2])
         rows = sim.tick()
         if rows is not None and len(rows):
             pressures = rows[:, 3:7]  # P_ch, P_h, P_l, P_acc (TRACE_SIGNALS)
