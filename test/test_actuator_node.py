@@ -6,6 +6,7 @@ import re
 
 import numpy as np
 import pytest
+import yaml
 
 rclpy = pytest.importorskip('rclpy')
 
@@ -257,3 +258,40 @@ def test_in_process_sim_clock_publishes_clock_every_tick():
             node.close()
             node.destroy_node()
         probe.close()
+
+
+SHIPPED_CONFIGS = sorted(p for p in os.listdir(os.path.join(os.path.dirname(CONFIG)))
+                         if p.endswith('.yaml'))
+
+
+@pytest.mark.parametrize('config', SHIPPED_CONFIGS)
+def test_every_shipped_config_starts_as_it_says(probe, tmp_path, config):
+    """
+    Each node config in ``config/`` starts with every parameter it sets taken, no ERROR.
+
+    A value the node refuses is logged at ERROR and replaced by a default (a refused
+    overload step, say, falls back to none), and the node still runs: only its log says
+    so. So each config runs until its first /diagnostics, and then its log has no ERROR
+    line, its start line names its preset, and /diagnostics reports the step and the
+    overload step the config asks for (0: the preset's; none: 0).
+    """
+    path = os.path.join(os.path.dirname(CONFIG), config)
+    with open(path) as fh:
+        (section,) = yaml.safe_load(fh).values()
+    params = section['ros__parameters']
+    integrator = params.get('integrator', {})
+    probe.record('/diagnostics', DiagnosticArray)
+    log = tmp_path / 'node.log'
+    with running(NODE, '--params-file', path, log_path=log) as proc:
+        probe.wait_for(lambda: any(kv.key == 'overload_step_s' for _, m in
+                                   probe.received['/diagnostics'] for kv in m.status[0].values),
+                       30.0, 'the first /diagnostics')
+    assert proc.returncode == 0
+    text = log.read_text()
+    assert '[ERROR]' not in text, text
+    assert f"[hybrid_actuator]: {params['preset']}: " in text
+    values = {kv.key: kv.value for kv in probe.received['/diagnostics'][-1][1].status[0].values}
+    assert float(values['overload_step_s']) == pytest.approx(
+        integrator.get('overload_step', 0.0), rel=1e-5)
+    if integrator.get('step'):
+        assert f"at {integrator['step']:g} s" in text
