@@ -37,6 +37,7 @@ def test_the_governor_gives_the_step_up_under_load_and_takes_it_back_with_room()
       The windows restart at the switch, and the 0.6 ticks filled 1000 of them.
     - Overloaded again within 10 000 ticks of the return, the dwell doubles to 4000.
     - A lag of over half the 50-tick catch-up allowance switches at once.
+    - ``fall_back`` returns to the fine step at once; overloaded again, that is a relapse.
     """
     g = StepGovernor(FINE, COARSE, max_catchup_ticks=50, window_ticks=250,
                      dwell_ticks=2000, relapse_ticks=10000)
@@ -52,6 +53,8 @@ def test_the_governor_gives_the_step_up_under_load_and_takes_it_back_with_room()
     assert _feed(g, 0.2, 20000) == []
     assert _feed(g, 0.1, 10, lag=26.0) == [(1, COARSE)]
     assert g.dwell == 2000  # 20 000 ticks after the return: no relapse
+    assert g.fall_back() == FINE and g.step_s == FINE  # a command the coarse step cannot run
+    assert _feed(g, 0.95, 250) == [(250, COARSE)] and g.dwell == 4000  # a relapse again
     with pytest.raises(ValueError, match='must be longer than the step'):
         StepGovernor(COARSE, FINE, 50)
 
@@ -150,8 +153,8 @@ def test_a_plant_over_its_load_takes_the_overload_step_and_says_so_per_tick():
     pmn_pt at 10 us takes 20-60 % of a tick on this host, so the first window's mean is
     over 1 %: tick 251 on runs at 12.5 us, and ``overload_ticks`` counts them. Nothing is
     lost for it, and every tick keeps its 20 trace rows. A 1 % load is never predicted at
-    the fine step again (the return needs 0.75 %), so it stays coarse. A plant pumping at
-    a frequency the coarse step does not resolve stays on its step. An overload step the
+    the fine step again (the return needs 0.75 %), so it stays coarse. A frequency the
+    coarse step does not resolve puts the plant back on its step. An overload step the
     set cannot take is refused before the plant runs, naming the parameter.
     """
     start = dict(frequency_hz=600.0, amplitude=1.0, external_force_n=0.0, load_mass_kg=0.0,
@@ -173,19 +176,24 @@ def test_a_plant_over_its_load_takes_the_overload_step_and_says_so_per_tick():
     finally:
         plant.close()
     # 4.5 kHz is within the 5 kHz the 10 us step resolves (20 steps a cycle), not the
-    # 4 kHz of 12.5 us: the plant stays on its step, pumping, and stops governing.
+    # 4 kHz of 12.5 us. Given on the coarse step, it puts the plant back on its step at
+    # the tick that takes it; the next switch is refused, so it stays there, pumping.
     plant = PlantProcess(PlantSpec(load_preset('pmn_pt'), tick_s=1e-3, commands=start,
                                    overload_step_s=1.25e-5, overload_load=0.01,
                                    max_catchup_ticks=1000))
     try:
         plant.start()
-        plant.command(frequency_hz=4500.0)  # well before the first window's end
+        time.sleep(0.5)
+        plant.command(frequency_hz=4500.0)
         time.sleep(0.6)
         records = plant.take()
         col = plant.facts.layout.column
-        assert len(records) > 400 and np.all(records[:, col('step_s')] == 1e-5)
-        assert records[-1, plant.facts.layout.slice('commands')][0] == 4500.0
-        assert plant.status == 'running'
+        frequency = records[:, plant.facts.layout.slice('commands')][:, 0]
+        k = np.argmax(frequency == 4500.0)
+        assert k > 250 and np.all(frequency[k:] == 4500.0)
+        step = records[:, col('step_s')]
+        assert np.all(step[250:k] == 1.25e-5) and np.all(step[k:] == 1e-5)
+        assert plant.status == 'running' and plant.lost == 0
     finally:
         plant.close()
     with pytest.raises(ValueError, match=r'integrator.overload_step: step 1.2e-05 s: the tick'):

@@ -23,6 +23,9 @@ coarse step, ``/diagnostics`` says so (WARN), and every tick record carries its 
   ratio. The cost of a tick is its number of steps.
 - A return that overloads again within ``relapse_ticks`` doubles the dwell, up to
   ``max_dwell_ticks``, so a host at the edge does not flap between the two.
+- A command the coarse step does not resolve (a frequency the fine step allows) puts
+  the plant back on the fine step at once (:meth:`StepGovernor.fall_back`): what the
+  controller asked for comes before the time.
 """
 
 __all__ = ['StepGovernor']
@@ -94,6 +97,16 @@ class StepGovernor:
         if coarse and self._on_step >= self.dwell and mean * self.cost_ratio < self.low:
             return self._switch(self.fine_s)
         return None
+
+    def fall_back(self):
+        """
+        Return to the fine step at once, and return it: a command the coarse one cannot run.
+
+        The node checks commands at the fine step; a frequency it allows may be past what
+        the coarse step resolves. If the host is still overloaded, the next switch to the
+        coarse step is refused for that command, and the plant stops governing.
+        """
+        return self._switch(self.fine_s)
 
     def _switch(self, step_s):
         if step_s == self.coarse_s:

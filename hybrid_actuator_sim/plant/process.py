@@ -125,7 +125,14 @@ class _Plant:
         if got is None or got[0] == self._sequence:
             return
         self._sequence, values, faults, resets = got
-        self.sim.apply_commands(**dict(zip(COMMAND_FIELDS, values.tolist())))
+        commands = dict(zip(COMMAND_FIELDS, values.tolist()))
+        try:
+            self.sim.apply_commands(**commands)
+        except ValueError:  # the node checked them at the fine step: the coarse one is out
+            if not self.governor or self.sim.step_s == self.governor.fine_s:
+                raise
+            self.sim.set_step(self.governor.fall_back())  # the command wins over the time
+            self.sim.apply_commands(**commands)
         if faults != self.sim.faults:  # a new loop is compiled: one tick late at most
             try:
                 self.sim.set_faults(faults)
