@@ -177,7 +177,8 @@ def test_a_plant_over_its_load_takes_the_overload_step_and_says_so_per_tick():
         plant.close()
     # 4.5 kHz is within the 5 kHz the 10 us step resolves (20 steps a cycle), not the
     # 4 kHz of 12.5 us. Given on the coarse step, it puts the plant back on its step at
-    # the tick that takes it; the next switch is refused, so it stays there, pumping.
+    # the tick that takes it; each switch after is refused, so it stays there, pumping,
+    # until 600 Hz is commanded: a window later the plant is coarse again.
     plant = PlantProcess(PlantSpec(load_preset('pmn_pt'), tick_s=1e-3, commands=start,
                                    overload_step_s=1.25e-5, overload_load=0.01,
                                    max_catchup_ticks=1000))
@@ -193,6 +194,12 @@ def test_a_plant_over_its_load_takes_the_overload_step_and_says_so_per_tick():
         assert k > 250 and np.all(frequency[k:] == 4500.0)
         step = records[:, col('step_s')]
         assert np.all(step[250:k] == 1.25e-5) and np.all(step[k:] == 1e-5)
+        plant.command(frequency_hz=600.0)  # resolved again: the next window takes the step
+        time.sleep(0.6)
+        later = plant.take()
+        frequency = later[:, plant.facts.layout.slice('commands')][:, 0]
+        k = np.argmax(frequency == 600.0)
+        assert k > 0 and np.all(later[k + 251:, col('step_s')] == 1.25e-5)
         assert plant.status == 'running' and plant.lost == 0
     finally:
         plant.close()

@@ -103,8 +103,8 @@ class StepGovernor:
         Return to the fine step at once, and return it: a command the coarse one cannot run.
 
         The node checks commands at the fine step; a frequency it allows may be past what
-        the coarse step resolves. If the host is still overloaded, the next switch to the
-        coarse step is refused for that command, and the plant stops governing.
+        the coarse step resolves. While that command holds, each switch the policy asks
+        for is refused (plant/process.py) and undone here: the plant stays on its step.
         """
         return self._switch(self.fine_s)
 

@@ -72,8 +72,8 @@ class _Plant:
                                 trace_rate_hz=spec.trace_rate_hz)
         self.sim = sim
         self.governor = self._governor(spec, sim)  # at rest: it checks the step, not them
+        self._coarse_refused = False  # the last switch to it was refused (logged once)
         sim.apply_commands(**spec.commands)
-        self._governing = self.governor is not None
         # Room for the trace rows of a tick at either step: their count may differ by one.
         self.layout = RecordLayout(max(sim.trace_rows_per_tick(), sim.trace_rows_per_tick(
             spec.overload_step_s) if self.governor else 0))
@@ -193,13 +193,18 @@ class _Plant:
         """Give the governor this tick's load and lag; switch the step for the next tick."""
         step = self.governor.observe(self.record[self.layout.col['compute_s']] / self.spec.tick_s,
                                      max(late_s, 0.0) / self.spec.tick_s)
-        if step is not None:
-            try:
-                self.sim.set_step(step)
-            except ValueError as exc:  # a command the coarse step cannot resolve: stay
-                print(f'hybrid_actuator plant: overload step off: {exc}', file=sys.stderr,
-                      flush=True)
-                self._governing = False  # its count of coarse ticks stays in the records
+        if step is None:
+            return
+        try:
+            self.sim.set_step(step)
+        except ValueError as exc:  # a command the coarse step cannot resolve: stay
+            self.governor.fall_back()
+            if not self._coarse_refused:
+                print(f'hybrid_actuator plant: overload step refused ({exc}); the plant '
+                      'stays on its step', file=sys.stderr, flush=True)
+            self._coarse_refused = True
+        else:
+            self._coarse_refused = False
 
     # --- the loop ---------------------------------------------------------------------
     def run(self, parent_pid):
@@ -234,7 +239,7 @@ class _Plant:
                 else:
                     time.sleep(due - now)
                     now = time.monotonic()
-                if self._governing:
+                if self.governor:
                     self._govern(now - due)
             else:
                 while k - shared.get('read') > shared.capacity and not shared.get('stop'):
