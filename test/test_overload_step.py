@@ -37,7 +37,9 @@ def test_the_governor_gives_the_step_up_under_load_and_takes_it_back_with_room()
       The windows restart at the switch, and the 0.6 ticks filled 1000 of them.
     - Overloaded again within 10 000 ticks of the return, the dwell doubles to 4000.
     - A lag of over half the 50-tick catch-up allowance switches at once.
-    - ``fall_back`` returns to the fine step at once; overloaded again, that is a relapse.
+    - ``fall_back`` returns to the fine step at once, and the lag trigger then waits a
+      window; overloaded again, that is a relapse.
+      A switch refused and undone before any tick ran at it counts for nothing.
     """
     g = StepGovernor(FINE, COARSE, max_catchup_ticks=50, window_ticks=250,
                      dwell_ticks=2000, relapse_ticks=10000)
@@ -54,7 +56,13 @@ def test_the_governor_gives_the_step_up_under_load_and_takes_it_back_with_room()
     assert _feed(g, 0.1, 10, lag=26.0) == [(1, COARSE)]
     assert g.dwell == 2000  # 20 000 ticks after the return: no relapse
     assert g.fall_back() == FINE and g.step_s == FINE  # a command the coarse step cannot run
-    assert _feed(g, 0.95, 250) == [(250, COARSE)] and g.dwell == 4000  # a relapse again
+    assert _feed(g, 0.1, 260, lag=26.0) == [(251, COARSE)]  # a window after the switch
+    assert g.dwell == 4000  # a relapse: 251 ticks after the return
+    g.fall_back()
+    switches, dwell = g.switches, g.dwell
+    assert _feed(g, 0.95, 250) == [(250, COARSE)]  # refused at once (no tick at it) ...
+    g.fall_back()
+    assert (g.switches, g.dwell, g.step_s) == (switches, dwell, FINE)  # ... and undone
     with pytest.raises(ValueError, match='must be longer than the step'):
         StepGovernor(COARSE, FINE, 50)
 

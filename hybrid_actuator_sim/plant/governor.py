@@ -17,7 +17,7 @@ coarse step, ``/diagnostics`` says so (WARN), and every tick record carries its 
 
 - on the fine step, go coarse when the mean load (compute time over the tick) of a
   window of ``window_ticks`` passes ``high``, or as soon as the plant lags by more than
-  half its catch-up allowance;
+  half its catch-up allowance (but not within a window of the last switch);
 - on the coarse step, stay for ``dwell_ticks`` at least. Then go back when the fine step
   would load a window below ``low``, predicted as the coarse load times the steps' cost
   ratio. The cost of a tick is its number of steps.
@@ -86,8 +86,8 @@ class StepGovernor:
             self._since_return += 1
         self._load_sum += load
         self._in_window += 1
-        if not coarse and lag_ticks > self.max_lag:
-            return self._switch(self.coarse_s)
+        if not coarse and lag_ticks > self.max_lag and self._on_step > self.window_ticks:
+            return self._switch(self.coarse_s)  # not within a window of the last switch
         if self._in_window < self.window_ticks:
             return None
         mean = self._load_sum / self._in_window
@@ -104,13 +104,21 @@ class StepGovernor:
 
         The node checks commands at the fine step; a frequency it allows may be past what
         the coarse step resolves. While that command holds, each switch the policy asks
-        for is refused (plant/process.py) and undone here: the plant stays on its step.
+        for is refused (plant/process.py) and undone here: the plant stays on its step,
+        and a switch undone before any tick ran at it counts for nothing (no relapse).
         """
+        if self.step_s == self.coarse_s and self._on_step == 0:  # refused: undo it
+            self.switches -= 1
+            self.dwell, since_return = self._undo
+            self._switch(self.fine_s)
+            self._since_return = since_return
+            return self.fine_s
         return self._switch(self.fine_s)
 
     def _switch(self, step_s):
         if step_s == self.coarse_s:
             self.switches += 1
+            self._undo = (self.dwell, self._since_return)
             relapse = self._since_return is not None and \
                 self._since_return < self.relapse_ticks
             self.dwell = min(2 * self.dwell, self.max_dwell) if relapse else self.base_dwell
