@@ -423,10 +423,14 @@ def test_a_node_on_its_overload_step_warns_and_keeps_every_tick(probe, tmp_path)
     within the first 250 ms (test_overload_step.py has the policy). Then the node's
     windows report the step in use (12.5 us, 80 steps a tick) beside the overload step
     and the ticks at it, at WARN with the reason. The stream goes on: every tick in order.
+    The node's own log says it too: the report's plant line counts the ticks at the step.
     """
+    from hybrid_actuator_sim.logs.report import format_summary, load_log, summarize
+    log = tmp_path / 'run.mcap'
     with running(NODE, '--params-file', CONFIG, '-p', 'integrator.overload_step:=1.25e-5',
                  '-p', 'integrator.overload_load:=0.01', '-p', 'drive.frequency:=600.0',
-                 '-p', 'drive.amplitude:=1.0', log_path=tmp_path / 'node.log'):
+                 '-p', 'drive.amplitude:=1.0', '-p', f'log.output:={log}',
+                 log_path=tmp_path / 'node.log'):
         _wait_running(probe)
         probe.wait_for(lambda: int(_diagnostics(probe)[-1][0].get('overload_ticks', 0)) > 500,
                        30.0, 'a /diagnostics window on the overload step')
@@ -438,6 +442,12 @@ def test_a_node_on_its_overload_step_warns_and_keeps_every_tick(probe, tmp_path)
     assert abs(float(values['mass_balance_error'])) < 1e-9
     steps = np.diff([stamp_s(m) for _, m in probe.received['joint_states']]) / TICK_S
     assert np.all(steps >= 1.0 - 1e-6) and np.allclose(steps, np.round(steps))
+    summary = summarize(load_log(str(log)))
+    plant = summary['plant']
+    assert plant['overload_step_s'] == 1.25e-5 and plant['dropped_ticks'] == 0
+    assert 500 < plant['overload_ticks'] < plant['ticks']  # the first 250 ran at 10 us
+    assert (f'{int(plant["overload_ticks"])} ({plant["overload_ticks"] / plant["ticks"]:.1%})'
+            ' at the overload step 1.25e-05 s') in format_summary(summary)
 
 
 @keeps_time

@@ -14,17 +14,18 @@ import numpy as np
 
 from .columns import Log, load_log
 from .record import run_record
-from .review import fault_timeline, peak_pressures, segments, shaft
+from .review import fault_timeline, peak_pressures, plant_timing, segments, shaft
 
 __all__ = ['Log', 'load_log', 'summarize', 'format_summary', 'export_csv', 'topic_table']
 
 
 def summarize(log, segs=None):
-    """Return a JSON-ready dict: duration [s], counts, segments, faults, stroke, peaks."""
+    """Return a JSON-ready dict: duration [s], counts, timing, segments, faults, peaks."""
     sh = shaft(log)
     segs = segments(log, sh) if segs is None else segs
     return dict(path=log.path, complete=log.complete, record=run_record(log),
                 losses=log.record('recorder'),  # what the recorder counted as missed
+                plant=plant_timing(log),  # how the plant kept its time (its last window)
                 duration_s=float(sh.t[-1] - sh.t[0]) if len(sh.t) > 1 else 0.0,
                 counts={name: len(t) for name, t in log.topics.items() if len(t)},
                 stroke_m=sh.stroke_m if np.isfinite(sh.stroke_m) else None,
@@ -50,6 +51,21 @@ def _losses_line(losses):
     return f'missed, per {who}: ' + ', '.join(parts)
 
 
+def _plant_line(plant):
+    """Return the line of how the plant kept its time, by its last /diagnostics."""
+    if 'ticks' not in plant:
+        return 'plant: its time not reported (the log has no /diagnostics of the node)'
+    ticks = int(plant['ticks'])
+    text = (f'plant, by its last /diagnostics: {ticks} ticks, '
+            f'{int(plant.get("dropped_ticks", 0))} dropped (plant time lost), '
+            f'{int(plant.get("lost_messages", 0))} not published')
+    if plant.get('overload_step_s'):
+        n = int(plant.get('overload_ticks', 0))
+        text += (f'; {n} ({n / max(ticks, 1):.1%}) at the overload step '
+                 f'{plant["overload_step_s"]:g} s (integrator.overload_step)')
+    return text
+
+
 def _seconds(value):
     return f'{value:8.3f} s' if value else '        -'
 
@@ -67,6 +83,7 @@ def format_summary(s):
                     f'{len(r["parameters"])} parameters (the hybrid_actuator_sim record)'
                  if r else 'made by: unknown (the log has no hybrid_actuator_sim record)')
     lines.insert(3, _losses_line(s.get('losses')))
+    lines.insert(4, _plant_line(s.get('plant', {})))
     lines += [f'  {t:28} {n}' for t, n in s['counts'].items()]
     lines.append('segments (from commands; velocity: mean over whole pumping cycles while '
                  'moving):')

@@ -86,6 +86,18 @@ def _diagnostic(log, key):
     return None
 
 
+#: The plant's counters in /diagnostics that say how it kept its time: ticks, dropped
+#: ticks, messages the ROS side did not publish, and the overload step with its ticks.
+PLANT_COUNTERS = ('ticks', 'dropped_ticks', 'lost_messages', 'overload_step_s',
+                  'overload_ticks')
+
+
+def plant_timing(log):
+    """Return the PLANT_COUNTERS of the log's last /diagnostics, as floats ({}: none)."""
+    values = {key: _diagnostic(log, key) for key in PLANT_COUNTERS}
+    return {key: float(v) for key, v in values.items() if v is not None}
+
+
 def shaft(log):
     """Return the :class:`Shaft` of a log (empty arrays if it has no joint_states)."""
     js = log.topic('joint_states')
