@@ -214,3 +214,34 @@ def test_a_plant_over_its_load_takes_the_overload_step_and_says_so_per_tick():
     with pytest.raises(ValueError, match=r'integrator.overload_step: step 1.2e-05 s: the tick'):
         PlantProcess(PlantSpec(load_preset('pmn_pt'), tick_s=1e-3, commands=start,
                                overload_step_s=1.2e-5))
+
+
+def test_a_reset_and_a_fault_keep_the_overload_step():
+    """
+    A reset and a fault set on the coarse step leave the run on it, the oil exact.
+
+    ``~/reset`` rebuilds the integrator from rest at the run's own step; the overload step
+    holds through it (the host is no faster), so the next tick runs at 12.5 us, with time
+    going on (the reset keeps it) and the balance counted from the reset. A fault compiles
+    its loop at the step in use. A leaky discharge reed moves oil between volumes, so
+    the balance still closes to round-off.
+    """
+    from hybrid_actuator_sim.model.faults import Faults
+    sim = ActuatorSimulator(load_preset('pmn_pt'), tick_s=1e-3, trace_rate_hz=20000.0)
+    sim.set_frequency(600.0)
+    sim.set_amplitude(1.0)
+    sim.set_step(1.25e-5)
+    for _ in range(50):
+        sim.tick()
+    sim.reset()
+    assert sim.integrator.h == 1.25e-5 and sim.steps_per_tick == 80
+    sim.tick()
+    assert sim.t == pytest.approx(0.051) and sim.outputs().shaft_position > 0.0
+    sim.set_faults(Faults(discharge_reed='leaky'))
+    for _ in range(200):
+        rows = sim.tick()
+    assert sim.integrator.h == 1.25e-5 and len(rows) == 20
+    assert abs(sim.mass_balance_error) < 1e-12
+    sim.set_step(1e-5)  # back on the fine step, the fault's loop compiled for it too
+    sim.tick()
+    assert sim.integrator.h == 1e-5 and sim.healthy
