@@ -9,9 +9,10 @@ thousands of ticks a minute (README, "Known gaps").
 
 With ``integrator.overload_step`` set, the plant trades accuracy for time instead. When
 the fine step cannot keep up, it runs at the coarser step, and it goes back once the host
-has room again. Both steps are validated before the run (the coarse one must be stable
-with the same lumps, and keep whole steps per tick and per trace sample). While on the
-coarse step, ``/diagnostics`` says so (WARN), and every tick record carries its step.
+has room again. The coarse step is validated before the run: stable with the same lumps,
+and a whole number of steps per tick (the trace keeps its rate to the nearest step). While
+on the coarse step, ``/diagnostics`` says so (WARN), and every tick record carries its
+step.
 
 :class:`StepGovernor` is the policy alone, pure and testable without a clock:
 
@@ -71,6 +72,7 @@ class StepGovernor:
         self._in_window = 0
         self._on_step = 0  # ticks since the last switch
         self._since_return = None  # ticks since the last return to the fine step
+        self._undo = (self.dwell, None)  # the dwell and _since_return before the last switch
 
     def observe(self, load, lag_ticks=0.0):
         """
