@@ -423,7 +423,8 @@ def test_a_node_on_its_overload_step_warns_and_keeps_every_tick(probe, tmp_path)
     within the first 250 ms (test_overload_step.py has the policy). Then the node's
     windows report the step in use (12.5 us, 80 steps a tick) beside the overload step
     and the ticks at it, at WARN with the reason. The stream goes on: every tick in order.
-    The node's own log says it too: the report's plant line counts the ticks at the step.
+    The node's output says it once, and its own log too: the report's plant line counts
+    the ticks at the step.
     """
     from hybrid_actuator_sim.logs.report import format_summary, load_log, summarize
     log = tmp_path / 'run.mcap'
@@ -442,6 +443,8 @@ def test_a_node_on_its_overload_step_warns_and_keeps_every_tick(probe, tmp_path)
     assert abs(float(values['mass_balance_error'])) < 1e-9
     steps = np.diff([stamp_s(m) for _, m in probe.received['joint_states']]) / TICK_S
     assert np.all(steps >= 1.0 - 1e-6) and np.allclose(steps, np.round(steps))
+    text = (tmp_path / 'node.log').read_text()
+    assert text.count('the plant runs at its overload step 1.25e-05 s') == 1  # said once
     summary = summarize(load_log(str(log)))
     plant = summary['plant']
     assert plant['overload_step_s'] == 1.25e-5 and plant['dropped_ticks'] == 0

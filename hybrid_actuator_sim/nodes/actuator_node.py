@@ -78,6 +78,7 @@ class ActuatorNode(Node):
         self.create_service(Trigger, '~/reset', self._on_reset)
         # (commit wall, sim time, dropped, lost, refused, log dropped) at the last diagnostics
         self._window = None
+        self._step_seen = facts.step_s  # the step of the last window's tick: a switch is logged
         self._diag_timer = self.create_timer(DIAGNOSTICS_PERIOD_S, self._on_diagnostics)
         if facts.priority_note:
             self.get_logger().warning(facts.priority_note)
@@ -326,6 +327,12 @@ class ActuatorNode(Node):
         load = (np.percentile(compute, [50, 99, 100]) / facts.tick_s if len(compute)
                 else (math.nan,) * 3)
         balance, step = rec[col('mass_balance_error')], rec[col('step_s')]
+        if step != self._step_seen:  # the overload step taken or given back: say it once
+            self.get_logger().warning(
+                f'the plant runs at its overload step {step:g} s: the host is too slow for '
+                f'{facts.step_s:g} s' if step != facts.step_s else
+                f'the plant is back at its step {step:g} s')
+            self._step_seen = step
         level, text = msgs.diagnostic_level(
             healthy=rec[col('healthy')] == 1.0, error='drive stopped, call ~/reset',
             dropped_in_window=dropped - last[2], lost_in_window=lost - last[3],
