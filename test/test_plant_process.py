@@ -423,9 +423,10 @@ def test_a_node_on_its_overload_step_warns_and_keeps_every_tick(probe, tmp_path)
     within the first 250 ms (test_overload_step.py has the policy). Then the node's
     windows report the step in use (12.5 us, 80 steps a tick) beside the overload step
     and the ticks at it, at WARN with the reason. The stream goes on: every tick in order.
-    The node's output says it once, and its own log too: the report's plant line counts
-    the ticks at the step.
+    The node's output says it once, and its own log too: the report's plant line, in
+    the text and the HTML, counts the ticks at the step.
     """
+    from hybrid_actuator_sim.logs.html import write_html
     from hybrid_actuator_sim.logs.report import format_summary, load_log, summarize
     log = tmp_path / 'run.mcap'
     with running(NODE, '--params-file', CONFIG, '-p', 'integrator.overload_step:=1.25e-5',
@@ -445,12 +446,16 @@ def test_a_node_on_its_overload_step_warns_and_keeps_every_tick(probe, tmp_path)
     assert np.all(steps >= 1.0 - 1e-6) and np.allclose(steps, np.round(steps))
     text = (tmp_path / 'node.log').read_text()
     assert text.count('the plant runs at its overload step 1.25e-05 s') == 1  # said once
-    summary = summarize(load_log(str(log)))
+    recorded = load_log(str(log))
+    summary = summarize(recorded)
     plant = summary['plant']
     assert plant['overload_step_s'] == 1.25e-5 and plant['dropped_ticks'] == 0
     assert 500 < plant['overload_ticks'] < plant['ticks']  # the first 250 ran at 10 us
-    assert (f'{int(plant["overload_ticks"])} ({plant["overload_ticks"] / plant["ticks"]:.1%})'
-            ' at the overload step 1.25e-05 s') in format_summary(summary)
+    said = (f'{int(plant["overload_ticks"])} ({plant["overload_ticks"] / plant["ticks"]:.1%})'
+            ' at the overload step 1.25e-05 s')
+    assert said in format_summary(summary)
+    write_html(recorded, tmp_path / 'report.html', summary=summary)
+    assert said in (tmp_path / 'report.html').read_text()  # the HTML report says it too
 
 
 @keeps_time

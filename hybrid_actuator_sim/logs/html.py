@@ -61,6 +61,7 @@ def _summary_table(summary):
     return (f'<p>{html.escape(summary["path"])}: '
             f'{"complete" if summary["complete"] else "truncated, recovered chunks"}; '
             f'{summary["duration_s"]:.3f} s of simulation time; peak pressures: {peaks}.</p>'
+            f'<p>{html.escape(review.plant_timing_text(summary.get("plant", {})))}.</p>'
             f'<p>Faults injected: {html.escape(faults)}.</p>'
             f'<table>{head}{"".join(rows)}</table>')
 

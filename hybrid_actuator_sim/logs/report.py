@@ -14,7 +14,8 @@ import numpy as np
 
 from .columns import Log, load_log
 from .record import run_record
-from .review import fault_timeline, peak_pressures, plant_timing, segments, shaft
+from .review import (fault_timeline, peak_pressures, plant_timing, plant_timing_text,
+                     segments, shaft)
 
 __all__ = ['Log', 'load_log', 'summarize', 'format_summary', 'export_csv', 'topic_table']
 
@@ -51,21 +52,6 @@ def _losses_line(losses):
     return f'missed, per {who}: ' + ', '.join(parts)
 
 
-def _plant_line(plant):
-    """Return the line of how the plant kept its time, by its last /diagnostics."""
-    if 'ticks' not in plant:
-        return 'plant: its time not reported (the log has no /diagnostics of the node)'
-    ticks = int(plant['ticks'])
-    text = (f'plant, by its last /diagnostics: {ticks} ticks, '
-            f'{int(plant.get("dropped_ticks", 0))} dropped (plant time lost), '
-            f'{int(plant.get("lost_messages", 0))} not published')
-    if plant.get('overload_step_s'):
-        n = int(plant.get('overload_ticks', 0))
-        text += (f'; {n} ({n / max(ticks, 1):.1%}) at the overload step '
-                 f'{plant["overload_step_s"]:g} s (integrator.overload_step)')
-    return text
-
-
 def _seconds(value):
     return f'{value:8.3f} s' if value else '        -'
 
@@ -83,7 +69,7 @@ def format_summary(s):
                     f'{len(r["parameters"])} parameters (the hybrid_actuator_sim record)'
                  if r else 'made by: unknown (the log has no hybrid_actuator_sim record)')
     lines.insert(3, _losses_line(s.get('losses')))
-    lines.insert(4, _plant_line(s.get('plant', {})))
+    lines.insert(4, plant_timing_text(s.get('plant', {})))
     lines += [f'  {t:28} {n}' for t, n in s['counts'].items()]
     lines.append('segments (from commands; velocity: mean over whole pumping cycles while '
                  'moving):')

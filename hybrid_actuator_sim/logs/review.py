@@ -25,7 +25,8 @@ from ..sensors import SENSOR_FAULT_DEFAULTS
 
 __all__ = ['COMMAND_LABELS', 'Shaft', 'Segment', 'shaft', 'command_timeline', 'segments',
            'cycle_averaged_velocity', 'trace_columns', 'representative_window',
-           'peak_pressures', 'at_sim_time', 'fault_timeline', 'FAULT_DEFAULTS', 'PRESSURES']
+           'peak_pressures', 'at_sim_time', 'fault_timeline', 'FAULT_DEFAULTS', 'PRESSURES',
+           'PLANT_COUNTERS', 'plant_timing', 'plant_timing_text']
 
 #: Pressure topics under ``pressure/``.
 PRESSURES = ('chamber', 'manifold', 'return', 'accumulator')
@@ -96,6 +97,21 @@ def plant_timing(log):
     """Return the PLANT_COUNTERS of the log's last /diagnostics, as floats ({}: none)."""
     values = {key: _diagnostic(log, key) for key in PLANT_COUNTERS}
     return {key: float(v) for key, v in values.items() if v is not None}
+
+
+def plant_timing_text(plant):
+    """Return the line of how the plant kept its time (``plant_timing``'s dict)."""
+    if 'ticks' not in plant:
+        return 'plant: its time not reported (the log has no /diagnostics of the node)'
+    ticks = int(plant['ticks'])
+    text = (f'plant, by its last /diagnostics: {ticks} ticks, '
+            f'{int(plant.get("dropped_ticks", 0))} dropped (plant time lost), '
+            f'{int(plant.get("lost_messages", 0))} not published')
+    if plant.get('overload_step_s'):
+        n = int(plant.get('overload_ticks', 0))
+        text += (f'; {n} ({n / max(ticks, 1):.1%}) at the overload step '
+                 f'{plant["overload_step_s"]:g} s (integrator.overload_step)')
+    return text
 
 
 def shaft(log):
