@@ -120,8 +120,8 @@ class ActuatorSimulator:
     # --- commands -------------------------------------------------------------------
     @property
     def max_frequency_hz(self):
-        """Return the highest frequency the step resolves [Hz]."""
-        return self.limits.max_frequency_hz
+        """Return the highest drive frequency accepted [Hz]: the step's or the input's."""
+        return self.limits.top_frequency_hz
 
     @property
     def commands(self):
@@ -245,6 +245,7 @@ class ActuatorSimulator:
             self._t_offset += self.tick_s  # time goes on; the device is halted
             return None
         before = self.integrator.y[0].copy()
+        t_before = self.t
         if self.trace_every:
             rows = self.integrator.advance_trace(self.tick_s, self.trace_every)
             rows[:, 0] += self._t_offset  # the integrator counts from the last reset
@@ -254,6 +255,7 @@ class ActuatorSimulator:
         if not self.healthy:
             self.last_error = self.integrator.message
             self._halted_state = before
+            self._t_offset += t_before + self.tick_s - self.t  # this tick's time passes too
             self.apply_commands(amplitude=0.0)
             return None
         self._track_peaks(rows)

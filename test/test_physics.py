@@ -1,5 +1,7 @@
 """Physics limits with independent expectations (no fitted numbers)."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -176,6 +178,48 @@ def test_with_the_drive_switched_off_a_held_shaft_stays_where_it_stopped():
     assert abs(moving) > 5 * sim.derived.v_min
     assert sim.outputs().shaft_position == stopped
     assert sim.outputs().shaft_velocity == 0.0
+
+
+def test_a_device_drives_a_polynomial_input_only_where_it_was_measured():
+    """
+    pmn_pt's stack voltage G(f) is a quartic fitted to tests run at 100 Hz - 1 kHz.
+
+    Its leading term 7.831e-13 f^4 (MODEL.md §4) is 0.78 at 1 kHz and 30.6 at 2.5 kHz: past
+    the tests the fit runs away. At 2.5 kHz it asks for 16 times the rated drive, and the
+    pump diverges within 20 ms (a chamber runs out of oil). So a device refuses the drive
+    there, naming the input, the range and the parameter that sets it; a set measured
+    further may raise it. A second-order input (Terfenol-D's amplifier and coil) falls
+    off as a low-pass does, and takes any frequency its step resolves.
+    """
+    f_top = 1000.0
+    assert input_gains(load_preset('pmn_pt'), f_top)[0] == pytest.approx(1.1319, abs=1e-4)
+    assert input_gains(load_preset('pmn_pt'), 2500.0)[0] > 16.0
+    sim = ActuatorSimulator(load_preset('pmn_pt'))
+    with pytest.raises(ValueError, match=re.escape(
+            'drive/frequency = 2500.0 Hz: allowed range [0, 1000] (the input model G(f) was '
+            'measured up to 1000 Hz: physics.input_polynomial_max_frequency)')):
+        sim.set_frequency(2500.0)
+    assert sim.command_values()['frequency_hz'] == 0.0  # nothing changed
+    sim.set_frequency(f_top)
+    sim.set_amplitude(1.0)
+    for _ in range(300):
+        sim.tick()
+    assert sim.healthy  # the top of the range runs (benchmarks/soak.py: for minutes)
+    # Where the limit is raised, the fit's drive is what breaks the plant.
+    wild = ActuatorSimulator(load_preset('pmn_pt', input_polynomial_max_frequency=3000.0))
+    wild.set_frequency(2500.0)
+    wild.set_amplitude(1.0)
+    for _ in range(20):
+        wild.tick()
+    assert not wild.healthy
+    assert wild.t == pytest.approx(0.020, abs=1e-12)  # halted, its time goes on: 20 ticks
+    terfenol = ActuatorSimulator(load_preset('terfenol_51mm_hardware'))
+    assert terfenol.max_frequency_hz == 8000.0  # its 6.25 us step's, 20 steps a cycle
+    terfenol.set_frequency(5000.0)
+    terfenol.set_amplitude(1.0)
+    for _ in range(100):
+        terfenol.tick()
+    assert terfenol.healthy
 
 
 def test_a_hung_load_sinks_through_the_piston_bypass_at_the_orifice_rate():

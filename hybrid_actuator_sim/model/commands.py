@@ -93,6 +93,7 @@ class CommandLimits:
 
     max_frequency_hz: float = math.inf  # the highest frequency the step resolves [Hz]
     step_s: float = 0.0  # the integrator step [s], named in the frequency refusal (0: none)
+    input_max_frequency_hz: float = math.inf  # the highest the input model holds for [Hz]
     has_return_valve: bool = True
     has_directional_valve: bool = True
     max_force_n: float = math.inf  # |external force| allowed [N]
@@ -106,10 +107,17 @@ class CommandLimits:
         A ``device`` also refuses an external force past twice the one that holds the
         cylinder at its rated pressure, 2 P_rated A_o (``physics.pressure_rating``): an
         overload stays testable (/diagnostics warns past the rating), a force of no
-        hardware (1e12 N) is refused. The model itself integrates any finite force.
+        hardware (1e12 N) is refused. The model itself integrates any finite force. And a
+        device with a polynomial input refuses a drive past the frequencies it was
+        measured at (``physics.input_polynomial_max_frequency``): the fit is no amplifier
+        beyond them, and drove pmn_pt's stack at 16 times its rating at 2.5 kHz.
         """
+        p = derived.params
+        polynomial = device and p.input_model == 'polynomial'
         return cls(max_frequency_hz=max_frequency_hz(step_s) if step_s else math.inf,
                    step_s=float(step_s or 0.0),
+                   input_max_frequency_hz=(p.input_polynomial_max_frequency if polynomial
+                                           else math.inf),
                    has_return_valve=derived.rv_gain > 0.0,
                    has_directional_valve=derived.layout.has_directional_valve,
                    max_force_n=2.0 * derived.P_rated * derived.A_o if device else math.inf,
@@ -135,11 +143,23 @@ class CommandLimits:
             getattr(self, f'_check_{field}')(value, a, np.isfinite(a))
         return a
 
+    @property
+    def top_frequency_hz(self):
+        """Return the highest frequency accepted [Hz]: the step's, or the input model's."""
+        return min(self.max_frequency_hz, self.input_max_frequency_hz)
+
     def _check_frequency_hz(self, value, f, finite):
-        why = (f' (a step of {self.step_s:g} s resolves at most {self.max_frequency_hz:g} Hz:'
-               f' {MIN_STEPS_PER_CYCLE} steps per cycle)' if self.step_s else '')
-        self._range('frequency_hz', value, finite & (f >= 0.0) & (f <= self.max_frequency_hz),
-                    f'range [0, {self.max_frequency_hz:g}]', ' Hz', why)
+        top = self.top_frequency_hz
+        if self.input_max_frequency_hz < self.max_frequency_hz:
+            why = (f' (the input model G(f) was measured up to {top:g} Hz: '
+                   'physics.input_polynomial_max_frequency)')
+        elif self.step_s:
+            why = (f' (a step of {self.step_s:g} s resolves at most {top:g} Hz:'
+                   f' {MIN_STEPS_PER_CYCLE} steps per cycle)')
+        else:
+            why = ''
+        self._range('frequency_hz', value, finite & (f >= 0.0) & (f <= top),
+                    f'range [0, {top:g}]', ' Hz', why)
 
     def _check_amplitude(self, value, a, finite):
         self._range('amplitude', value, finite & (a >= 0.0) & (a <= 1.0), 'range [0, 1]')

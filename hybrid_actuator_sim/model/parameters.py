@@ -67,6 +67,10 @@ class ActuatorParameters:
     input_polynomial: tuple = _p(
         (7.831e-13, -1.179e-9, 4.972e-7, 4.297e-5, 0.9877), '1', 'G(f)',
         'input gain polynomial in f [Hz], highest power first (G_ac = G_dc)', kind=tuple)
+    input_polynomial_max_frequency: float = _p(
+        1000.0, 'Hz', 'f_G', 'polynomial input: the highest frequency G(f) was measured at '
+        '(the PMN tests ran 100 Hz - 1 kHz); past it the fit runs away (G 37 at 3 kHz), so '
+        'a device refuses a drive above it')
     input_gain: float = _p(1.0, '1', 'K', 'second-order input: static gain of G_ac')
     input_gain_dc: float = _p(1.0, '1', 'G_dc', 'second-order input: constant dc gain')
     input_c2: float = _p(0.0, 's^2', 'c2', 'second-order input: c2 = 1/omega_n^2',
@@ -427,8 +431,8 @@ def load_preset(name_or_path, **overrides):
 
 #: The input model's fields (amplifier and coil, MODEL.md §3.1): what swapping the
 #: amplifier of a prototype changes, and nothing else.
-INPUT_FIELDS = ('input_model', 'input_polynomial', 'input_gain', 'input_gain_dc', 'input_c2',
-                'input_c1')
+INPUT_FIELDS = ('input_model', 'input_polynomial', 'input_polynomial_max_frequency',
+                'input_gain', 'input_gain_dc', 'input_c2', 'input_c1')
 
 
 def amplifier_overrides(name_or_path):
