@@ -71,3 +71,20 @@ def test_a_refilled_trace_is_the_builders_trace(n_rows):
         got = deserialize_message(wire.message(rows), Float64MultiArray)
         assert got == msgs.trace(rows)
         assert np.array_equal(np.asarray(got.data).reshape(n_rows, -1), rows)
+
+
+def test_a_stamp_is_the_time_rounded_to_the_nanosecond_with_its_carry():
+    """
+    1.9999999999999998 s, the double just below 2 s, is stamped 2 s and 0 ns.
+
+    The seconds were taken first and the fraction rounded alone, so its 1e9 ns wrapped to 0
+    and the stamp went back a whole second (1 s, 0 ns): a log with a tick out of order,
+    once time was a sum of ticks (a plant halted after it diverged).
+    """
+    t = float(np.nextafter(2.0, 0.0))
+    assert t < 2.0
+    assert msgs.stamp_parts(t) == (2, 0)
+    assert msgs.stamp_parts(0.9450000000000001) == (0, 945_000_000)
+    assert msgs.stamp_parts(3600.0 + 1e-3 * 17) == (3600, 17_000_000)
+    stamp = msgs.stamp(t)
+    assert (stamp.sec, stamp.nanosec) == (2, 0)

@@ -21,8 +21,8 @@ COMMAND_NAMES = ['drive_frequency', 'drive_amplitude', 'load_force', 'load_mass'
 
 def stamp_parts(t_s):
     """Return ``(sec, nanosec)`` of simulation time t [s], as :func:`stamp` writes them."""
-    sec = int(t_s)
-    return sec, int(round((t_s - sec) * 1e9)) % 1_000_000_000
+    # Rounded as a whole: 1.9999999999999998 s is (2, 0), not (1, 0) with the carry lost.
+    return divmod(int(round(t_s * 1e9)), 1_000_000_000)
 
 
 def stamp(t_s):
