@@ -116,7 +116,9 @@ def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
         window = [t_start + 0.1 + 1e-3 * k for k in range(101)]
         # Bad commands: refused with a log line naming input and range; motion goes on
         # at the last good command (the shaft is mid-stroke here, ~25 mm from the stop).
-        for topic, value in (('drive/frequency', -5.0), ('drive/amplitude', 2.0),
+        # 2.5 kHz is past the frequencies pmn_pt's input polynomial was measured at: it
+        # drove the stack at 16 times its rating there, and the plant diverged.
+        for topic, value in (('drive/frequency', 2500.0), ('drive/amplitude', 2.0),
                              ('load/force', math.inf)):
             probe.publish(topic, Float64(data=value))
         probe.publish('valve/direction', Int8(data=-1))  # pmn_pt has no directional valve
@@ -132,7 +134,7 @@ def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
         assert dict(zip(applied.name, applied.position)) == {
             'drive_frequency': 600.0, 'drive_amplitude': 1.0, 'load_force': 0.0,
             'load_mass': 0.0, 'return_valve': 0.0, 'direction': 1.0,
-            'resets': 0.0}  # the last good ones; no reset yet
+            'resets': 0.0, 'integrator_step': 1e-5}  # the last good ones; no reset yet
         probe.spin(1.1)  # past the per-topic log throttle
         probe.publish('drive/frequency', Float64(data=math.nan))
         probe.spin(0.2)
@@ -169,7 +171,8 @@ def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
     counts, _ = closing_counts(log)
     state = {t: n for t, n in counts.items() if t != '/commands'}
     assert len(state) == 7 and len(set(state.values())) == 1  # every topic, every tick
-    assert 'drive/frequency = -5.0 Hz: allowed range [0, 5000]' in log
+    assert ('drive/frequency = 2500.0 Hz: allowed range [0, 1000] (the input model G(f) was '
+            'measured up to 1000 Hz: physics.input_polynomial_max_frequency)') in log
     assert 'drive/frequency = nan Hz: allowed range' in log
     assert 'drive/amplitude = 2.0: allowed range [0, 1]' in log
     assert 'load/force = inf N: allowed range [-1774.17, 1774.17]' in log

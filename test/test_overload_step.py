@@ -178,36 +178,40 @@ def test_a_plant_over_its_load_takes_the_overload_step_and_says_so_per_tick():
         assert plant.lost == 0 and plant.shared.get('dropped') == 0
         step = records[:, col('step_s')]
         assert np.all(step[:250] == 1e-5) and np.all(step[250:] == 1.25e-5)
-        assert records[-1, col('overload_ticks')] == len(records) - 251
+        assert records[-1, col('overload_ticks')] == len(records) - 250  # this tick too
         assert np.all(records[:, plant.facts.layout.slice('trace_count')] == 20)
         assert np.abs(records[:, col('mass_balance_error')]).max() < 1e-12
     finally:
         plant.close()
-    # 4.5 kHz is within the 5 kHz the 10 us step resolves (20 steps a cycle), not the
-    # 4 kHz of 12.5 us. Given on the coarse step, it puts the plant back on its step at
-    # the tick that takes it; each switch after is refused, so it stays there, pumping,
-    # until 600 Hz is commanded: a window later the plant is coarse again.
-    plant = PlantProcess(PlantSpec(load_preset('pmn_pt'), tick_s=1e-3, commands=start,
-                                   overload_step_s=1.25e-5, overload_load=0.01,
+    # 7 kHz is within the 8 kHz the 51 mm set's 6.25 us step resolves (20 steps a cycle),
+    # not the 6 kHz of its 8.33 us overload step. (pmn_pt's 4 kHz at 12.5 us is past the
+    # 1 kHz its input polynomial holds to: a device never drives it there.) Given on the
+    # coarse step, it puts the plant back on its step at the tick that takes it; each
+    # switch after is refused, so it stays there, pumping, until 600 Hz is commanded: a
+    # window later the plant is coarse again.
+    fine, coarse = 6.25e-6, 1e-3 / 120
+    plant = PlantProcess(PlantSpec(load_preset('terfenol_51mm_hardware'), tick_s=1e-3,
+                                   commands=start, overload_step_s=coarse, overload_load=0.01,
                                    max_catchup_ticks=1000))
     try:
         plant.start()
         time.sleep(0.5)
-        plant.command(frequency_hz=4500.0)
+        plant.command(frequency_hz=7000.0)
         time.sleep(0.6)
         records = plant.take()
         col = plant.facts.layout.column
         frequency = records[:, plant.facts.layout.slice('commands')][:, 0]
-        k = np.argmax(frequency == 4500.0)
-        assert k > 250 and np.all(frequency[k:] == 4500.0)
+        k = np.argmax(frequency == 7000.0)
+        assert k > 250 and np.all(frequency[k:] == 7000.0)
         step = records[:, col('step_s')]
-        assert np.all(step[250:k] == 1.25e-5) and np.all(step[k:] == 1e-5)
+        assert np.all(step[250:k] == coarse) and np.all(step[k:] == fine)
+        assert np.all(records[:, col('healthy')] == 1.0)
         plant.command(frequency_hz=600.0)  # resolved again: the next window takes the step
         time.sleep(0.6)
         later = plant.take()
         frequency = later[:, plant.facts.layout.slice('commands')][:, 0]
         k = np.argmax(frequency == 600.0)
-        assert k > 0 and np.all(later[k + 251:, col('step_s')] == 1.25e-5)
+        assert k > 0 and np.all(later[k + 251:, col('step_s')] == coarse)
         assert plant.status == 'running' and plant.lost == 0
     finally:
         plant.close()

@@ -415,47 +415,74 @@ def test_a_plant_crash_is_an_error_and_a_nonzero_exit(probe, tmp_path):
 
 @keeps_time
 @pytest.mark.ros
-def test_a_node_on_its_overload_step_warns_and_keeps_every_tick(probe, tmp_path):
+def test_a_node_on_its_overload_step_warns_keeps_every_tick_and_replays(probe, tmp_path):
     """
-    Through ROS: a plant past its overload load runs coarser, and /diagnostics says so.
+    Through ROS: a plant past its overload load runs coarser, says so, and replays exactly.
 
-    With ``integrator.overload_load`` at 1 % any host overloads pmn_pt's 10 us step
-    within the first 250 ms (test_overload_step.py has the policy). Then the node's
-    windows report the step in use (12.5 us, 80 steps a tick) beside the overload step
-    and the ticks at it, at WARN with the reason. The stream goes on: every tick in order.
-    The node's output says it once, and its own log too: the report's plant line, in
-    the text and the HTML, counts the ticks at the step.
+    ``config/terfenol_51mm_hardware.yaml`` runs 6.25 us and arms 1/120 ms. With
+    ``integrator.overload_load`` at 1 % any host overloads the fine step within the first
+    250 ms (test_overload_step.py has the policy). Then the node's windows report the
+    step in use (120 steps a tick) beside the overload step and the ticks at it, at WARN
+    with the reason. The stream goes on: every tick in order. The node's output says it
+    once, and its own log too: the report's plant line, in the text and the HTML, counts
+    the ticks at the step.
+
+    Then 7 kHz, which 6.25 us resolves and 8.33 us does not (20 steps a cycle at 8 and
+    6 kHz), puts the plant back on its step for as long as it holds, and 600 Hz lets the
+    governor take the overload step again. ``commands`` logs each switch at its tick, so
+    the log replays to the bit: the same ticks at each step, the same states (INTERFACE.md
+    asks 1e-9 m). Before, the replay ran the fine step throughout.
     """
     from hybrid_actuator_sim.logs.html import write_html
     from hybrid_actuator_sim.logs.report import format_summary, load_log, summarize
+    from hybrid_actuator_sim.replay import deviations, logged_run, replay, timeline
+    fine, coarse = 6.25e-6, 1e-3 / 120
     log = tmp_path / 'run.mcap'
-    with running(NODE, '--params-file', CONFIG, '-p', 'integrator.overload_step:=1.25e-5',
+    with running(NODE, '--params-file', os.path.join(REPO, 'config',
+                                                     'terfenol_51mm_hardware.yaml'),
                  '-p', 'integrator.overload_load:=0.01', '-p', 'drive.frequency:=600.0',
                  '-p', 'drive.amplitude:=1.0', '-p', f'log.output:={log}',
                  log_path=tmp_path / 'node.log'):
         _wait_running(probe)
         probe.wait_for(lambda: int(_diagnostics(probe)[-1][0].get('overload_ticks', 0)) > 500,
                        30.0, 'a /diagnostics window on the overload step')
-    values, status = _diagnostics(probe)[-1]
+        values, status = _diagnostics(probe)[-1]
+        probe.wait_for_subscribers('drive/frequency', Float64, timeout=10.0)
+        for frequency, step in ((7000.0, fine), (600.0, coarse)):
+            probe.publish('drive/frequency', Float64(data=frequency))
+            probe.wait_for(lambda: _diagnostics(probe)[-1][0]['step_s'] == f'{step:g}', 30.0,
+                           f'the plant at {step:g} s after {frequency:g} Hz')
     assert status.level == DiagnosticStatus.WARN
-    assert 'overload step 1.25e-05 s' in status.message and 'step 1e-05 s' in status.message
-    assert (values['step_s'], values['substeps_per_tick']) == ('1.25e-05', '80')
-    assert values['overload_step_s'] == '1.25e-05'
+    assert 'overload step 8.33333e-06 s' in status.message
+    assert 'step 6.25e-06 s' in status.message
+    assert (values['step_s'], values['substeps_per_tick']) == ('8.33333e-06', '120')
+    assert values['overload_step_s'] == '8.33333e-06'
     assert abs(float(values['mass_balance_error'])) < 1e-9
     steps = np.diff([stamp_s(m) for _, m in probe.received['joint_states']]) / TICK_S
     assert np.all(steps >= 1.0 - 1e-6) and np.allclose(steps, np.round(steps))
     text = (tmp_path / 'node.log').read_text()
-    assert text.count('the plant runs at its overload step 1.25e-05 s') == 1  # said once
+    assert text.count('the plant runs at its overload step 8.33333e-06 s') == 2  # each time
+    assert 'diverged' not in text
     recorded = load_log(str(log))
     summary = summarize(recorded)
     plant = summary['plant']
-    assert plant['overload_step_s'] == 1.25e-5 and plant['dropped_ticks'] == 0
-    assert 500 < plant['overload_ticks'] < plant['ticks']  # the first 250 ran at 10 us
+    assert plant['overload_step_s'] == pytest.approx(coarse, rel=1e-5)
+    assert plant['dropped_ticks'] == 0
+    assert 500 < plant['overload_ticks'] < plant['ticks']  # the first 250 ran fine
     said = (f'{int(plant["overload_ticks"])} ({plant["overload_ticks"] / plant["ticks"]:.1%})'
-            ' at the overload step 1.25e-05 s')
+            ' at the overload step 8.33333e-06 s')
     assert said in format_summary(summary)
     write_html(recorded, tmp_path / 'report.html', summary=summary)
     assert said in (tmp_path / 'report.html').read_text()  # the HTML report says it too
+    run = logged_run(recorded)
+    events = timeline(recorded, run.tick_s)
+    logged_steps = [e.step_s for e in events.values()]
+    switches = [b for a, b in zip(logged_steps, logged_steps[1:]) if b != a]
+    assert switches[:3] == [coarse, fine, coarse]  # coarse, back for 7 kHz, coarse again
+    replayed = replay(run, events, int(plant['ticks']))
+    assert replayed.step_ticks[coarse] == plant['overload_ticks']  # tick for tick
+    dev = deviations(recorded, replayed, run.tick_s)
+    assert dev['shaft_position'][0] <= 1e-9 and dev['chamber_pressure'][0] <= 1e-3
 
 
 @keeps_time

@@ -138,6 +138,12 @@ def main(argv=None):
           f'({run.preset or "preset"}, {run.method}'
           + (f', {", ".join(f"{k} = {v:g}" for k, v in args.overrides)}' if args.overrides
              else '') + ')')
+    if len(replayed.step_ticks) > 1:  # the plant took its overload step in the run
+        print('ticks per step, as the plant ran them: ' + ', '.join(
+            f'{n} at {step:g} s' for step, n in sorted(replayed.step_ticks.items())))
+    if replayed.steps_refused:
+        print(f'{replayed.steps_refused} logged step switch(es) refused by this set: the '
+              'what-if stayed on its step there')
     print(f'{"signal":22} {"max |replay - log|":>20} {"RMS":>12} {"samples":>8}')
     for name, (top, rms, n) in deviations(log, replayed, run.tick_s).items():
         unit = _UNITS.get(name, ('Pa', 1.0))[0]

@@ -148,15 +148,20 @@ def command_timeline(log):
     """
     Return [(t [s], {command: value})]: the commands in effect from each change on.
 
-    From ``commands`` (stamped with the applying tick). Logs without it fall back to the
-    input topics' reception, placed at the shaft sample received next: right only for
-    messages received live.
+    From ``commands`` (stamped with the applying tick), without its ``integrator_step``:
+    a switch to the overload step changes no command, so it opens no segment. Logs without
+    ``commands`` fall back to the input topics' reception, placed at the shaft sample
+    received next: right only for messages received live.
     """
     cmd = log.topic('commands')
     if cmd is not None and len(cmd):
         names = cmd.names()
-        return [(float(t), dict(zip(names, map(float, row))))
-                for t, row in zip(cmd.stamp, cmd['position'])]
+        out = []
+        for t, row in zip(cmd.stamp, cmd['position']):
+            values = {n: float(v) for n, v in zip(names, row) if n != 'integrator_step'}
+            if not out or values != out[-1][1]:
+                out.append((float(t), values))
+        return out
     events, state, out = [], {}, []
     for topic, name in _INPUTS.items():
         inp = log.topic(topic)

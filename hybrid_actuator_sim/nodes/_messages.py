@@ -16,7 +16,7 @@ __all__ = ['COMMAND_NAMES', 'stamp', 'stamp_parts', 'joint_states', 'valves', 'c
 
 #: Names of the ``commands`` JointState entries (position = value, SI units).
 COMMAND_NAMES = ['drive_frequency', 'drive_amplitude', 'load_force', 'load_mass',
-                 'return_valve', 'direction', 'resets']
+                 'return_valve', 'direction', 'resets', 'integrator_step']
 
 
 def stamp_parts(t_s):
@@ -60,18 +60,19 @@ def valves(out, time_msg, directional=False):
     return msg
 
 
-def commands(c, time_msg, resets=0):
+def commands(c, time_msg, resets=0, step_s=0.0):
     """
     Return the commands in effect as a JointState (position = value, :data:`COMMAND_NAMES`).
 
-    f [Hz], a [1], F_ext [N], m_L [kg], return-valve opening [1], direction (+1/-1), and
-    the count of ``~/reset`` calls applied so far: a replay resets where it steps up.
+    f [Hz], a [1], F_ext [N], m_L [kg], return-valve opening [1], direction (+1/-1), the
+    count of ``~/reset`` calls applied so far (a replay resets where it steps up), and the
+    integrator step in use [s] (a replay takes the overload step where the plant did).
     """
     return JointState(header=_header(time_msg), name=COMMAND_NAMES,
                       position=[float(c.frequency_hz[0]), float(c.amplitude[0]),
                                 float(c.external_force_n[0]), float(c.load_mass_kg[0]),
                                 float(c.return_valve[0]), float(c.direction[0]),
-                                float(resets)],
+                                float(resets), float(step_s)],
                       velocity=[], effort=[])
 
 

@@ -82,7 +82,8 @@ class TickPublisher:
             if plant.facts.trace_every else None
         self._clock = pub(Clock, '/clock', 10) if clock_mode == 'sim' else None
         self._applied = None  # the command sequence last seen
-        self._applied_values = None  # the commands and resets last published
+        self._applied_step = None  # the integrator step [s] last seen
+        self._applied_values = None  # the commands, resets and step last published
         # Each state message's bytes, refilled each tick (the trace's per row count).
         self._joints_wire = OutputsMessage(msgs.joint_states)
         self._valves_wire = OutputsMessage(
@@ -203,17 +204,18 @@ class TickPublisher:
         self._send(self._joints, self._joints_wire.message(sec, nanosec, out), stamp_ns)
         self.latencies.append(time.monotonic() - rec[col['due_wall']])
         self.compute.append(rec[col['compute_s']])
-        if rec[col['command_sequence']] != self._applied:
-            self._applied = rec[col['command_sequence']]
+        step_s = rec[col['step_s']]
+        if rec[col['command_sequence']] != self._applied or step_s != self._applied_step:
+            self._applied, self._applied_step = rec[col['command_sequence']], step_s
             # A new sequence may carry faults only (parameter_events logs those): publish
-            # when the commands or the resets changed.
-            applied = (*rec[lay.commands].tolist(), rec[col['resets']])
+            # when the commands, the resets or the step (the overload step) changed.
+            applied = (*rec[lay.commands].tolist(), rec[col['resets']], step_s)
             if applied != self._applied_values:
                 self._applied_values = applied
                 values = dict(zip(COMMAND_FIELDS, applied))
                 self._send(self._commands_pub,
                            msgs.commands(Commands.make(**values, n_cases=1), msgs.stamp(out.t),
-                                         int(rec[col['resets']])), stamp_ns)
+                                         int(rec[col['resets']]), step_s), stamp_ns)
         self._send(self._valves, self._valves_wire.message(sec, nanosec, out), stamp_ns)
         for name, field in PRESSURE_TOPICS.items():
             if field in missing:  # that sensor gave no reading this tick

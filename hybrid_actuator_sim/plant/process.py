@@ -165,7 +165,9 @@ class _Plant:
             self._balance = sim.mass_balance_error
         rec[col['mass_balance_error']] = self._balance
         rec[col['step_s']] = sim.step_s
-        rec[col['overload_ticks']] = self.governor.coarse_ticks if self.governor else 0
+        # The governor counts this tick when it sees it, after the record: count it here.
+        rec[col['overload_ticks']] = (self.governor.coarse_ticks + (
+            sim.step_s == self.governor.coarse_s)) if self.governor else 0
         rec[lay.outputs] = [getattr(out, name) for name in OUTPUT_FIELDS]
         values = sim.command_values()
         rec[lay.commands] = [values[name] for name in COMMAND_FIELDS]

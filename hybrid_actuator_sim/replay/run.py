@@ -11,8 +11,10 @@ tick (:mod:`hybrid_actuator_sim.plant.process`); :func:`replay` does the same, i
 order, with the same :class:`~hybrid_actuator_sim.simulator.ActuatorSimulator`.
 """
 
+import collections
 from dataclasses import dataclass, field, replace
 import math
+from typing import NamedTuple, Optional
 
 import numpy as np
 
@@ -21,8 +23,8 @@ from ..model.parameters import ActuatorParameters, load_preset
 from ..sensors import SENSORS, NoiseSpec, SensorConfig, SensorSuite, sensor_ranges
 from ..simulator import COMMAND_FIELDS, ActuatorSimulator
 
-__all__ = ['LoggedRun', 'logged_run', 'timeline', 'replay', 'Replayed', 'deviations',
-           'SIGNALS']
+__all__ = ['LoggedRun', 'logged_run', 'Event', 'timeline', 'replay', 'Replayed',
+           'deviations', 'SIGNALS']
 
 #: commands topic names -> simulator command fields (INTERFACE.md order).
 COMMAND_NAMES = dict(zip(('drive_frequency', 'drive_amplitude', 'load_force', 'load_mass',
@@ -116,11 +118,21 @@ def _sensor_config(p):
                                     float(p.get('sensors.delay', 0.0)))
 
 
+class Event(NamedTuple):
+    """What changed at a tick's start: the commands in effect, the resets, the step."""
+
+    commands: dict  # COMMAND_FIELDS -> value
+    resets: int  # ~/reset calls applied so far
+    step_s: Optional[float] = None  # the integrator step in use [s]; None: not logged
+
+
 def timeline(log, tick_s):
     """
-    Return ``{tick: (commands, resets)}`` from the log's ``commands`` topic.
+    Return ``{tick: Event}`` from the log's ``commands`` topic.
 
-    Tick k (1-based) ends at k * tick_s; a command stamped there was applied at its start.
+    Tick k (1-based) ends at k * tick_s; a command stamped there was applied at its start,
+    and the tick ran at the ``integrator_step`` logged with it (the plant's overload step
+    switches at tick boundaries; logs from before it have none).
     """
     cmd = log.topic('commands')
     if cmd is None or not len(cmd):
@@ -131,7 +143,9 @@ def timeline(log, tick_s):
     for t, row in zip(cmd.stamp, cmd['position']):
         values = dict(zip(names, row.tolist()))
         commands = {COMMAND_NAMES[n]: v for n, v in values.items() if n in COMMAND_NAMES}
-        out[int(round(t / tick_s))] = (commands, int(values.get('resets', 0)))
+        step = values.get('integrator_step')
+        out[int(round(t / tick_s))] = Event(commands, int(values.get('resets', 0)),
+                                            step if step else None)
     return out
 
 
@@ -144,6 +158,8 @@ class Replayed:
     ticks: int
     healthy: bool
     message: str = ''
+    step_ticks: dict = field(default_factory=dict)  # step [s] -> ticks replayed at it
+    steps_refused: int = 0  # logged step switches this set cannot take (a what-if)
 
 
 def replay(run, events, last_tick, sink=None, progress=None):
@@ -151,24 +167,33 @@ def replay(run, events, last_tick, sink=None, progress=None):
     Re-run ticks 1..``last_tick`` of ``events`` (:func:`timeline`) with ``run``.
 
     ``sink(sim, rows, changed)``, if given, sees every tick: the simulator after it, the
-    trace rows and whether the commands (or a reset) changed at it.
+    trace rows and whether the commands (or a reset) changed at it. A run with the log's
+    own step (``run.step_s`` set) takes each logged step where the plant took it: the
+    plant switches before it takes the tick's commands (plant/process.py).
     """
     sim = run.simulator()
     sensors = run.sensor_suite(sim)  # the node's, drawing as it drew: same seed, same order
-    resets = 0
+    resets, refused = 0, 0
+    step_ticks = collections.Counter()
     fields_ = [f for f, _, _ in SIGNALS.values()]
     out = np.empty((last_tick, len(fields_)))
     t = np.empty(last_tick)
     for k in range(1, last_tick + 1):
         changed = k in events or k == 1
         if k in events:
-            commands, r = events[k]
+            commands, r, step = Event(*events[k])
+            if run.step_s and step is not None and step != sim.step_s:
+                try:
+                    sim.set_step(step)
+                except ValueError:  # a what-if set that is unstable there: keep the step
+                    refused += 1
             sim.apply_commands(**commands)
             if r != resets:  # the plant takes a reset after the commands, as here
                 resets = r
                 sim.reset()
                 if sensors is not None:  # the tick publisher redraws the biases then
                     sensors.reset()
+        step_ticks[sim.step_s] += 1
         rows = sim.tick()
         o = sim.outputs()
         t[k - 1] = o.t
@@ -181,7 +206,7 @@ def replay(run, events, last_tick, sink=None, progress=None):
         if progress is not None and k % 1000 == 0:
             progress(k, last_tick)
     return Replayed(t, {name: out[:, i] for i, name in enumerate(SIGNALS)}, last_tick,
-                    sim.healthy, sim.last_error)
+                    sim.healthy, sim.last_error, dict(step_ticks), refused)
 
 
 def logged_signals(log):

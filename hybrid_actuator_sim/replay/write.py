@@ -54,7 +54,7 @@ class ReplayLog:
 
         put('/joint_states', m.joint_states(out, t))
         if changed:
-            put('/commands', m.commands(sim.commands, t, resets))
+            put('/commands', m.commands(sim.commands, t, resets, sim.step_s))
         put('/valves', m.valves(out, t, sim.derived.layout.has_directional_valve))
         for name, field in _PRESSURES.items():
             put(f'/pressure/{name}', m.pressure(getattr(out, field), t, name))
