@@ -12,6 +12,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus  # noqa: E402
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue  # noqa: E402
 from rcl_interfaces.srv import SetParameters  # noqa: E402
 from sensor_msgs.msg import FluidPressure, JointState  # noqa: E402
+from std_msgs.msg import Float64  # noqa: E402
 
 from hybrid_actuator_sim.logs.columns import load_log  # noqa: E402
 from hybrid_actuator_sim.logs.plots import markers  # noqa: E402
@@ -147,13 +148,14 @@ def test_a_physical_fault_set_at_run_time_acts_at_once_and_is_in_the_log(tmp_pat
     values = rows['data'].reshape(-1, len(TRACE_SIGNALS))
     t, V = values[:, TRACE_SIGNALS.index('t')], values[:, TRACE_SIGNALS.index('V')]
     driven = t[V > 1e-6]
-    # When the change was made: its /parameter_events entry, at the simulation time of
-    # the shaft sample the recorder received next.
+    # When the change took effect: the faults topic stamps the tick that took it (its
+    # end, as every stamp), so the drive stops at t_set - TICK_S. The stack voltage then
+    # falls with the input lag (10 us) from its last value, below 1 uV within 0.25 ms.
     (t_set, name, value), = fault_timeline(log)
     assert (name, value) == ('fault.amplifier', 'off')
     assert driven.min() < t_set - 0.2  # it pumped before
-    # Off from the tick after the plant read the change, within the ROS side's lag.
-    assert t_set - 0.05 < driven.max() < t_set + 0.05, (tmp_path / 'node.log').read_text()
+    assert t_set - TICK_S <= driven.max() < t_set - TICK_S + 0.25e-3, \
+        (tmp_path / 'node.log').read_text()
     events = [m for topic, _, _, m in read_messages(str(out), ['/parameter_events'])
               if any(p.name == 'fault.amplifier' for p in m.changed_parameters)]
     assert [p.value.string_value for p in events[0].changed_parameters] == ['off']
@@ -165,3 +167,55 @@ def test_a_physical_fault_set_at_run_time_acts_at_once_and_is_in_the_log(tmp_pat
     assert 'fault.amplifier=off' in [label for _, label in markers(
         segments(log), summary['duration_s'], fault_timeline(log))]
     assert 'fault.amplifier = off' in format_summary(summary)
+
+
+def test_a_faulted_run_replays_to_the_tick_from_its_faults_topic(tmp_path):
+    """
+    ``faults`` stamps each fault state with the tick that took it: the replay is exact.
+
+    pmn_pt pumps 3 kg at 600 Hz, half drive: 28 mm/s, 2 s to the far stop, so the shaft
+    is still moving when the faults come. A leaky discharge reed (physical: oil runs back
+    through the leak, the shaft slows), the chamber transducer 'garbage' (a uniform draw
+    per tick from the sensors' seeded generator, so the replay draws the same numbers only
+    if it takes the fault at the same tick), the amplifier 'limited' (the drive clipped at
+    half), then each back to 'ok'. In the node's own log, every message. The replay with
+    the logged faults gives back the shaft to 1e-9 m and the chamber readings to 1e-3 Pa;
+    without them (the sound plant, as replays did before) the shaft is over 10 um off.
+    """
+    from hybrid_actuator_sim.replay import (deviations, fault_events, logged_run, replay,
+                                            timeline)
+    out = tmp_path / 'run.mcap'
+    probe = Probe('fault_replay_probe')
+    changes = [('fault.discharge_reed', 'leaky'), ('fault.sensor.chamber_pressure', 'garbage'),
+               ('fault.amplifier', 'limited'), ('fault.discharge_reed', 'ok'),
+               ('fault.sensor.chamber_pressure', 'ok'), ('fault.amplifier', 'ok')]
+    try:
+        probe.record('joint_states', JointState)
+        with running(NODE, '--params-file', CONFIG, '-p', f'publish_rate:={RATE_HZ}',
+                     '-p', 'drive.amplitude:=0.5', '-p', 'load.mass:=3.0',
+                     '-p', f'log.output:={out}', log_path=tmp_path / 'node.log'):
+            # Pumping from when the probe is matched (discovery can take seconds).
+            probe.wait_for_subscribers('drive/frequency', Float64, timeout=30.0)
+            probe.publish('drive/frequency', Float64(data=600.0))
+            probe.wait_for(lambda: any(m.velocity[0] > 0.0 for _, m in
+                                       probe.received['joint_states']), 30.0, 'the pumping')
+            for name, value in changes:
+                result = _set(probe, name, value)
+                assert result.successful, result.reason
+                probe.spin(0.25)
+    finally:
+        probe.close()
+    log = load_log(str(out))
+    run = logged_run(log)
+    events, faults = timeline(log, run.tick_s), fault_events(log, run.tick_s)
+    assert min(faults) == 1 and len(faults) == 1 + len(changes)  # the start, each change
+    states = [faults[k] for k in sorted(faults)]
+    assert states[1].plant.discharge_reed == 'leaky'
+    assert states[2].sensors['fault.sensor.chamber_pressure'] == 'garbage'
+    assert states[3].plant.amplifier == 'limited' and not states[-1].plant.active()
+    last = int(round(log.topic('joint_states').stamp[-1] / run.tick_s))
+    exact = deviations(log, replay(run, events, last, faults=faults), run.tick_s)
+    assert exact['shaft_position'][0] <= 1e-9, exact
+    assert exact['chamber_pressure'][0] <= 1e-3, exact
+    sound = deviations(log, replay(run, events, last), run.tick_s)
+    assert sound['shaft_position'][0] > 1e-5, sound

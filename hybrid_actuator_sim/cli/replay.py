@@ -14,7 +14,10 @@ import numpy as np
 from ..integrators import METHODS
 from ..logs.columns import load_log
 from ..logs.mcapfile import NotMcapError
-from ..replay import SIGNALS, deviations, logged_run, logged_signals, replay, timeline
+from ..logs.review import fault_timeline
+from ..replay import (SIGNALS, deviations, fault_events, logged_run, logged_signals, replay,
+                      timeline)
+from ..sensors import SENSOR_FAULT_DEFAULTS
 from .common import Progress, override
 
 __all__ = ['build_parser', 'main']
@@ -112,6 +115,7 @@ def main(argv=None):
         run = logged_run(log, preset=args.preset, overrides=dict(args.overrides),
                          method=args.method)
         events = timeline(log, run.tick_s)
+        faults = fault_events(log, run.tick_s)
         run.simulator()  # refuses a step or set that cannot run, before any work
     except (NotMcapError, ValueError, FileNotFoundError) as exc:
         parser.error(str(exc))
@@ -128,7 +132,7 @@ def main(argv=None):
         except RuntimeError as exc:
             parser.error(str(exc))
     progress = Progress('replay')
-    replayed = replay(run, events, last, sink=sink, progress=progress)
+    replayed = replay(run, events, last, sink=sink, progress=progress, faults=faults)
     progress.close()
     if sink is not None:
         sink.close()
@@ -141,6 +145,15 @@ def main(argv=None):
     if len(replayed.step_ticks) > 1:  # the plant took its overload step in the run
         print('ticks per step, as the plant ran them: ' + ', '.join(
             f'{n} at {step:g} s' for step, n in sorted(replayed.step_ticks.items())))
+    if replayed.fault_changes > 1 or any(state.plant.active() or state.sensors !=
+                                         SENSOR_FAULT_DEFAULTS for state in faults.values()):
+        print(f'faults as logged (the faults topic): {replayed.fault_changes} state(s), '
+              'each from its tick' + (f'; {replayed.faults_refused} physical one(s) refused '
+                                      f'by {run.method}: replayed sound'
+                                      if replayed.faults_refused else ''))
+    elif not faults and fault_timeline(log):
+        print('the log changes faults (/parameter_events) but has no faults topic to place '
+              'them to the tick: replayed without them')
     if replayed.steps_refused:
         print(f'{replayed.steps_refused} logged step switch(es) refused by this set: the '
               'what-if stayed on its step there')

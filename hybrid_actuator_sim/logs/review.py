@@ -25,7 +25,8 @@ from ..sensors import SENSOR_FAULT_DEFAULTS
 
 __all__ = ['COMMAND_LABELS', 'Shaft', 'Segment', 'shaft', 'command_timeline', 'segments',
            'cycle_averaged_velocity', 'trace_columns', 'representative_window',
-           'peak_pressures', 'at_sim_time', 'fault_timeline', 'FAULT_DEFAULTS', 'PRESSURES',
+           'peak_pressures', 'at_sim_time', 'fault_states', 'fault_timeline', 'FAULT_DEFAULTS',
+           'PRESSURES',
            'PLANT_COUNTERS', 'plant_timing', 'plant_timing_text']
 
 #: Pressure topics under ``pressure/``.
@@ -338,14 +339,46 @@ FAULT_DEFAULTS = {**{f'fault.{f.name}': f.default for f in fields(Faults)},
 _VALUE_FIELDS = {1: 'bool_value', 2: 'integer_value', 3: 'double_value', 4: 'string_value'}
 
 
+def fault_states(log):
+    """
+    Return [(t [s], {fault parameter: value})] from the log's ``faults`` topic ([]: none).
+
+    The node publishes every fault.* parameter in effect, on change, stamped with the tick
+    that took the change; a value reads back with its parameter's type (FAULT_DEFAULTS).
+    """
+    topic = log.topic('faults')
+    if topic is None or not len(topic):
+        return []
+    columns, i = [], 0
+    while f'status[0].values[{i}].key' in topic:
+        columns.append((topic[f'status[0].values[{i}].key'],
+                        topic[f'status[0].values[{i}].value']))
+        i += 1
+    out = []
+    for j, t in enumerate(topic.stamp):
+        values = {str(keys[j]): str(texts[j]) for keys, texts in columns}
+        out.append((float(t), {name: type(default)(values[name]) if isinstance(
+            default, float) else values[name] for name, default in FAULT_DEFAULTS.items()}))
+    return out
+
+
 def fault_timeline(log, node='hybrid_actuator'):
     """
     Return [(t [s], parameter, value)]: each fault.* setting of ``node``, in time order.
 
-    From /parameter_events: a declaration with a value other than the default (a fault set
-    at start) and every change. ``t`` is the simulation time of the shaft sample received
-    next, as for commands read from their topics.
+    From the ``faults`` topic where the log has it: each change at the tick that took it
+    (and a start value other than the default at the first tick). Else from
+    /parameter_events: a declaration with a value other than the default (a fault set at
+    start) and every change, ``t`` the simulation time of the shaft sample received next,
+    as for commands read from their topics: within the ROS side's lag.
     """
+    states = fault_states(log)
+    if states:
+        found, previous = [], FAULT_DEFAULTS
+        for t, values in states:
+            found += [(t, name, v) for name, v in values.items() if v != previous[name]]
+            previous = values
+        return found
     events = log.topic('parameter_events')
     if events is None or not len(events):
         return []

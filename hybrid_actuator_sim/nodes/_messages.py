@@ -1,6 +1,7 @@
 """Mapping the simulator's outputs to standard ROS 2 messages (SI units, REP 103)."""
 
 import array
+import dataclasses
 import math
 
 import numpy as np
@@ -12,7 +13,7 @@ from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from ..simulator import TRACE_SIGNALS
 
 __all__ = ['COMMAND_NAMES', 'stamp', 'stamp_parts', 'joint_states', 'valves', 'commands',
-           'pressure', 'trace', 'diagnostics', 'diagnostic_level']
+           'faults', 'pressure', 'trace', 'diagnostics', 'diagnostic_level']
 
 #: Names of the ``commands`` JointState entries (position = value, SI units).
 COMMAND_NAMES = ['drive_frequency', 'drive_amplitude', 'load_force', 'load_mass',
@@ -106,6 +107,28 @@ def diagnostics(time_msg, level, message, values):
     status = DiagnosticStatus(level=level, name='hybrid_actuator: simulator',
                               hardware_id='hybrid_actuator_sim', message=message,
                               values=[KeyValue(key=k, value=str(v)) for k, v in values.items()])
+    return DiagnosticArray(header=_header(time_msg), status=[status])
+
+
+def faults(plant_faults, sensor_values, time_msg):
+    """
+    Return the faults in effect as a DiagnosticArray: every fault.* parameter, by value.
+
+    ``plant_faults`` is the plant's :class:`~hybrid_actuator_sim.model.faults.Faults`,
+    ``sensor_values`` the sensor fault parameters ({name: value}). One status, WARN while
+    any fault is active, naming them; its values hold every parameter (a float as its
+    repr, which reads back exactly), so a replay takes the faults from it.
+    """
+    values = {**{f'fault.{k}': v for k, v in dataclasses.asdict(plant_faults).items()},
+              **sensor_values}
+    active = [f'fault.{k}={v}' for k, v in plant_faults.active().items()] + [
+        f'{k}={v}' for k, v in sensor_values.items()
+        if k.startswith('fault.sensor.') and v != 'ok']
+    status = DiagnosticStatus(
+        level=DiagnosticStatus.WARN if active else DiagnosticStatus.OK,
+        name='hybrid_actuator: faults', hardware_id='hybrid_actuator_sim',
+        message=', '.join(active) or 'none',
+        values=[KeyValue(key=k, value=str(v)) for k, v in values.items()])
     return DiagnosticArray(header=_header(time_msg), status=[status])
 
 

@@ -6,6 +6,7 @@ run time through the parameter services, from the next tick on. A bad value is r
 with one line naming the parameter and what is allowed; at start the default stays.
 """
 
+import collections
 from dataclasses import fields
 
 from rcl_interfaces.msg import SetParametersResult
@@ -63,21 +64,18 @@ def declare_sensors(node, facts):
         return SensorSuite(SensorConfig(noise, seed, 0.0), facts.tick_s, ranges)
 
 
-def _set_fault(suite, name, value):
-    """Set the fault parameter ``name`` on ``suite``; raise ``ValueError`` if refused."""
-    if name == 'fault.sensor_delay':
-        suite.set_fault_delay(value)
-    elif name == 'fault.intermittent_drop_rate':
-        suite.set_drop_rate(value)
-    else:
-        suite.set_fault(name[len('fault.sensor.'):], value)
-
-
 class SensorFaultParameters:
-    """fault.sensor.<sensor>, fault.sensor_delay, fault.intermittent_drop_rate, at run time."""
+    """
+    fault.sensor.<sensor>, fault.sensor_delay, fault.intermittent_drop_rate, at run time.
+
+    A change is checked at once and staged; the tick publisher takes it at the start of the
+    next tick it publishes (:meth:`take_staged`), so every reading of a tick sees one fault
+    state, and the ``faults`` topic stamps the tick it took effect at (a replay's timeline).
+    """
 
     def __init__(self, node, suite):
         self.suite = suite
+        self._staged = collections.deque()  # (name, value): appended here, taken by the ticks
         default = SENSOR_FAULT_DEFAULTS
         start = {f'fault.sensor.{name}': declare(
             node, f'fault.sensor.{name}', default[f'fault.sensor.{name}'],
@@ -89,11 +87,14 @@ class SensorFaultParameters:
         start['fault.intermittent_drop_rate'] = declare(
             node, 'fault.intermittent_drop_rate', default['fault.intermittent_drop_rate'],
             "chance that an 'intermittent' sensor's reading is lost", 0.0, 1.0)
+        self.values = dict(default)  # in effect, as the ticks publish them
         for name, value in start.items():
             try:
-                _set_fault(suite, name, value)
+                suite.set_fault_parameter(name, value)
             except ValueError as exc:  # at start a refusal keeps the default
                 node.get_logger().error(f'{exc}; using the default')
+            else:
+                self.values[name] = value
 
     @staticmethod
     def handles(name):
@@ -102,7 +103,7 @@ class SensorFaultParameters:
 
     def apply(self, params):
         """
-        Apply the fault parameters among ``params``; return a refusal or None.
+        Stage the fault parameters among ``params``; return a refusal or None.
 
         Every value is checked first on a scratch suite, so a refused change leaves every
         fault as it was.
@@ -111,9 +112,18 @@ class SensorFaultParameters:
         scratch = SensorSuite(SensorConfig(), self.suite.tick_s, self.suite.ranges)
         for p in mine:
             try:
-                _set_fault(scratch, p.name, p.value)
+                scratch.set_fault_parameter(p.name, p.value)
             except (ValueError, TypeError) as exc:
                 return SetParametersResult(successful=False, reason=str(exc))
-        for p in mine:
-            _set_fault(self.suite, p.name, p.value)
+        self._staged.extend((p.name, p.value) for p in mine)
         return None
+
+    def take_staged(self):
+        """Apply the staged changes (the tick publisher, before a tick); return if any."""
+        if not self._staged:
+            return False
+        while self._staged:
+            name, value = self._staged.popleft()
+            self.suite.set_fault_parameter(name, value)
+            self.values[name] = value
+        return True

@@ -3,12 +3,14 @@ Publishing the plant's tick records: one thread, woken by the plant, messages pr
 
 The thread blocks on the plant's notify pipe (the GIL is free meanwhile), takes every
 record committed since it last looked, and publishes each tick's messages in order,
-stamped with the tick's simulation time: joint_states, commands (when they changed),
-valves, the four pressures, trace, and in sim clock mode ``/clock`` last, so that every
+stamped with the tick's simulation time: joint_states, commands and faults (when they
+changed), valves, the four pressures, trace, and in sim clock mode ``/clock`` last, so that every
 tick's messages are out before its clock. A stalled node process delays this thread, never
 the plant: the records wait in the ring, and go out late with their true stamps. The state
-messages go out as serialized bytes refilled in place (:mod:`._wire`); ``commands`` and
-``/clock``, rare or optional, as messages.
+messages go out as serialized bytes refilled in place (:mod:`._wire`); ``commands``,
+``faults`` and ``/clock``, rare or optional, as messages. A sensor fault set through the
+parameters is taken at the start of the next tick published, so each tick's readings see
+one fault state, and ``faults`` stamps the tick each change took effect at.
 
 A publish that the middleware refuses is counted per topic (``refused``), and the thread
 goes on. Per record it measures the publish latency, the wall time of its joint_states publish
@@ -25,11 +27,13 @@ import numpy as np
 from rclpy._rclpy_pybind11 import RCLError
 from rclpy.duration import Duration
 from rosgraph_msgs.msg import Clock
+from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import FluidPressure, JointState
 from std_msgs.msg import Float64MultiArray
 
 from ..simulator import COMMAND_FIELDS, MONITORED_PRESSURES, TRACE_SIGNALS, Outputs
 from ..model.commands import Commands
+from ..model.faults import Faults
 from ..sensors import SENSORS
 from . import _messages as msgs
 from ._node_log import NO_LOG
@@ -58,11 +62,12 @@ class TickPublisher:
     ``log`` (a NodeLog, or NO_LOG) gets every message the thread sends, refused or not.
     """
 
-    def __init__(self, node, plant, clock_mode, directional_valve, on_plant_exit, sensors,
-                 log=NO_LOG):
+    def __init__(self, node, plant, clock_mode, directional_valve, on_plant_exit,
+                 sensor_faults, log=NO_LOG):
         self.plant = plant
         self._log = log  # every message sent goes into it too
-        self.sensors = sensors
+        self._sensor_faults = sensor_faults  # SensorFaultParameters: staged changes, values
+        self.sensors = sensor_faults.suite
         self._resets_seen = 0
         self._directional = directional_valve
         self._on_plant_exit = on_plant_exit
@@ -76,6 +81,9 @@ class TickPublisher:
         self._valves = pub(JointState, 'valves', STATE_QOS)
         # The commands in effect, stamped with the tick that applied them (on change).
         self._commands_pub = pub(JointState, 'commands', COMMANDS_QOS)
+        # The faults in effect, physical and sensor, the same way.
+        self._faults_pub = pub(DiagnosticArray, 'faults', COMMANDS_QOS)
+        self._fault_vector = None  # the physical faults last published
         self._pressures = {name: pub(FluidPressure, f'pressure/{name}', STATE_QOS)
                            for name in PRESSURE_TOPICS}
         self._trace_pub = pub(Float64MultiArray, 'trace', STATE_QOS) \
@@ -197,6 +205,7 @@ class TickPublisher:
         col = lay.col
         out = Outputs(*rec[lay.outputs].tolist())
         missing = ()
+        sensor_change = self._sensor_faults.take_staged()  # before this tick's readings
         if self.sensors.active:
             out, missing = self._sensed(out, rec[col['resets']])
         sec, nanosec = msgs.stamp_parts(out.t)
@@ -216,6 +225,13 @@ class TickPublisher:
                 self._send(self._commands_pub,
                            msgs.commands(Commands.make(**values, n_cases=1), msgs.stamp(out.t),
                                          int(rec[col['resets']]), step_s), stamp_ns)
+            vector = tuple(rec[lay.faults].tolist())
+            sensor_change = sensor_change or vector != self._fault_vector
+            self._fault_vector = vector
+        if sensor_change:
+            self._send(self._faults_pub,
+                       msgs.faults(Faults.from_vector(self._fault_vector),
+                                   self._sensor_faults.values, msgs.stamp(out.t)), stamp_ns)
         self._send(self._valves, self._valves_wire.message(sec, nanosec, out), stamp_ns)
         for name, field in PRESSURE_TOPICS.items():
             if field in missing:  # that sensor gave no reading this tick

@@ -23,17 +23,21 @@ Shared by the node, its own log and the recorder.
   a recorder started with the node holds every command from the first tick although it
   matched later. A late subscriber gets at most 100 old ones (``echo --once`` prints the
   oldest of them; ``--qos-durability volatile`` waits for the next).
+- **faults**: the same QoS. Every fault.* parameter in effect (physical and sensor), on
+  change and stamped with the tick it took effect at: the fault timeline a replay runs
+  (``/parameter_events`` times a change only to within the ROS side's lag).
 """
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-__all__ = ['ACTUATOR_TOPICS', 'STATE_TOPICS', 'STATE_QOS', 'COMMANDS_QOS']
+__all__ = ['ACTUATOR_TOPICS', 'STATE_TOPICS', 'STATE_QOS', 'COMMANDS_QOS', 'LATCHED_TOPICS']
 
 #: Every topic of actuator_node, inputs included, with its type.
 ACTUATOR_TOPICS = {
     'joint_states': 'sensor_msgs/msg/JointState',
     'valves': 'sensor_msgs/msg/JointState',
     'commands': 'sensor_msgs/msg/JointState',
+    'faults': 'diagnostic_msgs/msg/DiagnosticArray',
     'pressure/chamber': 'sensor_msgs/msg/FluidPressure',
     'pressure/manifold': 'sensor_msgs/msg/FluidPressure',
     'pressure/return': 'sensor_msgs/msg/FluidPressure',
@@ -58,3 +62,5 @@ STATE_QOS = QoSProfile(depth=1000, history=HistoryPolicy.KEEP_LAST,
 COMMANDS_QOS = QoSProfile(depth=100, history=HistoryPolicy.KEEP_LAST,
                           reliability=ReliabilityPolicy.RELIABLE,
                           durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: The topics published with COMMANDS_QOS: the record of what the device ran.
+LATCHED_TOPICS = ('commands', 'faults')

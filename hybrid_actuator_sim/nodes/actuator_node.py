@@ -68,7 +68,7 @@ class ActuatorNode(Node):
         self._last_refusal = {}
         self._ticks = TickPublisher(self, self.plant, self._clock_mode,
                                     self.limits.has_directional_valve, self._on_plant_exit,
-                                    sensors, self.log)
+                                    self._sensor_faults, self.log)
         self._pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_subscription(Float64, 'drive/frequency', self._on_frequency, 10)
         self.create_subscription(Float64, 'drive/amplitude', self._on_amplitude, 10)

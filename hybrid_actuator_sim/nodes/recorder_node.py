@@ -29,12 +29,12 @@ from ._losses import RECORD as LOSS_RECORD, LossWatch
 from ._mcap_output import open_writer
 from ._run_record import RunRecord
 from ._spin import exit_process, run_node
-from ._topics import ACTUATOR_TOPICS, COMMANDS_QOS, STATE_QOS, STATE_TOPICS
+from ._topics import ACTUATOR_TOPICS, COMMANDS_QOS, LATCHED_TOPICS, STATE_QOS, STATE_TOPICS
 
 __all__ = ['ACTUATOR_TOPICS', 'RecorderNode', 'main']
 
-#: Every topic but ``commands`` (COMMANDS_QOS: its history from before discovery
-#: completed) is recorded reliable and volatile, which matches anyone's publisher.
+#: Every topic but ``commands`` and ``faults`` (COMMANDS_QOS: their history from before
+#: discovery completed) is recorded reliable and volatile, which matches anyone's publisher.
 QOS = STATE_QOS
 DISCOVERY_PERIOD_S = 0.5  # how often to look for configured topics not yet subscribed
 
@@ -85,7 +85,7 @@ class RecorderNode(Node):
         for resolved, name in self._wanted.items():
             if name in ACTUATOR_TOPICS:
                 self._subscribe(resolved, ACTUATOR_TOPICS[name],
-                                COMMANDS_QOS if name == 'commands' else QOS)
+                                COMMANDS_QOS if name in LATCHED_TOPICS else QOS)
         self.losses = LossWatch(self.get_logger(), {  # callbacks run only once we are built
             r: self._subs[r] for r, name in self._wanted.items()
             if name in STATE_TOPICS and self._subs.get(r)}, DISCOVERY_PERIOD_S)

@@ -81,6 +81,7 @@ class _Plant:
         self.notify_fd = notify_fd
         os.set_blocking(notify_fd, False)
         self.record = np.zeros(self.layout.width)
+        self.record[self.layout.faults] = sim.faults.to_vector()  # none yet
         self._sequence = 0.0
         self._resets = 0.0
         self._balance = 0.0
@@ -139,6 +140,8 @@ class _Plant:
             except ValueError as exc:  # the node checks first; never end the plant for it
                 print(f'hybrid_actuator plant: faults refused: {exc}', file=sys.stderr,
                       flush=True)
+            else:  # each record from this tick on says so (the node logs it: a replay)
+                self.record[self.layout.faults] = faults.to_vector()
         if resets != self._resets:
             self._resets = resets
             self.sim.reset()

@@ -48,12 +48,13 @@ class RecordLayout:
     The columns of one tick record, for ``trace_rows`` trace rows at most.
 
     ``tick, t, due_wall, commit_wall, command_sequence, resets, healthy, mass_balance_error,
-    compute_s, step_s, overload_ticks, <OUTPUT_FIELDS>, <COMMAND_FIELDS>,
+    compute_s, step_s, overload_ticks, <OUTPUT_FIELDS>, <COMMAND_FIELDS>, <FAULT_FIELDS>,
     peak_<MONITORED_PRESSURES>, trace_count, <trace_rows x TRACE_SIGNALS>``: SI units; wall
     times in seconds of CLOCK_MONOTONIC. ``due_wall`` is when the tick's outputs are due
     (its end, in wall mode); ``compute_s`` is how long the plant took to compute the tick
     (commands, integration, record). ``step_s`` is the step the tick ran at, and
     ``overload_ticks`` how many ticks so far ran at the overload step (plant/governor.py).
+    The faults are those the tick ran with (``Faults.to_vector``).
     """
 
     trace_rows: int
@@ -62,13 +63,15 @@ class RecordLayout:
                'healthy', 'mass_balance_error', 'compute_s', 'step_s', 'overload_ticks')
 
     def slice(self, block):
-        """Return the column slice of ``'outputs'``, ``'commands'``, ``'peaks'`` or ``'trace'``."""
+        """Return the column slice of a block: outputs, commands, faults, peaks or trace."""
         starts = {'outputs': len(self.SCALARS)}
         starts['commands'] = starts['outputs'] + len(OUTPUT_FIELDS)
-        starts['peaks'] = starts['commands'] + len(COMMAND_FIELDS)
+        starts['faults'] = starts['commands'] + len(COMMAND_FIELDS)
+        starts['peaks'] = starts['faults'] + len(FAULT_FIELDS)
         starts['trace_count'] = starts['peaks'] + len(MONITORED_PRESSURES)
         starts['trace'] = starts['trace_count'] + 1
-        ends = {'outputs': starts['commands'], 'commands': starts['peaks'],
+        ends = {'outputs': starts['commands'], 'commands': starts['faults'],
+                'faults': starts['peaks'],
                 'peaks': starts['trace_count'], 'trace_count': starts['trace'],
                 'trace': starts['trace'] + self.trace_rows * len(TRACE_SIGNALS)}
         return slice(starts[block], ends[block])
@@ -94,6 +97,11 @@ class RecordLayout:
     def commands(self):
         """Return the slice of the COMMAND_FIELDS in effect."""
         return self.slice('commands')
+
+    @cached_property
+    def faults(self):
+        """Return the slice of the physical faults the tick ran with (FAULT_FIELDS)."""
+        return self.slice('faults')
 
     @cached_property
     def peaks(self):

@@ -19,12 +19,15 @@ from typing import NamedTuple, Optional
 import numpy as np
 
 from ..logs.record import RECORD_NAME, run_record
+from ..logs.review import fault_states
+from ..model.faults import FAULT_FIELDS, Faults
 from ..model.parameters import ActuatorParameters, load_preset
-from ..sensors import SENSORS, NoiseSpec, SensorConfig, SensorSuite, sensor_ranges
+from ..sensors import (SENSOR_FAULT_DEFAULTS, SENSORS, NoiseSpec, SensorConfig, SensorSuite,
+                       sensor_ranges)
 from ..simulator import COMMAND_FIELDS, ActuatorSimulator
 
-__all__ = ['LoggedRun', 'logged_run', 'Event', 'timeline', 'replay', 'Replayed',
-           'deviations', 'SIGNALS']
+__all__ = ['LoggedRun', 'logged_run', 'Event', 'timeline', 'FaultState', 'fault_events',
+           'replay', 'Replayed', 'deviations', 'SIGNALS']
 
 #: commands topic names -> simulator command fields (INTERFACE.md order).
 COMMAND_NAMES = dict(zip(('drive_frequency', 'drive_amplitude', 'load_force', 'load_mass',
@@ -55,9 +58,13 @@ class LoggedRun:
     source: str = 'record'  # or 'preset' (no record: defaults with a given preset)
     sensors: SensorConfig = field(default_factory=SensorConfig)  # noise, seed, delay
 
-    def sensor_suite(self, sim):
-        """Return the sensors as the node had them (None when they read the truth)."""
-        if not self.sensors.active:
+    def sensor_suite(self, sim, faulted=False):
+        """
+        Return the sensors as the node had them (None when they read the truth throughout).
+
+        ``faulted``: a sensor fault is set in the run, so the suite is needed from then on.
+        """
+        if not (self.sensors.active or faulted):
             return None
         return SensorSuite(self.sensors, self.tick_s,
                            sensor_ranges(sim.derived.stroke, sim.derived.P_rated))
@@ -149,6 +156,30 @@ def timeline(log, tick_s):
     return out
 
 
+class FaultState(NamedTuple):
+    """The faults in effect from a tick on: the plant's, and the sensor fault parameters."""
+
+    plant: Faults
+    sensors: dict  # SENSOR_FAULT_DEFAULTS names -> value
+
+
+def fault_events(log, tick_s):
+    """
+    Return ``{tick: FaultState}`` from the log's ``faults`` topic ({} without one).
+
+    The node publishes every fault.* parameter in effect, stamped with the tick that took
+    a change (the plant's at its tick boundary, a sensor's before that tick's readings).
+    Logs made before it have only ``/parameter_events``, which a replay cannot place to
+    the tick: they replay the sound plant.
+    """
+    out = {}
+    for t, values in fault_states(log):
+        plant = Faults(**{f: values[f'fault.{f}'] for f in FAULT_FIELDS})
+        out[int(round(t / tick_s))] = FaultState(
+            plant, {name: values[name] for name in SENSOR_FAULT_DEFAULTS})
+    return out
+
+
 @dataclass
 class Replayed:
     """The replayed outputs, one row per tick: ``t`` [s] and every :data:`SIGNALS` entry."""
@@ -160,20 +191,28 @@ class Replayed:
     message: str = ''
     step_ticks: dict = field(default_factory=dict)  # step [s] -> ticks replayed at it
     steps_refused: int = 0  # logged step switches this set cannot take (a what-if)
+    fault_changes: int = 0  # logged fault states taken
+    faults_refused: int = 0  # logged physical faults this run cannot take (RK4: a what-if)
 
 
-def replay(run, events, last_tick, sink=None, progress=None):
+def replay(run, events, last_tick, sink=None, progress=None, faults=None):
     """
     Re-run ticks 1..``last_tick`` of ``events`` (:func:`timeline`) with ``run``.
 
     ``sink(sim, rows, changed)``, if given, sees every tick: the simulator after it, the
     trace rows and whether the commands (or a reset) changed at it. A run with the log's
     own step (``run.step_s`` set) takes each logged step where the plant took it: the
-    plant switches before it takes the tick's commands (plant/process.py).
+    plant switches before it takes the tick's commands (plant/process.py). ``faults``
+    (:func:`fault_events`) are taken at their ticks, after the commands and before a
+    reset, as the plant takes them; a sensor fault before the tick's readings.
     """
+    faults = faults or {}
     sim = run.simulator()
-    sensors = run.sensor_suite(sim)  # the node's, drawing as it drew: same seed, same order
-    resets, refused = 0, 0
+    faulted = any(s != SENSOR_FAULT_DEFAULTS for _, s in faults.values())
+    # The node's sensors, drawing as it drew: same seed, same order, reading only while
+    # they can differ from the truth (the node skips them otherwise).
+    sensors = run.sensor_suite(sim, faulted)
+    resets, refused, fault_changes, faults_refused = 0, 0, 0, 0
     step_ticks = collections.Counter()
     fields_ = [f for f, _, _ in SIGNALS.values()]
     out = np.empty((last_tick, len(fields_)))
@@ -188,6 +227,18 @@ def replay(run, events, last_tick, sink=None, progress=None):
                 except ValueError:  # a what-if set that is unstable there: keep the step
                     refused += 1
             sim.apply_commands(**commands)
+        if k in faults:
+            fault_changes += 1
+            state = faults[k]
+            if state.plant != sim.faults:
+                try:
+                    sim.set_faults(state.plant)
+                except ValueError:  # a what-if method without faults (RK4): sound
+                    faults_refused += 1
+            if sensors is not None:
+                for name, value in state.sensors.items():
+                    sensors.set_fault_parameter(name, value)
+        if k in events:
             if r != resets:  # the plant takes a reset after the commands, as here
                 resets = r
                 sim.reset()
@@ -198,7 +249,7 @@ def replay(run, events, last_tick, sink=None, progress=None):
         o = sim.outputs()
         t[k - 1] = o.t
         out[k - 1] = [getattr(o, f) for f in fields_]
-        if sensors is not None:
+        if sensors is not None and sensors.active:
             read = sensors.measure({name: out[k - 1, i] for i, name in enumerate(SIGNALS)})
             out[k - 1] = [math.nan if read[name] is None else read[name] for name in SIGNALS]
         if sink is not None:
@@ -206,7 +257,8 @@ def replay(run, events, last_tick, sink=None, progress=None):
         if progress is not None and k % 1000 == 0:
             progress(k, last_tick)
     return Replayed(t, {name: out[:, i] for i, name in enumerate(SIGNALS)}, last_tick,
-                    sim.healthy, sim.last_error, dict(step_ticks), refused)
+                    sim.healthy, sim.last_error, dict(step_ticks), refused, fault_changes,
+                    faults_refused)
 
 
 def logged_signals(log):

@@ -154,6 +154,18 @@ class SensorSuite:
             raise ValueError(f'fault.intermittent_drop_rate = {rate!r}: allowed range [0, 1]')
         self.drop_rate = float(rate)
 
+    def set_fault_parameter(self, name, value):
+        """Set the node parameter ``name`` (a SENSOR_FAULT_DEFAULTS key) to ``value``."""
+        if name == 'fault.sensor_delay':
+            self.set_fault_delay(value)
+        elif name == 'fault.intermittent_drop_rate':
+            self.set_drop_rate(value)
+        elif name.startswith('fault.sensor.'):
+            self.set_fault(name[len('fault.sensor.'):], value)
+        else:
+            raise ValueError(f'{name}: not a sensor fault parameter; allowed '
+                             f'{", ".join(SENSOR_FAULT_DEFAULTS)}')
+
     def active_faults(self):
         """Return ``{sensor: mode}`` of the sensors whose fault is not 'ok'."""
         return {s: m for s, m in self.faults.items() if m != 'ok'}
