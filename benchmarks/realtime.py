@@ -20,7 +20,8 @@ changes, or with ``--refresh``. Usage::
     python benchmarks/realtime.py [--presets a,b] [--step 1e-5] [--lumps preset] [--refresh]
 
 ``--step`` forces one step for every preset, and ``--lumps preset`` the presets' own lumps
-at it.
+at it; ``--lumps-of-step S`` the lumps of the step S (``--step 1.25e-5 --lumps-of-step
+1e-5``: pmn_pt at an overload step of 12.5 us, as the node runs it).
 """
 
 import argparse
@@ -37,8 +38,9 @@ import hybrid_actuator_sim
 from hybrid_actuator_sim.analysis.metrics import mean_velocity
 from hybrid_actuator_sim.analysis.sweep import run_sweep
 from hybrid_actuator_sim.integrators import RunSpec
+from hybrid_actuator_sim.integrators.realtime import realtime_lumps
 from hybrid_actuator_sim.integrators.spec import LUMP_SETTINGS
-from hybrid_actuator_sim.model import Commands, load_preset
+from hybrid_actuator_sim.model import Commands, derive, load_preset
 
 FREQUENCIES = [100.0 * k for k in range(1, 11)]
 # The six reference sets of MODEL.md §4 and the three hardware descriptions, the Terfenol-D
@@ -159,6 +161,10 @@ def main(argv=None):
                     help="'realtime': what the step affords; 'preset': the set's own (those "
                     'of its real-time step on the hardware sets: how the plant runs at an '
                     'integrator.overload_step)')
+    ap.add_argument('--lumps-of-step', type=float, default=None, metavar='S',
+                    help='the lumps the real-time rule gives at the step S [s], at --step: '
+                    'how a set whose real-time step is S runs at an integrator.overload_step '
+                    '(the node keeps the fine step\'s lumps)')
     ap.add_argument('--refresh', action='store_true', help='recompute the RK4 reference')
     args = ap.parse_args(argv)
     presets = args.presets.split(',')
@@ -171,7 +177,11 @@ def main(argv=None):
           f'{"v_ref [mm/s]":>12} {"v err":>7} {"P_ch err":>8} {"steady":>7}')
     worst = {'rtf': (np.inf, ''), 'v': (0.0, ''), 'p': (0.0, ''), 'ps': (0.0, '')}
     for name in presets:
-        run = RunSpec.of(load_preset(name), 'staggered', args.step, args.lumps)
+        params, lumps = load_preset(name), args.lumps
+        if args.lumps_of_step:  # the fine step's lumps, as the plant keeps them
+            params = params.with_overrides(**realtime_lumps(derive(params), args.lumps_of_step))
+            lumps = 'preset'
+        run = RunSpec.of(params, 'staggered', args.step, lumps)
         step = run.step_s
         lump_text = '/'.join(str(v) for v in run.derived.layout.lumps)
         for f in FREQUENCIES:

@@ -14,6 +14,10 @@
     integrator:
       method: staggered       # 'staggered' (real time) or 'rk4' (reference, ~400x slower)
       step: 0.0               # s; 0: the preset's real-time step (10 us PMN, 6.25 us Terfenol-D)
+      # No overload step here: one is checked per set (stable with its lumps, accurate
+      # enough), and this file serves every preset. pmn_pt takes 1.25e-05 (as
+      # config/pmn_pt_noisy.yaml does): -p integrator.overload_step:=1.25e-05.
+      overload_step: 0.0      # s; 0: none, drop ticks instead
       lumps: realtime         # 'realtime' (what the step affords) or 'preset'
     trace:
       rate: 20000.0           # Hz, high-rate trace topic; 0 turns it off

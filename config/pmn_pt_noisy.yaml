@@ -15,6 +15,11 @@
     integrator:
       method: staggered       # 'staggered' (real time) or 'rk4' (reference, ~400x slower)
       step: 0.0               # s; 0: the preset's real-time step (10 us PMN, 6.25 us Terfenol-D)
+      # A host too slow for 10 us (the plant's load past 0.9 of a tick): the plant keeps
+      # real time at 12.5 us, 20 % cheaper, instead of dropping ticks, and /diagnostics
+      # warns while it does. With the 10 us lumps, velocity within 1.25 % of RK4, chamber
+      # peaks within 1.1 % (README, "The plant keeps real time"). For pmn_pt only.
+      overload_step: 1.25e-05 # s; 0: none, drop ticks instead
       lumps: realtime         # 'realtime' (what the step affords) or 'preset'
     trace:
       rate: 20000.0           # Hz, high-rate trace topic; 0 turns it off
