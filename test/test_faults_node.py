@@ -219,3 +219,9 @@ def test_a_faulted_run_replays_to_the_tick_from_its_faults_topic(tmp_path):
     assert exact['chamber_pressure'][0] <= 1e-3, exact
     sound = deviations(log, replay(run, events, last), run.tick_s)
     assert sound['shaft_position'][0] > 1e-5, sound
+    text = (tmp_path / 'node.log').read_text()
+    assert 'sensor faults now: fault.sensor.chamber_pressure=garbage' in text
+    report = format_summary(summarize(log))  # the timeline at the ticks, from the topic
+    assert 'faults (from the faults topic, at the tick that took each):' in report
+    t_leaky = (sorted(faults)[1]) * run.tick_s
+    assert f'{t_leaky:8.3f} fault.discharge_reed = leaky' in report

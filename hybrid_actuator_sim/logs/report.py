@@ -33,6 +33,8 @@ def summarize(log, segs=None):
                 segments=[s.as_dict() for s in segs],
                 faults=[{'t': t, 'parameter': name, 'value': value}
                         for t, name, value in fault_timeline(log)],
+                faults_source='faults' if log.topic('faults') is not None
+                and len(log.topic('faults')) else 'parameter_events',
                 peak_pressures_pa=peak_pressures(log))
 
 
@@ -84,7 +86,10 @@ def format_summary(s):
                      f'{seg["status"][:22]:22} {_seconds(sec["far"]):>10} '
                      f'{_seconds(sec["retracted"]):>10} {_seconds(sec["moving"]):>10}  {speed}')
     faults = s.get('faults', [])
-    lines.append('faults (from /parameter_events):' + ('' if faults else ' none'))
+    source = ('the faults topic, at the tick that took each'
+              if s.get('faults_source') == 'faults'
+              else '/parameter_events, within the ROS side\'s lag')
+    lines.append(f'faults (from {source}):' + ('' if faults else ' none'))
     lines += [f'  {f["t"]:8.3f} {f["parameter"]} = {f["value"]}' for f in faults]
     lines.append('peak pressures:')
     lines += [f'  {k:12} {1e-6 * v:9.4f} MPa' for k, v in s['peak_pressures_pa'].items()]

@@ -75,6 +75,7 @@ class SensorFaultParameters:
 
     def __init__(self, node, suite):
         self.suite = suite
+        self._log = node.get_logger()
         self._staged = collections.deque()  # (name, value): appended here, taken by the ticks
         default = SENSOR_FAULT_DEFAULTS
         start = {f'fault.sensor.{name}': declare(
@@ -116,6 +117,11 @@ class SensorFaultParameters:
             except (ValueError, TypeError) as exc:
                 return SetParametersResult(successful=False, reason=str(exc))
         self._staged.extend((p.name, p.value) for p in mine)
+        if mine:  # said as the physical faults are (the plant's 'faults now')
+            after = {**self.values, **{p.name: p.value for p in mine}}
+            broken = [f'{k}={v}' for k, v in after.items()
+                      if k.startswith('fault.sensor.') and v != 'ok']
+            self._log.warning(f'sensor faults now: {", ".join(broken) or "none"}')
         return None
 
     def take_staged(self):
