@@ -214,7 +214,12 @@ def test_a_faulted_run_replays_to_the_tick_from_its_faults_topic(tmp_path):
     assert states[2].sensors['fault.sensor.chamber_pressure'] == 'garbage'
     assert states[3].plant.amplifier == 'limited' and not states[-1].plant.active()
     last = int(round(log.topic('joint_states').stamp[-1] / run.tick_s))
-    exact = deviations(log, replay(run, events, last, faults=faults), run.tick_s)
+    from hybrid_actuator_sim.replay.write import ReplayLog
+    sink = ReplayLog(str(tmp_path / 'replay.mcap'))
+    exact = deviations(log, replay(run, events, last, sink=sink, faults=faults), run.tick_s)
+    sink.close()
+    # --out's log holds the same fault states at the same ticks.
+    assert fault_events(load_log(str(tmp_path / 'replay.mcap')), run.tick_s) == faults
     assert exact['shaft_position'][0] <= 1e-9, exact
     assert exact['chamber_pressure'][0] <= 1e-3, exact
     sound = deviations(log, replay(run, events, last), run.tick_s)

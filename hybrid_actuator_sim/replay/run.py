@@ -199,8 +199,9 @@ def replay(run, events, last_tick, sink=None, progress=None, faults=None):
     """
     Re-run ticks 1..``last_tick`` of ``events`` (:func:`timeline`) with ``run``.
 
-    ``sink(sim, rows, changed)``, if given, sees every tick: the simulator after it, the
-    trace rows and whether the commands (or a reset) changed at it. A run with the log's
+    ``sink(sim, rows, changed, resets, fault_state)``, if given, sees every tick: the
+    simulator after it, the trace rows, whether the commands (or a reset) changed at it,
+    the resets so far and the FaultState taken at it (None: none). A run with the log's
     own step (``run.step_s`` set) takes each logged step where the plant took it: the
     plant switches before it takes the tick's commands (plant/process.py). ``faults``
     (:func:`fault_events`) are taken at their ticks, after the commands and before a
@@ -253,7 +254,7 @@ def replay(run, events, last_tick, sink=None, progress=None, faults=None):
             read = sensors.measure({name: out[k - 1, i] for i, name in enumerate(SIGNALS)})
             out[k - 1] = [math.nan if read[name] is None else read[name] for name in SIGNALS]
         if sink is not None:
-            sink(sim, rows, changed, resets)
+            sink(sim, rows, changed, resets, faults.get(k))
         if progress is not None and k % 1000 == 0:
             progress(k, last_tick)
     return Replayed(t, {name: out[:, i] for i, name in enumerate(SIGNALS)}, last_tick,

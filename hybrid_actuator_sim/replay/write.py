@@ -15,6 +15,7 @@ __all__ = ['ReplayLog', 'write_runs_from_rest']
 _TOPICS = {'/joint_states': 'sensor_msgs/msg/JointState',
            '/valves': 'sensor_msgs/msg/JointState',
            '/commands': 'sensor_msgs/msg/JointState',
+           '/faults': 'diagnostic_msgs/msg/DiagnosticArray',
            '/pressure/chamber': 'sensor_msgs/msg/FluidPressure',
            '/pressure/manifold': 'sensor_msgs/msg/FluidPressure',
            '/pressure/return': 'sensor_msgs/msg/FluidPressure',
@@ -43,7 +44,7 @@ class ReplayLog:
         if preset_yaml:
             self.writer.set_attachment(PRESET_ATTACHMENT, 'application/yaml', preset_yaml)
 
-    def __call__(self, sim, rows, changed, resets):
+    def __call__(self, sim, rows, changed, resets, faults=None):
         m = self._msgs
         out = sim.outputs()
         t = m.stamp(out.t)
@@ -55,6 +56,8 @@ class ReplayLog:
         put('/joint_states', m.joint_states(out, t))
         if changed:
             put('/commands', m.commands(sim.commands, t, resets, sim.step_s))
+        if faults is not None:  # the FaultState taken at this tick
+            put('/faults', m.faults(faults.plant, faults.sensors, t))
         put('/valves', m.valves(out, t, sim.derived.layout.has_directional_valve))
         for name, field in _PRESSURES.items():
             put(f'/pressure/{name}', m.pressure(getattr(out, field), t, name))
