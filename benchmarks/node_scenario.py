@@ -88,11 +88,13 @@ def _start(cmd, log):
                             cwd=REPO, start_new_session=True)
 
 
-def run(config, duration, folder, node_args=(), name=None, writer='recorder'):
+def run(config, duration, folder, node_args=(), name=None, writer='recorder',
+        recorder_args=()):
     """
     Run the scenario for one config; return the MCAP path, the node's log text, CPU shares.
 
     ``writer``: 'recorder' (recorder_node writes the MCAP) or 'node' (log.output).
+    ``recorder_args``: further recorder_node arguments (``-p name:=value``).
     """
     name = name or os.path.splitext(os.path.basename(config))[0]
     mcap = os.path.join(folder, f'{name}.mcap')
@@ -102,7 +104,7 @@ def run(config, duration, folder, node_args=(), name=None, writer='recorder'):
     try:
         if writer == 'recorder':
             procs.append(_start([os.path.join(BIN, 'recorder_node'), '--ros-args', '-p',
-                                 f'output:={mcap}'], logs['recorder']))
+                                 f'output:={mcap}', *recorder_args], logs['recorder']))
             time.sleep(2.0)  # the recorder's subscriptions first, so it holds every command
         else:
             procs.append(None)
@@ -241,6 +243,9 @@ def main():
                         help='who writes the MCAP: recorder_node, or the node (log.output)')
     parser.add_argument('-p', dest='node_params', action='append', default=[],
                         metavar='NAME:=VALUE', help='a further actuator_node parameter')
+    parser.add_argument('-r', dest='recorder_params', action='append', default=[],
+                        metavar='NAME:=VALUE', help='a further recorder_node parameter '
+                        '(-r realtime_priority:=8)')
     args = parser.parse_args()
     # A SIGTERM (a timeout, a kill) runs the finally blocks too, so no node is left behind.
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(128 + signal.SIGTERM))
@@ -271,7 +276,8 @@ def main():
                 mcap, node_log, cpu = run(
                     config, args.duration, folder,
                     [a for p in extra + args.node_params for a in ('-p', p)],
-                    name=preset, writer=args.log)
+                    name=preset, writer=args.log,
+                    recorder_args=[a for p in args.recorder_params for a in ('-p', p)])
                 after = host_tick_ms()
                 print(f'{label}: cores used: {cpu}')
                 print(f'  host: pmn_pt\'s bare tick {before:.3f} ms before the run, '

@@ -365,3 +365,29 @@ def test_both_processes_stopped_in_turn_go_on_and_count_their_losses(
     # commands are transient-local: every change from the first tick on.
     assert _tick_stamps(log, '/commands', tick_ns)[0] == tick_ns
     assert counts['/drive/amplitude'] == 1 and counts['/drive/frequency'] == 1
+
+
+def test_a_recorder_asked_for_realtime_priority_runs_every_thread_at_it(tmp_path):
+    """
+    ``realtime_priority: 8``: SCHED_FIFO 8 for every thread of the recorder, DDS's too.
+
+    Below the plant (10) and the actuator node (9) of the shipped configs, above anything
+    at normal priority. Taken once the executor is up, so its threads are among them.
+    Where the OS does not permit it, one warning says so and the recorder records anyway.
+    """
+    out = tmp_path / 'rt.mcap'
+    log = tmp_path / 'rec.log'
+    with running(os.path.join(BIN, 'recorder_node'), '-p', f'output:={out}', '-p',
+                 'wait_for_node:=0.5', '-p', 'realtime_priority:=8', log_path=log) as rec:
+        end = time.monotonic() + 20
+        while 'not found within' not in log.read_text():
+            assert time.monotonic() < end, log.read_text()
+            time.sleep(0.1)
+        tids = [int(t) for t in os.listdir(f'/proc/{rec.pid}/task')]
+        policies = {tid: (os.sched_getscheduler(tid), os.sched_getparam(tid).sched_priority)
+                    for tid in tids}
+    assert rec.returncode == 0
+    if 'not permitted' in log.read_text():
+        assert all(p == os.SCHED_OTHER for p, _ in policies.values())
+    else:
+        assert len(tids) > 3 and set(policies.values()) == {(os.SCHED_FIFO, 8)}, policies

@@ -24,6 +24,7 @@ from rclpy.node import Node
 
 from ..logs.schemas import has_header, message_definition
 from ..logs.writer import COMPRESSIONS, header_stamp_ns
+from ..plant.priority import raise_process_priority
 from ._declare import declare
 from ._losses import RECORD as LOSS_RECORD, LossWatch
 from ._mcap_output import open_writer
@@ -75,6 +76,13 @@ class RecorderNode(Node):
         wait_s = declare(self, 'wait_for_node', 10.0, 'how long to wait for that node at '
                          'start [s]; then the log goes without the record', 0.0, 3600.0,
                          read_only=True)
+        # Below the plant and the actuator node (their 10 and 9 in the shipped configs), above
+        # a controller: a recorder at normal priority beside a plant that keeps its ticks on
+        # a slow host fell seconds behind (README, "The plant keeps real time").
+        self._priority = declare(self, 'realtime_priority', 0, 'recorder scheduling: 0 '
+                                 'normal, 1-99 SCHED_FIFO at that priority for every thread '
+                                 'of the recorder, DDS ones too (one warning where not '
+                                 'permitted)', 0, 99, read_only=True)
         self.writer = open_writer(self, 'output', output, overwrite, compression=compression,
                                   chunk_size=chunk, split_size_bytes=split_size,
                                   split_duration_s=split_duration)
@@ -93,6 +101,12 @@ class RecorderNode(Node):
         self.create_timer(DISCOVERY_PERIOD_S, self.losses.check)
         self.run_record = RunRecord(self, self.writer, target, wait_s)
         self.get_logger().info(f'recording {len(self._wanted)} topics to {self.output}')
+
+    def begin(self):
+        """Take ``realtime_priority`` for every thread, the executor's and DDS's (run_node)."""
+        note = raise_process_priority(self._priority)
+        if note:
+            self.get_logger().warning(note)
 
     def _subscribe(self, topic, type_name, qos=QOS):
         try:

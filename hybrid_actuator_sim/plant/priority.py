@@ -49,7 +49,8 @@ def raise_process_priority(priority):
             os.sched_setscheduler(int(tid), os.SCHED_FIFO, os.sched_param(priority))
         return ''
     except (PermissionError, OSError, AttributeError) as exc:
-        return f'realtime_priority {priority}: not permitted for the node threads ({exc})'
+        return (f'realtime_priority {priority}: not permitted for the threads of this '
+                f'process ({exc}); they stay at normal priority')
 
 
 def raise_priority(priority, fifo=True):
