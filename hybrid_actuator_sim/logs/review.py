@@ -26,8 +26,7 @@ from ..sensors import SENSOR_FAULT_DEFAULTS
 __all__ = ['COMMAND_LABELS', 'Shaft', 'Segment', 'shaft', 'command_timeline', 'segments',
            'cycle_averaged_velocity', 'trace_columns', 'representative_window',
            'peak_pressures', 'at_sim_time', 'fault_states', 'fault_timeline', 'FAULT_DEFAULTS',
-           'PRESSURES',
-           'PLANT_COUNTERS', 'plant_timing', 'plant_timing_text']
+           'PRESSURES', 'PLANT_COUNTERS', 'plant_timing', 'plant_timing_text']
 
 #: Pressure topics under ``pressure/``.
 PRESSURES = ('chamber', 'manifold', 'return', 'accumulator')
