@@ -369,7 +369,7 @@ def test_both_processes_stopped_in_turn_go_on_and_count_their_losses(
 
 def test_a_recorder_asked_for_realtime_priority_runs_every_thread_at_it(tmp_path):
     """
-    ``realtime_priority: 8``: SCHED_FIFO 8 for every thread of the recorder, DDS's too.
+    By default (``realtime_priority: 8``) SCHED_FIFO 8 for every thread, DDS's too.
 
     Below the plant (10) and the actuator node (9) of the shipped configs, above anything
     at normal priority. Taken once the executor is up, so its threads are among them.
@@ -378,7 +378,7 @@ def test_a_recorder_asked_for_realtime_priority_runs_every_thread_at_it(tmp_path
     out = tmp_path / 'rt.mcap'
     log = tmp_path / 'rec.log'
     with running(os.path.join(BIN, 'recorder_node'), '-p', f'output:={out}', '-p',
-                 'wait_for_node:=0.5', '-p', 'realtime_priority:=8', log_path=log) as rec:
+                 'wait_for_node:=0.5', log_path=log) as rec:
         end = time.monotonic() + 20
         while 'not found within' not in log.read_text():
             assert time.monotonic() < end, log.read_text()

@@ -79,7 +79,7 @@ class RecorderNode(Node):
         # Below the plant and the actuator node (their 10 and 9 in the shipped configs), above
         # a controller: a recorder at normal priority beside a plant that keeps its ticks on
         # a slow host fell seconds behind (README, "The plant keeps real time").
-        self._priority = declare(self, 'realtime_priority', 0, 'recorder scheduling: 0 '
+        self._priority = declare(self, 'realtime_priority', 8, 'recorder scheduling: 0 '
                                  'normal, 1-99 SCHED_FIFO at that priority for every thread '
                                  'of the recorder, DDS ones too (one warning where not '
                                  'permitted)', 0, 99, read_only=True)
