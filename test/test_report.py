@@ -50,8 +50,8 @@ SEQUENCE = [(0.3, 'drive/amplitude', 1.0), (0.35, 'drive/frequency', 600.0),
             (2.65, 'valve/return', 1.0)]
 RUN_S = 5.0
 #: The node's rate: the review does not depend on it, and at a quarter of the messages of
-#: 1 kHz the recorder (normal priority, beside a SCHED_FIFO node and plant) keeps up on a
-#: loaded host, so every command is in the log.
+#: 1 kHz the recorder (beside a SCHED_FIFO node and plant) keeps up on a loaded host, so
+#: every command is in the log.
 RATE_HZ = 250.0
 TICK_S = 1.0 / RATE_HZ
 COMMAND_OF = {'drive/amplitude': 'drive_amplitude', 'drive/frequency': 'drive_frequency',
