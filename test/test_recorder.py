@@ -30,8 +30,9 @@ RECORDER = os.path.join(BIN, 'recorder_node')
 STATE_TOPICS = ('/joint_states', '/valves', '/pressure/chamber', '/pressure/manifold',
                 '/pressure/return', '/pressure/accumulator', '/trace')  # trace: no header
 #: The node's rate where the rate is not the point: a quarter of the messages of 1 kHz, so
-#: a recorder beside the node and plant keeps up on a loaded host (it took normal
-#: priority then; SCHED_FIFO 8 now). The stall test runs at 1 kHz, where 3 s outlast the 1000-sample history.
+#: a recorder beside the node and plant keeps up on a loaded host (chosen when it ran at
+#: normal priority; SCHED_FIFO 8 now). The stall test runs at 1 kHz, where 3 s outlast
+#: the 1000-sample history.
 RATE_HZ = 250.0
 #: The stall test's recording: two stamped 1 kHz state topics, and what its checks read.
 STAMPED = ('/joint_states', '/pressure/chamber')

@@ -5,8 +5,9 @@ The thread blocks on the plant's notify pipe (the GIL is free meanwhile), takes 
 record committed since it last looked, and publishes each tick's messages in order,
 stamped with the tick's simulation time: joint_states, commands and faults (when they
 changed), valves, the four pressures, trace, and in sim clock mode ``/clock`` last, so
-that every tick's messages are out before its clock. A stalled node process delays this thread, never
-the plant: the records wait in the ring, and go out late with their true stamps. The state
+that every tick's messages are out before its clock. A stalled node process delays this
+thread, never the plant: the records wait in the ring, and go out late with their true
+stamps. The state
 messages go out as serialized bytes refilled in place (:mod:`._wire`); ``commands``,
 ``faults`` and ``/clock``, rare or optional, as messages. A sensor fault set through the
 parameters is taken at the start of the next tick published, so each tick's readings see
