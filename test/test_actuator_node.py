@@ -169,7 +169,7 @@ def test_drive_rate_bad_commands_and_reset(probe, tmp_path):
     assert v_node == pytest.approx(ref['steady_velocity_m_s'], rel=0.03)
     log = (tmp_path / 'node.log').read_text()
     counts, _ = closing_counts(log)
-    state = {t: n for t, n in counts.items() if t != '/commands'}
+    state = {t: n for t, n in counts.items() if t not in ('/commands', '/faults')}
     assert len(state) == 7 and len(set(state.values())) == 1  # every topic, every tick
     assert ('drive/frequency = 2500.0 Hz: allowed range [0, 1000] (the input model G(f) was '
             'measured up to 1000 Hz: physics.input_polynomial_max_frequency)') in log

@@ -386,7 +386,7 @@ def test_a_stalled_node_process_loses_no_plant_tick(probe, tmp_path, kind):
     else:  # the executor stalled, not the publisher thread: no publish call waited
         assert max(float(v['publish_call_max_ms']) for v in values) < 100.0
     assert {v['publish_call_max_topic'] for v in values} <= {
-        f'/{t}' for t in STATE_TOPICS} | {'/commands', 'none'}
+        f'/{t}' for t in STATE_TOPICS} | {'/commands', '/faults', 'none'}
 
 
 @keeps_time
