@@ -1,10 +1,12 @@
 """Calibration: recovering known parameters from the model's own data, and bad input."""
 
+import re
+
 import pytest
 
 from hybrid_actuator_sim.analysis.calibration import (FitParameter, MeasuredPoint, calibrate,
-                                                      parse_fit, read_measurements,
-                                                      simulate_point)
+                                                      check_input_range, parse_fit,
+                                                      read_measurements, simulate_point)
 from hybrid_actuator_sim.cli import calibrate as calibrate_cli
 from hybrid_actuator_sim.model import load_preset
 from hybrid_actuator_sim.replay.write import write_runs_from_rest
@@ -147,6 +149,33 @@ def test_bad_measurements_are_refused(tmp_path, csv_text, match):
     path.write_text(csv_text)
     with pytest.raises(ValueError, match=match):
         read_measurements(str(path))
+
+
+def test_a_point_past_its_input_models_measured_range_is_refused(tmp_path, capsys):
+    """
+    pmn_pt's G(f) holds to 1 kHz (its tests); a 2.5 kHz point would fit a diverged model.
+
+    Before, the point's model velocity was NaN, the fit "did not improve", and a preset
+    was written anyway. Now the command line refuses it, naming the point and the range,
+    with exit code 2 and nothing written. The 51 mm Terfenol-D set's second-order input
+    takes the same row (a low-pass extrapolates).
+    """
+    path = tmp_path / 'high.csv'
+    path.write_text('frequency_hz,amplitude,load_kg,mean_velocity_m_s\n600,1,0,0.18\n'
+                    '2500,1,0,0.05\n')
+    points = read_measurements(str(path))
+    with pytest.raises(ValueError, match=re.escape(
+            'point 2 (2500 Hz, amplitude 1): frequency_hz = 2500 Hz: allowed range (0, 1000] '
+            '(the input model G(f) was measured up to 1000 Hz: '
+            'physics.input_polynomial_max_frequency)')):
+        check_input_range(load_preset('pmn_pt'), points)
+    check_input_range(load_preset('terfenol_51mm_hardware'), points)  # no polynomial
+    out = tmp_path / 'fit.yaml'
+    with pytest.raises(SystemExit) as exit_:
+        calibrate_cli.main(['--preset', 'pmn_pt', '--data', str(path), '--fit',
+                            'free_strain=0.8e-3:2e-3', '--out', str(out)])
+    assert exit_.value.code == 2 and not out.exists()
+    assert 'point 2 (2500 Hz, amplitude 1)' in capsys.readouterr().err
 
 
 @pytest.mark.parametrize('text, match', [

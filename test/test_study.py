@@ -199,6 +199,9 @@ def test_a_table_of_another_study_is_refused(in_process, tmp_path):
      r'line 9: metrics.0: blocked_force needs two or more distinct loads_kg'),
     ('cycles: 3', 'cycels: 3', r"line 6: cycels: unknown setting; allowed: amplitude"),
     ('low: 2.0e+8}', 'low: 9.0e+8}', r'line 11: parameters.bulk_modulus: the bounds'),
+    ('frequencies_hz: [1000]', 'frequencies_hz: [1000, 2500]',
+     r'line 7: frequencies_hz.1: 2500.0: allowed range \(0, 1000\] \(the input model G\(f\) '
+     r'was measured up to 1000 Hz: physics.input_polynomial_max_frequency'),
 ])
 def test_a_bad_study_file_names_the_wrong_line(tmp_path, old, new, match):
     assert old in CHEAP

@@ -114,7 +114,10 @@ def test_cli_writes_csv_and_plot(tmp_path, capsys):
     (['--step', '1e-4'],                   r'step_s = 0.0001 s: rk4 is stable up to'),
     (['--method', 'staggered', '--step', '1e-5', '--lumps', 'preset'],
      r'lumps_tube = 8: at a step of 1e-05 s'),
-    (['--step', '1e-5', '--frequencies', '6000'],
+    (['--frequencies', '900,2500'],
+     r'--frequencies 2500 Hz: allowed up to 1000 Hz \(the input model G\(f\) was measured up '
+     r'to 1000 Hz: physics.input_polynomial_max_frequency; --set it to extrapolate\)'),
+    (['--step', '1e-5', '--frequencies', '6000', '--set', 'input_polynomial_max_frequency=1e4'],
      r'frequency_hz = 6000.0 Hz: allowed range \[0, 5000\] \(a step of 1e-05 s'),
 ])
 def test_cli_refuses_bad_input_with_exit_2(argv, match, capsys):

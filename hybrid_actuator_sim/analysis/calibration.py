@@ -20,12 +20,14 @@ import numpy as np
 from ..execution import InProcessEngine
 from ..integrators import make_integrator
 from ..model.commands import Commands
+from ..model.derived import derive
 from ..model.parameters import amplifier_overrides, parameter_info
 from ..model.state import TRACE_SIGNALS
 from .metrics import steady_velocity
 
 __all__ = ['MeasuredPoint', 'FitParameter', 'CalibrationResult', 'PointRun', 'run_point',
-           'read_measurements', 'read_log_points', 'parse_fit', 'simulate_point', 'calibrate']
+           'read_measurements', 'read_log_points', 'parse_fit', 'check_input_range',
+           'simulate_point', 'calibrate']
 
 _REQUIRED = ('frequency_hz', 'amplitude', 'mean_velocity_m_s')
 _OPTIONAL = ('load_kg', 'force_n', 'bias_pressure_pa', 'amplifier', 'peak_manifold_pressure_pa',
@@ -292,6 +294,26 @@ def _run(params, f, a, m, F, cycles, bias=math.nan, amplifier='', faults=None):
     return v, float(trace[:, _P_H].max())
 
 
+def check_input_range(params, points):
+    """
+    Raise ``ValueError`` naming the first point past the frequencies its input was measured at.
+
+    A polynomial input model (the PMN-PT stack's G(f)) holds only over its tests
+    (``input_polynomial_max_frequency``); past them the fit runs away and the model with
+    it (pmn_pt diverges from 2.5 kHz), so such a point has nothing to fit. A point's own
+    ``amplifier`` is the input model it is checked with.
+    """
+    for i, p in enumerate(points, start=1):
+        q = params.with_overrides(**amplifier_overrides(p.amplifier)) if p.amplifier \
+            else params
+        top = derive(q).f_input_max
+        if p.frequency_hz > top:
+            raise ValueError(f'point {i} ({p.frequency_hz:g} Hz, amplitude {p.amplitude:g}): '
+                             f'frequency_hz = {p.frequency_hz:g} Hz: allowed range (0, '
+                             f'{top:g}] (the input model G(f) was measured up to {top:g} Hz: '
+                             'physics.input_polynomial_max_frequency)')
+
+
 def simulate_point(params, point, cycles=30, faults=None):
     """
     Return (steady velocity [m/s], peak manifold pressure [Pa]) at a measured point.
@@ -420,6 +442,7 @@ def calibrate(params, points, fit, cycles=30, peak_delta_hz=50.0, max_evaluation
 
     if not fit:
         raise ValueError('nothing to fit: give at least one parameter with bounds')
+    check_input_range(params, points)
     v_scale = max(abs(p.mean_velocity_m_s) for p in points) or 1.0
     lo = np.log([f.low for f in fit])
     hi = np.log([f.high for f in fit])

@@ -15,8 +15,8 @@ import sys
 import numpy as np
 
 from .. import __version__
-from ..analysis.calibration import (MIN_LOG_CYCLES, calibrate, parse_fit, read_log_points,
-                                    read_measurements)
+from ..analysis.calibration import (MIN_LOG_CYCLES, calibrate, check_input_range, parse_fit,
+                                    read_log_points, read_measurements)
 from ..integrators import realtime_step_s
 from ..model.derived import G, derive
 from ..model.parameters import (load_preset, parse_override, preset_names, preset_path,
@@ -179,6 +179,7 @@ def main(argv=None):
         overrides = dict(parse_override(o) for o in args.overrides)
         params = load_preset(args.preset, **overrides)
         points = read_measurements(args.data) if args.data else _log_points(args.log)
+        check_input_range(params, points)
         fit = [parse_fit(text, params) for text in args.fit]
         if not fit:
             raise ValueError('--fit: give at least one NAME=LOW:HIGH')

@@ -112,12 +112,9 @@ class CommandLimits:
         measured at (``physics.input_polynomial_max_frequency``): the fit is no amplifier
         beyond them, and drove pmn_pt's stack at 16 times its rating at 2.5 kHz.
         """
-        p = derived.params
-        polynomial = device and p.input_model == 'polynomial'
         return cls(max_frequency_hz=max_frequency_hz(step_s) if step_s else math.inf,
                    step_s=float(step_s or 0.0),
-                   input_max_frequency_hz=(p.input_polynomial_max_frequency if polynomial
-                                           else math.inf),
+                   input_max_frequency_hz=derived.f_input_max if device else math.inf,
                    has_return_valve=derived.rv_gain > 0.0,
                    has_directional_valve=derived.layout.has_directional_valve,
                    max_force_n=2.0 * derived.P_rated * derived.A_o if device else math.inf,

@@ -32,6 +32,7 @@ class Derived:
     layout: StateLayout
     # drive and pump (§3.1-3.2)
     V_rated: float
+    f_input_max: float  # Hz: the highest drive the input model holds for (inf: a low-pass)
     d_A: float  # 1/V, free strain per volt
     L_a: float
     tau: float
@@ -93,6 +94,7 @@ class Derived:
     lump_laminar: np.ndarray  # R*A = 8 pi nu / A, 1/s
     lump_end_loss: np.ndarray  # K on the last lump of each segment, 0 elsewhere
     segment_first: tuple  # index of the first lump of port, tube, exit, return
+    pump_lumps: slice  # the port, tube and exit lumps: the discharge line, pump side
     segment_last: tuple  # index of the last lump of each segment
     segment_length: tuple  # length of each segment [m] (driven side: L_o - x_L0, at rest)
     n_return: int
@@ -179,6 +181,8 @@ def derive(p):
     return Derived(
         params=p, layout=layout_for(p),
         V_rated=p.rated_voltage, d_A=p.free_strain / p.rated_voltage, L_a=p.active_length,
+        f_input_max=(p.input_polynomial_max_frequency if p.input_model == 'polynomial'
+                     else math.inf),
         tau=p.input_lag, A_a=A_a, K_a=K_a, m_a=m_a, m_eff=p.piston_mass + m_a / 3.0,
         A_ch=A_ch, L_ch=p.chamber_length, V_ch=A_ch * p.chamber_length, K_ch=K_ch, K_d=K_d,
         K_s=p.preload_stiffness, omega_p=omega_p, c_p=c_p,
@@ -203,7 +207,8 @@ def derive(p):
         lump_area=lump_area, lump_length=np.array(lump_length),
         lump_laminar=8.0 * math.pi * p.viscosity / lump_area,
         lump_end_loss=np.array(lump_end_loss),
-        segment_first=tuple(first), segment_last=tuple(last), segment_length=lengths,
+        segment_first=tuple(first), pump_lumps=slice(0, first[3]),
+        segment_last=tuple(last), segment_length=lengths,
         n_return=p.lumps_return,
         rv_gain=p.return_valve_cd * _area(p.return_valve_diameter) * math.sqrt(
             2.0 / p.oil_density),

@@ -37,6 +37,7 @@ import numpy as np
 
 from .. import __version__
 from ..integrators import METHODS
+from ..model.derived import derive
 from ..model.parameters import load_preset, parameter_info
 
 __all__ = ['AMPLITUDE', 'METRICS', 'Distribution', 'Study', 'load_study']
@@ -201,7 +202,7 @@ class _Reader:
         return ValueError(f'{self.path} line {line}: {name}{": " if name else ""}{message}')
 
     def number(self, value, path, low=-math.inf, high=math.inf, low_open=False,
-               integer=False):
+               integer=False, why=''):
         kind = 'an integer' if integer else 'a number'
         if isinstance(value, bool) or not isinstance(value, (int, float)) or \
                 (integer and not float(value).is_integer()):
@@ -211,13 +212,21 @@ class _Reader:
                                                          else value >= low)
         if not ok:
             lo = '(' if low_open else '['
-            raise self.error(path, f'{value!r}: allowed range {lo}{low:g}, {high:g}]')
+            raise self.error(path, f'{value!r}: allowed range {lo}{low:g}, {high:g}]{why}')
         return value
 
     def numbers(self, value, path, **limits):
         if not isinstance(value, list) or not value:
             raise self.error(path, f'{value!r}: expected a non-empty list of numbers')
         return tuple(self.number(v, path + (i,), **limits) for i, v in enumerate(value))
+
+
+def _input_range(params):
+    """Return the frequency bound of the set's input model, as ``number``'s limits."""
+    top = derive(params).f_input_max
+    return {'high': top, 'why': (f' (the input model G(f) was measured up to {top:g} Hz: '
+                                 'physics.input_polynomial_max_frequency; past it the fit '
+                                 'runs away)')} if math.isfinite(top) else {}
 
 
 def _distribution(reader, name, spec, meta):
@@ -340,5 +349,5 @@ def load_study(path, samples=None):
         cycles=r.number(doc.get('cycles', 30.0), ('cycles',), low=0.0, low_open=True),
         amplitude=r.number(doc.get('amplitude', 1.0), ('amplitude',), low=0.0, high=1.0),
         frequencies_hz=r.numbers(doc['frequencies_hz'], ('frequencies_hz',), low=0.0,
-                                 low_open=True),
+                                 low_open=True, **_input_range(base)),
         loads_kg=loads, metrics=tuple(metrics), parameters=dists)
