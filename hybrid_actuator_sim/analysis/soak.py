@@ -153,21 +153,16 @@ def line_energy(d, y, P_ref):
     L_j/A_j), and the :func:`stored_energy` of each lump's volume A_j L_j at its pressure.
     """
     lay = d.layout
-    fixed = _pump_side_lumps(d)
+    fixed = d.pump_lumps
     length, area = d.lump_length[fixed], d.lump_area[fixed]
     kinetic = _line_kinetic_energy(d, y[lay.m_out] / d.rho0, y[lay.Q_lines][fixed])
     return kinetic + sum(stored_energy(d, a * L, float(p), P_ref)
                          for a, L, p in zip(area, length, y[lay.P_lines][fixed]))
 
 
-def _pump_side_lumps(d):
-    """Return the slice of the port, tube and exit lumps: the discharge line's."""
-    return slice(0, d.segment_first[3])
-
-
 def _line_kinetic_energy(d, port_flow, lump_flows):
     """Return sum I Q^2/2 [J] of the discharge port's and the line lumps' flows [m^3/s]."""
-    fixed = _pump_side_lumps(d)
+    fixed = d.pump_lumps
     inertance = d.lump_length[fixed] / d.lump_area[fixed]  # over rho0
     return 0.5 * d.rho0 * (d.L_port_out / d.A_port * port_flow ** 2
                            + float(np.sum(inertance * np.asarray(lump_flows) ** 2)))
@@ -207,7 +202,7 @@ def landing_peak(d, P_h, flow, P_pump, stop='far'):
     """
     if stop not in STOPS:
         raise ValueError(f'stop = {stop!r}: allowed {", ".join(STOPS)}')
-    fixed = _pump_side_lumps(d)
+    fixed = d.pump_lumps
     length, area = d.lump_length[fixed], d.lump_area[fixed]
     Q = np.broadcast_to(np.asarray(flow, dtype=float), length.shape)
     kinetic = _line_kinetic_energy(d, Q[0], Q)

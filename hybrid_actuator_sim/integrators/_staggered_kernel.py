@@ -187,7 +187,7 @@ def _oil_volumes(d):
 
 def _contents_to_pressures(d, h):
     """Start a step: the acting pressures E* (§5b) from the contents, and the accumulator's."""
-    fixed = [f'P{j}' for j in range(d.segment_first[3])]
+    fixed = [f'P{j}' for j in range(d.pump_lumps.stop)]
     return fragment(
         '''
         # Pressures from the contents. Below the cavitation floor a content is short of

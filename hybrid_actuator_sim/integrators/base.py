@@ -84,16 +84,21 @@ class FixedStepIntegrator:
             raise ValueError(f'step_s = {step_s:g} s: {cls.name} is stable up to '
                              f'{cls.max_step_s:g} s on the reference sets')
 
+    def _take_step(self, step_s, limits):
+        """Set the step ``step_s`` [s], its command ``limits``, and what follows from them."""
+        self.h = step_s
+        self.limits = limits
+        # The return valve follows its command with the first-order lag tau_v (exact).
+        self._valve_decay = math.exp(-step_s / self.d.rv_tau)
+        # The directional spool moves at a constant rate: -1 <-> +1 in T_sw (MODEL.md §7.2).
+        self._spool_travel = 2.0 * step_s / self.d.dv_switch_time
+
     def __init__(self, derived, commands, step_s, y0=None):
         self.check_setup(derived, step_s)
         self.d = derived
-        self.h = float(step_s)
         self.t = 0.0
-        self.limits = CommandLimits.of(derived, self.h)
-        # The return valve follows its command with the first-order lag tau_v (exact).
-        self._valve_decay = math.exp(-self.h / derived.rv_tau)
-        # The directional spool moves at a constant rate: -1 <-> +1 in T_sw (MODEL.md §7.2).
-        self._spool_travel = 2.0 * self.h / derived.dv_switch_time
+        step_s = float(step_s)
+        self._take_step(step_s, CommandLimits.of(derived, step_s))
         n_cases = np.shape(commands.frequency_hz)[0] if np.ndim(commands.frequency_hz) else 1
         if not self.batched and n_cases != 1:
             raise ValueError(f'{self.name} integrates one case; got {n_cases} '

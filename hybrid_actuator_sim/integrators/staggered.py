@@ -156,10 +156,7 @@ class Staggered(FixedStepIntegrator):
         limits = CommandLimits.of(self.d, step_s)
         limits.commands(self.commands, self.n_cases)  # refuse before anything changes
         t = self.t
-        self.h = step_s
-        self.limits = limits
-        self._valve_decay = math.exp(-step_s / self.d.rv_tau)
-        self._spool_travel = 2.0 * step_s / self.d.dv_switch_time
+        self._take_step(step_s, limits)
         self.nstep = int(round(t / step_s))  # the kernel stamps (nstep + k) h
         self.t = self.nstep * step_s
         self._on_commands(self.commands)  # the phase advance per step

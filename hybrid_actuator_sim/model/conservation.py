@@ -63,10 +63,9 @@ def pump_side_content(y, d):
     y = np.asarray(y, dtype=float)
     total = _content(d, y[..., lay.P_ch], d.A_ch * (d.L_ch - y[..., lay.x_p]))
     total = total + _content(d, y[..., lay.P_h], d.A_o * y[..., lay.x_L])
-    first_return = d.segment_first[3]
-    fixed = d.lump_area[:first_return] * d.lump_length[:first_return]
-    return total + np.sum(_content(d, y[..., lay.P_lines][..., :first_return], fixed),
-                          axis=-1)
+    pump = d.pump_lumps
+    fixed = d.lump_area[pump] * d.lump_length[pump]
+    return total + np.sum(_content(d, y[..., lay.P_lines][..., pump], fixed), axis=-1)
 
 
 def oil_content(y, d):
