@@ -230,6 +230,25 @@ def test_a_double_ctrl_c_is_a_clean_exit(probe, tmp_path):
         open(f'/proc/{plant}/stat').read().rsplit(')', 1)[1].split()[0] == 'Z'
 
 
+@pytest.mark.wall_clock
+def test_the_command_tool_says_what_took_effect_and_what_the_node_refused(tmp_path):
+    """
+    It printed '/drive/frequency <- 2500' although the node refused 2.5 kHz (pmn_pt's input
+    holds to 1 kHz). Now it waits for ``commands`` to show each value: in effect, exit 0;
+    refused, the node's own reason from /rosout, and exit 1.
+    """
+    tool = os.path.join(BIN, 'hybrid-actuator-command')
+    with running(NODE, '--params-file', CONFIG, log_path=tmp_path / 'node.log'):
+        good = _run_to_end([tool, '--amplitude', '1', '--frequency', '600'], timeout=60.0)
+        bad = _run_to_end([tool, '--frequency', '2500'], timeout=60.0)
+    assert good[0] == 0, good[1]
+    assert '/drive/amplitude <- 1: in effect' in good[1]
+    assert '/drive/frequency <- 600: in effect' in good[1]
+    assert bad[0] == 1, bad[1]
+    assert ('/drive/frequency <- 2500: not in effect after 3 s; the node said: refused: '
+            'drive/frequency = 2500.0 Hz: allowed range [0, 1000]') in bad[1]
+
+
 @pytest.mark.parametrize('value', ['inf', '-inf', 'nan'])
 def test_the_command_tool_refuses_a_force_that_is_not_finite(value, capsys):
     from hybrid_actuator_sim.nodes.command_cli import build_parser

@@ -4,6 +4,9 @@
 For machines without the ``ros2`` CLI (a pip install): publishes each given command once,
 after its subscriber is matched, so the first message is not lost; ``--fault`` sets the
 node's ``fault.*`` parameters through its parameter service, as ``ros2 param set`` does.
+Then it waits for the node's ``commands`` to show each value in effect, and says so; a
+command the node refused (out of range) is named with the node's own reason, from its
+log on ``/rosout``, and the exit code is 1.
 """
 
 import argparse
@@ -11,12 +14,15 @@ import sys
 import time
 
 import rclpy
-from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+from rcl_interfaces.msg import Log, Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
 from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, Int8
 
 from ..cli.common import finite_float, non_negative_float, unit_float
+from ._topics import COMMANDS_QOS
 
 __all__ = ['build_parser', 'main']
 
@@ -66,6 +72,58 @@ def build_parser():
     return p
 
 
+#: Each input topic's entry in the node's ``commands`` (INTERFACE.md).
+APPLIED_AS = {'drive/frequency': 'drive_frequency', 'drive/amplitude': 'drive_amplitude',
+              'load/force': 'load_force', 'valve/return': 'return_valve',
+              'valve/direction': 'direction'}
+#: How long the node may take to show a command in effect [s]: its next tick, and the
+#: message's way back on a busy host.
+CONFIRM_S = 3.0
+
+
+class _Watch:
+    """The node's latest ``commands``, and its refusals on ``/rosout`` since we started."""
+
+    def __init__(self, node):
+        self.applied = None
+        self.refusals = []
+        self._since = node.get_clock().now().nanoseconds
+        node.create_subscription(JointState, 'commands', self._on_commands, COMMANDS_QOS)
+        node.create_subscription(Log, '/rosout', self._on_log, QoSProfile(
+            depth=100, reliability=ReliabilityPolicy.RELIABLE,
+            durability=DurabilityPolicy.TRANSIENT_LOCAL))
+
+    def _on_commands(self, msg):
+        self.applied = dict(zip(msg.name, msg.position))
+
+    def _on_log(self, msg):
+        stamp = msg.stamp.sec * 1_000_000_000 + msg.stamp.nanosec
+        if msg.name.endswith('hybrid_actuator') and 'refused' in msg.msg and \
+                stamp >= self._since:
+            self.refusals.append(msg.msg)
+
+    def in_effect(self, topic, value):
+        return self.applied is not None and self.applied.get(APPLIED_AS[topic]) == value
+
+
+def _confirm(node, watch, sent):
+    """Wait for each sent (topic, value) to be in effect; print each; return if all were."""
+    end = time.monotonic() + CONFIRM_S
+    while not all(watch.in_effect(t, v) for t, v in sent) and time.monotonic() < end:
+        rclpy.spin_once(node, timeout_sec=0.05)
+    ok = True
+    for topic, value in sent:
+        name = node.resolve_topic_name(topic)
+        if watch.in_effect(topic, value):
+            print(f'{name} <- {value:g}: in effect')
+            continue
+        ok = False
+        why = [r for r in watch.refusals if f'{topic} =' in r]
+        print(f'{name} <- {value:g}: not in effect after {CONFIRM_S:g} s' +
+              (f'; the node said: {why[-1]}' if why else ''), file=sys.stderr)
+    return ok
+
+
 def _all_matched(node, pub, topic):
     subs = node.get_subscriptions_info_by_topic(topic)
     return (any(s.node_name == 'hybrid_actuator' for s in subs)
@@ -73,7 +131,7 @@ def _all_matched(node, pub, topic):
 
 
 def main(argv=None):
-    """Send the commands; return 0, or 1 if the node was not found in time."""
+    """Send the commands; return 0, or 1 if the node was not found or did not take one."""
     args = build_parser().parse_args(argv)
     commands = [(t, v, kind) for t, v, kind in (
         ('drive/amplitude', args.amplitude, Float64), ('drive/frequency', args.frequency, Float64),
@@ -86,6 +144,7 @@ def main(argv=None):
         node = Node('actuator_command', namespace=args.namespace or None)
         if args.fault and not _set_faults(node, args.fault, args.timeout):
             return 1
+        watch = _Watch(node)
         for topic, value, kind in commands:
             pub = node.create_publisher(kind, topic, 10)
             end = time.monotonic() + args.timeout
@@ -100,10 +159,9 @@ def main(argv=None):
                     return 1
                 rclpy.spin_once(node, timeout_sec=0.05)
             pub.publish(kind(data=value))
-            print(f'{node.resolve_topic_name(topic)} <- {value:g}')
-        time.sleep(0.2)  # let the reliable writer deliver before the process exits
+        ok = _confirm(node, watch, [(t, float(v)) for t, v, _ in commands])
         node.destroy_node()
-    return 0
+    return 0 if ok else 1
 
 
 def _set_faults(node, settings, timeout):
