@@ -233,9 +233,11 @@ def test_a_double_ctrl_c_is_a_clean_exit(probe, tmp_path):
 @pytest.mark.wall_clock
 def test_the_command_tool_says_what_took_effect_and_what_the_node_refused(tmp_path):
     """
+    Each value in effect is said, exit 0; a refused one with the node's reason, exit 1.
+
     It printed '/drive/frequency <- 2500' although the node refused 2.5 kHz (pmn_pt's input
-    holds to 1 kHz). Now it waits for ``commands`` to show each value: in effect, exit 0;
-    refused, the node's own reason from /rosout, and exit 1.
+    holds to 1 kHz). Now it waits for ``commands`` to show each value, and reads the
+    node's refusal from /rosout.
     """
     tool = os.path.join(BIN, 'hybrid-actuator-command')
     with running(NODE, '--params-file', CONFIG, log_path=tmp_path / 'node.log'):
