@@ -14,6 +14,7 @@ from rcl_interfaces.msg import SetParametersResult
 from ..model.faults import (AMPLIFIER_FAULTS, FAULT_FIELDS, FAULT_RANGES, REED_FAULTS,
                             VALVE_FAULTS, Faults)
 from ._declare import declare
+from ._messages import faults_text
 
 __all__ = ['PlantFaultParameters']
 
@@ -73,9 +74,5 @@ class PlantFaultParameters:
             return SetParametersResult(successful=False, reason=str(exc))
         self.faults = faults
         self.plant.set_faults(faults)
-        self._log.warning(f'faults now: {self.active_text() or "none"}')
+        self._log.warning(f'faults now: {faults_text(faults) or "none"}')
         return None
-
-    def active_text(self):
-        """Return the active faults as 'fault.name=value, ...' ('' when none)."""
-        return ', '.join(f'fault.{k}={v}' for k, v in self.faults.active().items())

@@ -10,10 +10,11 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from sensor_msgs.msg import FluidPressure, JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 
+from ..sensors import faulted_sensors
 from ..simulator import TRACE_SIGNALS
 
 __all__ = ['COMMAND_NAMES', 'stamp', 'stamp_parts', 'joint_states', 'valves', 'commands',
-           'faults', 'pressure', 'trace', 'diagnostics', 'diagnostic_level']
+           'faults', 'faults_text', 'pressure', 'trace', 'diagnostics', 'diagnostic_level']
 
 #: Names of the ``commands`` JointState entries (position = value, SI units).
 COMMAND_NAMES = ['drive_frequency', 'drive_amplitude', 'load_force', 'load_mass',
@@ -110,24 +111,34 @@ def diagnostics(time_msg, level, message, values):
     return DiagnosticArray(header=_header(time_msg), status=[status])
 
 
+def faults_text(plant_faults, sensor_faults=None):
+    """
+    Return the active faults as 'fault.name=value, ...' ('' when none).
+
+    ``plant_faults``: a :class:`~hybrid_actuator_sim.model.faults.Faults`;
+    ``sensor_faults``: ``{sensor: mode}`` of the faulted sensors (``active_faults()``).
+    """
+    return ', '.join([f'fault.{k}={v}' for k, v in plant_faults.active().items()] +
+                     [f'fault.sensor.{s}={m}' for s, m in (sensor_faults or {}).items()])
+
+
 def faults(plant_faults, sensor_values, time_msg):
     """
     Return the faults in effect as a DiagnosticArray: every fault.* parameter, by value.
 
     ``plant_faults`` is the plant's :class:`~hybrid_actuator_sim.model.faults.Faults`,
     ``sensor_values`` the sensor fault parameters ({name: value}). One status, WARN while
-    any fault is active, naming them; its values hold every parameter (a float as its
-    repr, which reads back exactly), so a replay takes the faults from it.
+    any fault is active, naming them as ``/diagnostics`` does (:func:`faults_text`); its
+    values hold every parameter (a float as its repr, which reads back exactly), so a
+    replay takes the faults from it.
     """
     values = {**{f'fault.{k}': v for k, v in dataclasses.asdict(plant_faults).items()},
               **sensor_values}
-    active = [f'fault.{k}={v}' for k, v in plant_faults.active().items()] + [
-        f'{k}={v}' for k, v in sensor_values.items()
-        if k.startswith('fault.sensor.') and v != 'ok']
+    active = faults_text(plant_faults, faulted_sensors(sensor_values))
     status = DiagnosticStatus(
         level=DiagnosticStatus.WARN if active else DiagnosticStatus.OK,
         name='hybrid_actuator: faults', hardware_id='hybrid_actuator_sim',
-        message=', '.join(active) or 'none',
+        message=active or 'none',
         values=[KeyValue(key=k, value=str(v)) for k, v in values.items()])
     return DiagnosticArray(header=_header(time_msg), status=[status])
 

@@ -11,9 +11,11 @@ from dataclasses import fields
 
 from rcl_interfaces.msg import SetParametersResult
 
+from ..model.faults import Faults
 from ..sensors import (NOISE_TYPES, SENSOR_FAULT_DEFAULTS, SENSOR_FAULTS, SENSORS, NoiseSpec,
-                       SensorConfig, SensorSuite, sensor_ranges)
+                       SensorConfig, SensorSuite, faulted_sensors, sensor_ranges)
 from ._declare import declare
+from ._messages import faults_text
 
 __all__ = ['declare_sensors', 'SensorFaultParameters']
 
@@ -118,10 +120,8 @@ class SensorFaultParameters:
                 return SetParametersResult(successful=False, reason=str(exc))
         self._staged.extend((p.name, p.value) for p in mine)
         if mine:  # said as the physical faults are (the plant's 'faults now')
-            after = {**self.values, **{p.name: p.value for p in mine}}
-            broken = [f'{k}={v}' for k, v in after.items()
-                      if k.startswith('fault.sensor.') and v != 'ok']
-            self._log.warning(f'sensor faults now: {", ".join(broken) or "none"}')
+            after = faulted_sensors({**self.values, **{p.name: p.value for p in mine}})
+            self._log.warning(f'sensor faults now: {faults_text(Faults(), after) or "none"}')
         return None
 
     def take_staged(self):

@@ -7,11 +7,10 @@ stamped with the tick's simulation time: joint_states, commands and faults (when
 changed), valves, the four pressures, trace, and in sim clock mode ``/clock`` last, so
 that every tick's messages are out before its clock. A stalled node process delays this
 thread, never the plant: the records wait in the ring, and go out late with their true
-stamps. The state
-messages go out as serialized bytes refilled in place (:mod:`._wire`); ``commands``,
-``faults`` and ``/clock``, rare or optional, as messages. A sensor fault set through the
-parameters is taken at the start of the next tick published, so each tick's readings see
-one fault state, and ``faults`` stamps the tick each change took effect at.
+stamps. The state messages go out as serialized bytes refilled in place (:mod:`._wire`);
+``commands``, ``faults`` and ``/clock``, rare or optional, as messages. A sensor fault set
+through the parameters is taken at the start of the next tick published, so each tick's
+readings see one fault state, and ``faults`` stamps the tick each change took effect at.
 
 A publish that the middleware refuses is counted per topic (``refused``), and the thread
 goes on. Per record it measures the publish latency, the wall time of its joint_states publish
@@ -206,7 +205,7 @@ class TickPublisher:
         col = lay.col
         out = Outputs(*rec[lay.outputs].tolist())
         missing = ()
-        sensor_change = self._sensor_faults.take_staged()  # before this tick's readings
+        faults_changed = self._sensor_faults.take_staged()  # before this tick's readings
         if self.sensors.active:
             out, missing = self._sensed(out, rec[col['resets']])
         sec, nanosec = msgs.stamp_parts(out.t)
@@ -227,9 +226,9 @@ class TickPublisher:
                            msgs.commands(Commands.make(**values, n_cases=1), msgs.stamp(out.t),
                                          int(rec[col['resets']]), step_s), stamp_ns)
             vector = tuple(rec[lay.faults].tolist())
-            sensor_change = sensor_change or vector != self._fault_vector
+            faults_changed = faults_changed or vector != self._fault_vector
             self._fault_vector = vector
-        if sensor_change:
+        if faults_changed:
             self._send(self._faults_pub,
                        msgs.faults(Faults.from_vector(self._fault_vector),
                                    self._sensor_faults.values, msgs.stamp(out.t)), stamp_ns)

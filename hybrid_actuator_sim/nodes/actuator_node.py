@@ -381,8 +381,7 @@ class ActuatorNode(Node):
 
     def _faults_text(self):
         """Return the active faults as 'fault.name=value, ...' ('' when none)."""
-        sensors = [f'fault.sensor.{s}={m}' for s, m in self._ticks.sensors.active_faults().items()]
-        return ', '.join(filter(None, [self._plant_faults.active_text(), *sensors]))
+        return msgs.faults_text(self._plant_faults.faults, self._ticks.sensors.active_faults())
 
     def _publish_diagnostics(self, level, text, values=None):
         sim_t = self._ticks.latest[self.plant.facts.layout.column('t')] \

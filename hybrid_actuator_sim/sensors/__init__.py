@@ -8,8 +8,8 @@ whole ticks and PX4's sensor failure types to each tick's outputs; the plant and
 
 from .noise import NOISE_TYPES, GaussianNoise, NoiseSpec
 from .suite import (SENSOR_FAULT_DEFAULTS, SENSOR_FAULTS, SENSORS, SensorConfig, SensorSuite,
-                    sensor_ranges, ticks_of)
+                    faulted_sensors, sensor_ranges, ticks_of)
 
 __all__ = ['NOISE_TYPES', 'GaussianNoise', 'NoiseSpec', 'SENSOR_FAULT_DEFAULTS',
            'SENSOR_FAULTS', 'SENSORS',
-           'SensorConfig', 'SensorSuite', 'sensor_ranges', 'ticks_of']
+           'SensorConfig', 'SensorSuite', 'faulted_sensors', 'sensor_ranges', 'ticks_of']

@@ -25,7 +25,7 @@ import numpy as np
 from .noise import GaussianNoise, NoiseSpec
 
 __all__ = ['SENSORS', 'SENSOR_FAULTS', 'SENSOR_FAULT_DEFAULTS', 'SensorConfig', 'SensorSuite',
-           'sensor_ranges', 'ticks_of']
+           'faulted_sensors', 'sensor_ranges', 'ticks_of']
 
 #: Each sensor: the Outputs field it reads, and its unit.
 SENSORS = {'shaft_position': ('shaft_position', 'm'),
@@ -40,6 +40,12 @@ SENSOR_FAULT_DEFAULTS = {**{f'fault.sensor.{name}': 'ok' for name in SENSORS},
                          'fault.sensor_delay': 0.0, 'fault.intermittent_drop_rate': 0.5}
 #: |shaft velocity| a garbage reading spans [m/s]: above any pumping speed here.
 GARBAGE_VELOCITY_M_S = 1.0
+
+
+def faulted_sensors(values):
+    """Return ``{sensor: mode}`` of the ``fault.sensor.<sensor>`` parameters not 'ok'."""
+    prefix = 'fault.sensor.'
+    return {k[len(prefix):]: v for k, v in values.items() if k.startswith(prefix) and v != 'ok'}
 
 
 def sensor_ranges(stroke_m, pressure_rating_pa):
