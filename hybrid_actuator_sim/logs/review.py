@@ -26,7 +26,7 @@ from ..sensors import SENSOR_FAULT_DEFAULTS
 __all__ = ['COMMAND_LABELS', 'Shaft', 'Segment', 'shaft', 'command_timeline', 'segments',
            'cycle_averaged_velocity', 'trace_columns', 'representative_window',
            'peak_pressures', 'at_sim_time', 'fault_states', 'fault_timeline', 'FAULT_DEFAULTS',
-           'PRESSURES', 'PLANT_COUNTERS', 'plant_timing', 'plant_timing_text']
+           'INPUT_COMMANDS', 'PRESSURES', 'PLANT_COUNTERS', 'plant_timing', 'plant_timing_text']
 
 #: Pressure topics under ``pressure/``.
 PRESSURES = ('chamber', 'manifold', 'return', 'accumulator')
@@ -40,9 +40,10 @@ COMMAND_LABELS = {
     'direction': lambda v: f'direction {v:+g}',
     'resets': lambda v: 'reset',
 }
-_INPUTS = {'drive/frequency': 'drive_frequency', 'drive/amplitude': 'drive_amplitude',
-           'load/force': 'load_force', 'valve/return': 'return_valve',
-           'valve/direction': 'direction'}
+#: Each input topic of the node, and its entry in ``commands``.
+INPUT_COMMANDS = {'drive/frequency': 'drive_frequency', 'drive/amplitude': 'drive_amplitude',
+                  'load/force': 'load_force', 'valve/return': 'return_valve',
+                  'valve/direction': 'direction'}
 STOP_TOLERANCE_M = 1e-5  # a sample this close to an end stop is at it
 STILL_WINDOW_S = 0.02  # displacement window of the still test
 STILL_DISPLACEMENT_M = 1e-6  # less than this over the window: still (50 um/s)
@@ -163,7 +164,7 @@ def command_timeline(log):
                 out.append((float(t), values))
         return out
     events, state, out = [], {}, []
-    for topic, name in _INPUTS.items():
+    for topic, name in INPUT_COMMANDS.items():
         inp = log.topic(topic)
         if inp is not None:
             events += [(lt, name, float(v)) for lt, v in zip(inp.log_time, inp['data'])]

@@ -22,6 +22,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, Int8
 
 from ..cli.common import finite_float, non_negative_float, unit_float
+from ..logs.review import INPUT_COMMANDS
 from ._topics import COMMANDS_QOS
 
 __all__ = ['build_parser', 'main']
@@ -72,10 +73,6 @@ def build_parser():
     return p
 
 
-#: Each input topic's entry in the node's ``commands`` (INTERFACE.md).
-APPLIED_AS = {'drive/frequency': 'drive_frequency', 'drive/amplitude': 'drive_amplitude',
-              'load/force': 'load_force', 'valve/return': 'return_valve',
-              'valve/direction': 'direction'}
 #: How long the node may take to show a command in effect [s]: its next tick, and the
 #: message's way back on a busy host.
 CONFIRM_S = 3.0
@@ -103,7 +100,7 @@ class _Watch:
             self.refusals.append(msg.msg)
 
     def in_effect(self, topic, value):
-        return self.applied is not None and self.applied.get(APPLIED_AS[topic]) == value
+        return self.applied is not None and self.applied.get(INPUT_COMMANDS[topic]) == value
 
 
 def _confirm(node, watch, sent):
