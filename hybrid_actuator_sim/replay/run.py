@@ -213,24 +213,23 @@ def replay(run, events, last_tick, sink=None, progress=None, faults=None):
     # The node's sensors, drawing as it drew: same seed, same order, reading only while
     # they can differ from the truth (the node skips them otherwise).
     sensors = run.sensor_suite(sim, faulted)
-    resets, refused, fault_changes, faults_refused = 0, 0, 0, 0
+    resets, refused, faults_refused = 0, 0, 0
     step_ticks = collections.Counter()
     fields_ = [f for f, _, _ in SIGNALS.values()]
     out = np.empty((last_tick, len(fields_)))
     t = np.empty(last_tick)
     for k in range(1, last_tick + 1):
         changed = k in events or k == 1
-        if k in events:
-            commands, r, step = Event(*events[k])
-            if run.step_s and step is not None and step != sim.step_s:
+        event = Event(*events[k]) if k in events else None
+        if event is not None:
+            if run.step_s and event.step_s is not None and event.step_s != sim.step_s:
                 try:
-                    sim.set_step(step)
+                    sim.set_step(event.step_s)
                 except ValueError:  # a what-if set that is unstable there: keep the step
                     refused += 1
-            sim.apply_commands(**commands)
-        if k in faults:
-            fault_changes += 1
-            state = faults[k]
+            sim.apply_commands(**event.commands)
+        state = faults.get(k)
+        if state is not None:
             if state.plant != sim.faults:
                 try:
                     sim.set_faults(state.plant)
@@ -239,12 +238,11 @@ def replay(run, events, last_tick, sink=None, progress=None, faults=None):
             if sensors is not None:
                 for name, value in state.sensors.items():
                     sensors.set_fault_parameter(name, value)
-        if k in events:
-            if r != resets:  # the plant takes a reset after the commands, as here
-                resets = r
-                sim.reset()
-                if sensors is not None:  # the tick publisher redraws the biases then
-                    sensors.reset()
+        if event is not None and event.resets != resets:  # after the commands, as there
+            resets = event.resets
+            sim.reset()
+            if sensors is not None:  # the tick publisher redraws the biases then
+                sensors.reset()
         step_ticks[sim.step_s] += 1
         rows = sim.tick()
         o = sim.outputs()
@@ -254,12 +252,12 @@ def replay(run, events, last_tick, sink=None, progress=None, faults=None):
             read = sensors.measure({name: out[k - 1, i] for i, name in enumerate(SIGNALS)})
             out[k - 1] = [math.nan if read[name] is None else read[name] for name in SIGNALS]
         if sink is not None:
-            sink(sim, rows, changed, resets, faults.get(k))
+            sink(sim, rows, changed, resets, state)
         if progress is not None and k % 1000 == 0:
             progress(k, last_tick)
     return Replayed(t, {name: out[:, i] for i, name in enumerate(SIGNALS)}, last_tick,
-                    sim.healthy, sim.last_error, dict(step_ticks), refused, fault_changes,
-                    faults_refused)
+                    sim.healthy, sim.last_error, dict(step_ticks), refused,
+                    sum(k <= last_tick for k in faults), faults_refused)
 
 
 def logged_signals(log):
