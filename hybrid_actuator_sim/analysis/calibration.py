@@ -19,7 +19,7 @@ import numpy as np
 
 from ..execution import InProcessEngine
 from ..integrators import make_integrator
-from ..model.commands import Commands
+from ..model.commands import Commands, input_range_reason
 from ..model.derived import derive
 from ..model.parameters import amplifier_overrides, parameter_info
 from ..model.state import TRACE_SIGNALS
@@ -310,8 +310,7 @@ def check_input_range(params, points):
         if p.frequency_hz > top:
             raise ValueError(f'point {i} ({p.frequency_hz:g} Hz, amplitude {p.amplitude:g}): '
                              f'frequency_hz = {p.frequency_hz:g} Hz: allowed range (0, '
-                             f'{top:g}] (the input model G(f) was measured up to {top:g} Hz: '
-                             'physics.input_polynomial_max_frequency)')
+                             f'{top:g}] ({input_range_reason(top)})')
 
 
 def simulate_point(params, point, cycles=30, faults=None):

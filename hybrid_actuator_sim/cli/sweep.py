@@ -13,6 +13,7 @@ import sys
 from ..analysis.metrics import load_line, max_power
 from ..analysis.sweep import CSV_COLUMNS, run_sweep
 from ..integrators import METHODS
+from ..model.commands import input_range_reason
 from ..model.derived import G, derive
 from ..model.parameters import load_preset, preset_names
 from .common import (Progress, add_engine_arguments, engine_from_args, float_list, override,
@@ -144,9 +145,8 @@ def main(argv=None):
     top = derive(params).f_input_max
     past = [f for f in args.frequencies if f > top]
     if past:  # the fit runs away there: pmn_pt showed 1.1 m/s at 2.5 kHz
-        parser.error(f'--frequencies {past[0]:g} Hz: allowed up to {top:g} Hz (the input '
-                     f'model G(f) was measured up to {top:g} Hz: '
-                     'physics.input_polynomial_max_frequency; --set it to extrapolate)')
+        parser.error(f'--frequencies {past[0]:g} Hz: allowed up to {top:g} Hz '
+                     f'({input_range_reason(top)}; --set it to extrapolate)')
     progress = Progress('sweep')
     try:
         with engine_from_args(parser, args) as engine:

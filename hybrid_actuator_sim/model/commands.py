@@ -18,7 +18,7 @@ import numpy as np
 from .derived import G
 
 __all__ = ['Commands', 'CommandLimits', 'COMMAND_FIELDS', 'DEVICE_INPUTS',
-           'MIN_STEPS_PER_CYCLE', 'max_frequency_hz']
+           'MIN_STEPS_PER_CYCLE', 'max_frequency_hz', 'input_range_reason']
 
 #: Fewest steps per pumping cycle for a frequency to count as resolved by the step.
 MIN_STEPS_PER_CYCLE = 20
@@ -35,6 +35,17 @@ DEVICE_INPUTS = {'frequency_hz': 'drive/frequency', 'amplitude': 'drive/amplitud
 def max_frequency_hz(step_s):
     """Return the highest pumping frequency [Hz] a step of ``step_s`` seconds resolves."""
     return 1.0 / (MIN_STEPS_PER_CYCLE * step_s)
+
+
+def input_range_reason(f_input_max):
+    """
+    Return why a drive past ``f_input_max`` [Hz] (``Derived.f_input_max``) is refused.
+
+    One wording for every tool that refuses it (the device, calibration, sweeps, studies):
+    each names its own input and range, and adds this as the reason.
+    """
+    return (f'the input model G(f) was measured up to {f_input_max:g} Hz: '
+            'physics.input_polynomial_max_frequency')
 
 
 @dataclass
@@ -148,8 +159,7 @@ class CommandLimits:
     def _check_frequency_hz(self, value, f, finite):
         top = self.top_frequency_hz
         if self.input_max_frequency_hz < self.max_frequency_hz:
-            why = (f' (the input model G(f) was measured up to {top:g} Hz: '
-                   'physics.input_polynomial_max_frequency)')
+            why = f' ({input_range_reason(top)})'
         elif self.step_s:
             why = (f' (a step of {self.step_s:g} s resolves at most {top:g} Hz:'
                    f' {MIN_STEPS_PER_CYCLE} steps per cycle)')

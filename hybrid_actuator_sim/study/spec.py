@@ -37,6 +37,7 @@ import numpy as np
 
 from .. import __version__
 from ..integrators import METHODS
+from ..model.commands import input_range_reason
 from ..model.derived import derive
 from ..model.parameters import load_preset, parameter_info
 
@@ -224,9 +225,8 @@ class _Reader:
 def _input_range(params):
     """Return the frequency bound of the set's input model, as ``number``'s limits."""
     top = derive(params).f_input_max
-    return {'high': top, 'why': (f' (the input model G(f) was measured up to {top:g} Hz: '
-                                 'physics.input_polynomial_max_frequency; past it the fit '
-                                 'runs away)')} if math.isfinite(top) else {}
+    return {'high': top, 'why': f' ({input_range_reason(top)}; past it the fit runs away)'} \
+        if math.isfinite(top) else {}
 
 
 def _distribution(reader, name, spec, meta):
