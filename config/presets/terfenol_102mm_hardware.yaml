@@ -1,6 +1,6 @@
 # Written by hybrid-actuator-calibrate (see provenance); SI units.
 # 2026-12-21: piston_bypass_diameter was set by hand after that fit, under
-# "parameters" below (README, "The Terfenol-D stall"): the provenance is the fit's.
+# "parameters" below (docs/HARDWARE.md, "The Terfenol-D stall"): the provenance is the fit's.
 # 2026-12-24: realtime_step 5 -> 8 us, the largest step its oil keeps stable, and with it
 # lumps_tube 5 -> 3, so that its plant keeps real time beside ROS; the anchors, re-run,
 # keep their outcome (README, "Hardware presets" and "Real-time integration").
@@ -83,7 +83,7 @@ provenance:
 parameters:
   stick_model: hold              # a stuck shaft stays put (README, "A stuck shaft is held")
   piston_bypass_diameter: 1.40e-3  # the leak past the output piston: the 89 N stall
-                                 # (README, "The Terfenol-D stall")
+                                 # (docs/HARDWARE.md, "The Terfenol-D stall")
   bias_pressure: 689500.0
   realtime_step: 8.0e-06         # the largest stable candidate (realtime_step_s)
   lumps_port: 1                  # the lumps its anchors ran with: what its step

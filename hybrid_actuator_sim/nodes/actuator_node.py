@@ -186,7 +186,7 @@ class ActuatorNode(Node):
                        0.0, 2e-5, read_only=True)
         overload = declare(self, 'integrator.overload_step', 0.0, 'a coarser step [s] the '
                            'plant takes while the host is too slow for integrator.step, '
-                           'rather than drop ticks; 0: none (README, "Known gaps")',
+                           'rather than drop ticks; 0: none (README, "The plant keeps real time")',
                            0.0, 2e-5, read_only=True)
         overload_load = declare(self, 'integrator.overload_load', PlantSpec.overload_load,
                                 "the plant's mean load (compute time over the tick) past "
