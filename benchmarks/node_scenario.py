@@ -21,6 +21,11 @@ the recorded MCAP and print:
   the clock origin each dropped tick moves on (``delivery_latency_ms``);
 - with ``integrator.overload_step`` set, the ticks the plant ran at it (a host too
   slow for the step: plant/governor.py);
+- where the latency went: the 1 s windows whose publish latency p99 is past the 2 ms
+  target, put down to the plant (it committed those ticks late: its part of the latency,
+  ``publish_latency_plant_p99_ms``, is past the target too), with the count of those in
+  which the host held the plant process (a tick of 5 ticks or more), or else to the ROS
+  side (``late_window_causes``);
 - messages recorded against those published (the node's count at exit) from the
   recorder's first tick on: state topics are volatile, so ticks before the recorder
   matched are not its loss; ``commands`` is transient-local and complete;
@@ -31,7 +36,7 @@ the recorded MCAP and print:
 Usage::
 
     python benchmarks/node_scenario.py [CONFIG.yaml ...] [--presets a,b] [--duration 60]
-                                       [--burn] [--log recorder|node]
+                                       [--burn] [--log recorder|node] [--keep DIR]
 
 ``--burn`` adds a CPU burner pinned to core 1 for the whole run (figures only);
 ``-p NAME:=VALUE`` passes a further parameter to actuator_node. ``--log node`` runs no
@@ -40,6 +45,7 @@ recorder are then the node's log's (its log time is the publish's wall time).
 """
 
 import argparse
+import contextlib
 import math
 import os
 import signal
@@ -169,6 +175,32 @@ def delivery_latency_ms(stamps, received, diag_times, origins):
     return (received - due) * 1e3
 
 
+#: The issue's target for a window's publish latency p99 [ms].
+LATENCY_P99_TARGET_MS = 2.0
+#: A tick computed in this many ticks or more is a stall of the plant process (the host).
+PLANT_STALL_TICKS = 5.0
+
+
+def late_window_causes(diags):
+    """
+    Return the counts (late windows, the plant's, of those with a stall, the ROS side's).
+
+    A window is late when its publish latency p99 is past LATENCY_P99_TARGET_MS. It is the
+    plant's when the plant's own part (commit minus due, ``publish_latency_plant_p99_ms``)
+    is past the target too: the plant computed past its deadlines, and with a tick of
+    PLANT_STALL_TICKS or more the host held it (a stall). Else the ROS side's: the plant
+    committed in time and the publish came late. Logs of nodes before 2026-12-25 lack the
+    split: None.
+    """
+    if diags and 'publish_latency_plant_p99_ms' not in diags[-1]:
+        return None
+    late = [d for d in diags if float(d['publish_latency_p99_ms']) > LATENCY_P99_TARGET_MS]
+    plant = [d for d in late
+             if float(d['publish_latency_plant_p99_ms']) > LATENCY_P99_TARGET_MS]
+    stalled = [d for d in plant if float(d['plant_load_max']) >= PLANT_STALL_TICKS]
+    return len(late), len(plant), len(stalled), len(late) - len(plant)
+
+
 def analyse(mcap, node_log, mono_to_real, writer='recorder'):
     """Return the figures of the module text, as printable lines (``writer``: of the log)."""
     who = 'the recorder' if writer == 'recorder' else "the node's log"
@@ -216,6 +248,13 @@ def analyse(mcap, node_log, mono_to_real, writer='recorder'):
              f'p99 {np.percentile(delivery, 99):.3f} ms, max {delivery.max():.3f} ms'
              + (' (with dropped ticks: an upper bound in a second of two drops or more)'
                 if float(last['dropped_ticks']) else '')]
+    causes = late_window_causes(diags[1:])
+    if causes:
+        late, plant, stalled, ros = causes
+        lines.append(f'  windows with latency p99 over {LATENCY_P99_TARGET_MS:g} ms: {late} of '
+                     f'{len(diags) - 1}; the plant late in {plant} ({stalled} with a stall '
+                     f'of the plant process, a tick of {PLANT_STALL_TICKS:g} ticks or more), '
+                     f'the ROS side in {ros}')
     if float(last.get('overload_step_s', '0')):  # logs of older nodes lack it
         lines.append(f'  overload step {last["overload_step_s"]} s: '
                      f'{last["overload_ticks"]} ticks at it '
@@ -243,6 +282,9 @@ def main():
                         help='who writes the MCAP: recorder_node, or the node (log.output)')
     parser.add_argument('-p', dest='node_params', action='append', default=[],
                         metavar='NAME:=VALUE', help='a further actuator_node parameter')
+    parser.add_argument('--keep', metavar='DIR', default=None,
+                        help='write the logs into DIR and keep them (default: a temporary '
+                        'folder, removed)')
     parser.add_argument('-r', dest='recorder_params', action='append', default=[],
                         metavar='NAME:=VALUE', help='a further recorder_node parameter '
                         '(-r realtime_priority:=8)')
@@ -254,6 +296,8 @@ def main():
     if missing:  # before a minute of running nodes for nothing
         parser.error(f'config {", ".join(missing)}: no such file (the shipped ones are in '
                      f'{os.path.join(REPO, "config")})')
+    if args.keep:
+        os.makedirs(args.keep, exist_ok=True)
     presets = preset_names() if args.presets is None else \
         [p for p in args.presets.split(',') if p]
     mono_to_real = time.time() - time.monotonic()
@@ -267,7 +311,8 @@ def main():
           f'{SEQUENCE.count(",") + 1} setpoints, {DWELL_S:g} s each), {args.duration:g} s '
           f'wall each, {os.cpu_count()} cores{", CPU burner on core 1" if burner else ""}')
     try:
-        with tempfile.TemporaryDirectory() as folder:
+        with (contextlib.nullcontext(args.keep) if args.keep else
+              tempfile.TemporaryDirectory()) as folder:
             runs = [(config, preset) for config in configs for preset in presets or [None]]
             for config, preset in runs:
                 label = os.path.basename(config) + (f' preset:={preset}' if preset else '')

@@ -5,6 +5,7 @@ The plant-level tests drive a PlantProcess directly (no ROS); the node-level one
 real actuator_node (or test/stalling_node.py) as a subprocess and talk to it over ROS.
 """
 
+import math
 import os
 import signal
 import struct
@@ -279,7 +280,7 @@ from std_msgs.msg import Float64  # noqa: E402
 
 from ros_helpers import (BIN, NODE_CONFIG as CONFIG, REPO, Probe,  # noqa: E402
                          assert_drops_only_where_starved, closing_counts,
-                         node_config_params, running, stamp_s)
+                         node_config_params, running, stamp_s, starved_windows)
 from hybrid_actuator_sim.nodes._topics import COMMANDS_QOS, STATE_TOPICS  # noqa: E402
 
 NODE = os.path.join(BIN, 'actuator_node')
@@ -383,6 +384,11 @@ def test_a_stalled_node_process_loses_no_plant_tick(probe, tmp_path, kind):
     assert 'stalling' in log
     if kind == 'gil':
         assert worst >= 150.0  # the stall's ticks went out late, and it says so
+        # ... and says whose: the ROS side's, not the plant's, which committed on time.
+        window = max(values, key=lambda v: float(v['publish_latency_max_ms']))
+        assert float(window['publish_latency_ros_max_ms']) >= 150.0
+        if not starved_windows([window]):
+            assert float(window['publish_latency_plant_max_ms']) < 100.0
     else:  # the executor stalled, not the publisher thread: no publish call waited
         assert max(float(v['publish_call_max_ms']) for v in values) < 100.0
     assert {v['publish_call_max_topic'] for v in values} <= {
@@ -598,3 +604,30 @@ def test_publishes_the_middleware_refused_warn_only_in_their_second():
     level, text = diagnostic_level(refused_in_window=7, **common)
     assert level == WARN and text.startswith('7 messages refused by the middleware')
     assert diagnostic_level(refused_in_window=0, **common)[0] == OK
+
+
+def test_the_publish_latency_is_split_into_the_plant_s_part_and_the_ros_side_s():
+    """
+    A window's latency figures say which side made it late.
+
+    Ticks due at 0, 1, 2, 3 ms: the plant committed the third 5 ms late (a stall of its
+    own), and the ROS side published the fourth 40 ms after its commit. Publish minus due
+    is then 0.2, 0.2, 5.2 and 40.2 ms; the plant's part (commit minus due) 0, 0, 5, 0 ms;
+    the ROS side's (publish minus commit) 0.2, 0.2, 0.2, 40.2 ms. Each max is its part's:
+    5 and 40.2 ms, not the total's.
+    """
+    from hybrid_actuator_sim.nodes._messages import latency_values
+    due = np.array([0.0, 1.0, 2.0, 3.0]) * 1e-3
+    commit = due + np.array([0.0, 0.0, 5.0, 0.0]) * 1e-3
+    publish = commit + np.array([0.2, 0.2, 0.2, 40.2]) * 1e-3
+    values = {k: float(v) for k, v in latency_values(publish - due, publish - commit).items()}
+    assert values['publish_latency_max_ms'] == pytest.approx(40.2)
+    assert values['publish_latency_plant_max_ms'] == pytest.approx(5.0)
+    assert values['publish_latency_ros_max_ms'] == pytest.approx(40.2)
+    assert values['publish_latency_p50_ms'] == pytest.approx(2.7)  # between 0.2 and 5.2
+    assert values['publish_latency_plant_p99_ms'] <= 5.0 <= values['publish_latency_p99_ms']
+    assert set(values) == {'publish_latency_p50_ms', 'publish_latency_p99_ms',
+                           'publish_latency_max_ms', 'publish_latency_plant_p99_ms',
+                           'publish_latency_plant_max_ms', 'publish_latency_ros_p99_ms',
+                           'publish_latency_ros_max_ms'}
+    assert all(math.isnan(float(v)) for v in latency_values(np.array([]), np.array([])).values())

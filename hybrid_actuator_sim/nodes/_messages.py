@@ -111,6 +111,32 @@ def diagnostics(time_msg, level, message, values):
     return DiagnosticArray(header=_header(time_msg), status=[status])
 
 
+_QUANTILES = {'p50': 50, 'p99': 99, 'max': 100}
+
+
+def latency_values(latencies, ros_delays):
+    """
+    Return a window's publish-latency figures for /diagnostics [ms], as text.
+
+    ``latencies``: each tick's publish minus its due time [s]; ``ros_delays``: its publish
+    minus the plant's commit [s]. The difference is the plant's part: it committed the
+    tick late, having computed past the deadline (or been held by the host). So
+    ``publish_latency_plant_*`` and ``publish_latency_ros_*`` say which side made a window
+    late; each quantile is of its own part, and they do not add.
+    """
+    def quantiles_ms(d, names):
+        figures = np.percentile(d, [_QUANTILES[n] for n in names]) * 1e3 if len(d) \
+            else (math.nan,) * len(names)
+        return zip(names, figures)
+
+    values = {f'publish_latency_{n}_ms': f'{v:.3f}'
+              for n, v in quantiles_ms(latencies, ('p50', 'p99', 'max'))}
+    for part, d in (('plant', latencies - ros_delays), ('ros', ros_delays)):
+        values.update({f'publish_latency_{part}_{n}_ms': f'{v:.3f}'
+                       for n, v in quantiles_ms(d, ('p99', 'max'))})
+    return values
+
+
 def faults_text(plant_faults, sensor_faults=None):
     """
     Return the active faults as 'fault.name=value, ...' ('' when none).

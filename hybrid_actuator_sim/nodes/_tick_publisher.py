@@ -102,6 +102,7 @@ class TickPublisher:
         # What the diagnostics read: the latest record, this window's figures, totals.
         self.latest = None
         self.latencies = []  # [s], this window
+        self.ros_delays = []  # [s], publish minus the plant's commit: the ROS side's part
         self.compute = []  # [s], the plant's compute time per tick, this window
         self._histogram = np.zeros(LATENCY_BINS, dtype=np.int64)  # of the whole run
         self.latency_max = 0.0  # [s], of the whole run
@@ -146,10 +147,13 @@ class TickPublisher:
         """
         Return what was measured since the last call.
 
-        ``(latencies [s], compute times [s], {name: peak [Pa]}, (longest publish call [s],
-        its topic))``.
+        ``(latencies [s], ROS delays [s], compute times [s], {name: peak [Pa]}, (longest
+        publish call [s], its topic))``. A tick's latency (publish minus due) is the
+        plant's lateness (commit minus due: it computed past the deadline) plus the ROS
+        side's delay (publish minus commit).
         """
         latencies, self.latencies = np.asarray(self.latencies), []
+        ros_delays, self.ros_delays = np.asarray(self.ros_delays), []
         compute, self.compute = np.asarray(self.compute), []
         peaks, self.window_peaks = self.window_peaks, {}
         slowest, self.slowest_call = self.slowest_call, (0.0, '')
@@ -157,7 +161,7 @@ class TickPublisher:
             np.minimum(latencies / LATENCY_BIN_S, LATENCY_BINS - 1).astype(int),
             minlength=LATENCY_BINS)[:LATENCY_BINS] if len(latencies) else 0
         self.latency_max = max(self.latency_max, latencies.max(initial=0.0))
-        return latencies, compute, peaks, slowest
+        return latencies, ros_delays, compute, peaks, slowest
 
     def run_latency_ms(self, q):
         """Return the ``q``-quantile of the publish latency since the start [ms] (bin top)."""
@@ -211,7 +215,9 @@ class TickPublisher:
         sec, nanosec = msgs.stamp_parts(out.t)
         stamp_ns = sec * 1_000_000_000 + nanosec
         self._send(self._joints, self._joints_wire.message(sec, nanosec, out), stamp_ns)
-        self.latencies.append(time.monotonic() - rec[col['due_wall']])
+        now = time.monotonic()
+        self.latencies.append(now - rec[col['due_wall']])
+        self.ros_delays.append(now - rec[col['commit_wall']])
         self.compute.append(rec[col['compute_s']])
         step_s = rec[col['step_s']]
         if rec[col['command_sequence']] != self._applied or step_s != self._applied_step:

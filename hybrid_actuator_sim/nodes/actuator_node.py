@@ -318,7 +318,8 @@ class ActuatorNode(Node):
         log_dropped = log['log_dropped']
         last = self._window or (shared.get('wall_origin'), 0.0, 0, 0, 0, 0)
         self._window = (wall, sim_t, dropped, lost, refused, log_dropped)
-        latencies, compute, peaks, (slowest, slowest_topic) = self._ticks.take_window()
+        latencies, ros_delays, compute, peaks, (slowest, slowest_topic) = \
+            self._ticks.take_window()
         if slowest > SLOW_PUBLISH_S:
             self.get_logger().warning(f'a publish on {slowest_topic} took {slowest * 1e3:.0f} ms '
                                       '(the middleware held the node: its messages go late)')
@@ -342,8 +343,6 @@ class ActuatorNode(Node):
             log_failure=self.log.failure_text,
             log_dropped_in_window=log_dropped - last[5],
             overload_step=step if step != facts.step_s else 0.0, step=facts.step_s)
-        p50, p99, top = (np.percentile(latencies, [50, 99, 100]) * 1e3 if len(latencies)
-                         else (math.nan,) * 3)
         values = {'real_time_factor': f'{(sim_t - last[1]) / max(wall - last[0], 1e-9):.3f}',
                   'clock_mode': self._clock_mode, 'method': facts.method,
                   'step_s': f'{step:g}',  # the step of the last tick (the overload step?)
@@ -354,9 +353,7 @@ class ActuatorNode(Node):
                   'dropped_ticks': dropped, 'dropped_ticks_window': dropped - last[2],
                   'lost_messages': lost, 'lost_messages_window': lost - last[3],
                   'publish_refused': refused, 'publish_refused_window': refused - last[4],
-                  'publish_latency_p50_ms': f'{p50:.3f}',
-                  'publish_latency_p99_ms': f'{p99:.3f}',
-                  'publish_latency_max_ms': f'{top:.3f}',
+                  **msgs.latency_values(latencies, ros_delays),
                   # the longest single publish call, and its topic: a stall inside DDS
                   'publish_call_max_ms': f'{slowest * 1e3:.3f}',
                   'publish_call_max_topic': slowest_topic or 'none',
