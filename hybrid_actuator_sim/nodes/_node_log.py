@@ -22,7 +22,6 @@ plant's ring losses, the records the exit could not publish, and the queue's dro
 
 import collections
 import os
-import sys
 import threading
 import time
 
@@ -38,7 +37,6 @@ from ._topics import ACTUATOR_TOPICS, STATE_TOPICS
 __all__ = ['NodeLog', 'NO_LOG']
 
 WRITE_PERIOD_S = 0.05  # wall seconds between the writer thread's looks at the queue
-SWITCH_INTERVAL_S = 5e-4  # [s] the longest the writer holds the GIL from the publisher
 MAX_QUEUED = 200_000  # messages (about 25 s at 1 kHz): a stalled disk drops past this
 
 
@@ -65,10 +63,7 @@ class NodeLog:
     def start(self):
         """Write the run record and start the writer thread (the node's ``begin``)."""
         self._guarded(self._write_record)
-        # A thread waiting for the GIL asks for it only after the switch interval (5 ms by
-        # default): the writer's batch would hold the publisher that long.
-        sys.setswitchinterval(min(sys.getswitchinterval(), SWITCH_INTERVAL_S))
-        self._thread.start()
+        self._thread.start()  # its batches yield the GIL to the publisher: _tick_publisher
 
     def received(self, name, msg):
         """Queue an input message the node received on its topic ``name`` (relative)."""

@@ -20,6 +20,7 @@ publish call and its topic, which tells a stall inside DDS from one elsewhere in
 
 import collections
 import dataclasses
+import sys
 import threading
 import time
 
@@ -47,6 +48,7 @@ PRESSURE_TOPICS = {'chamber': 'P_ch', 'manifold': 'P_h', 'return': 'P_l',
                    'accumulator': 'P_acc'}
 WAIT_SLICE_S = 0.1  # wall seconds between looks at the stop flag while the plant is quiet
 LATENCY_BIN_S = 1e-4  # resolution of the whole run's latency quantiles [s]
+SWITCH_INTERVAL_S = 5e-4  # [s] the longest another thread holds the GIL from the publisher
 LATENCY_BINS = 10_000  # up to 1 s; anything longer counts in the last bin
 FLUSH_ACK_S = 1.0  # wall seconds the last messages may take to be acknowledged at exit
 FLUSH_PUBLISH_S = 5.0  # wall seconds the exit may spend publishing what the plant committed
@@ -113,6 +115,10 @@ class TickPublisher:
 
     def start(self):
         """Start the thread (after the plant's clock started)."""
+        # A thread waiting for the GIL asks for it only after the switch interval (5 ms by
+        # default): the executor's callbacks, or the node log's writer, would hold the
+        # publisher that long, and its ticks go out late.
+        sys.setswitchinterval(min(sys.getswitchinterval(), SWITCH_INTERVAL_S))
         self._thread.start()
 
     def stop(self):
