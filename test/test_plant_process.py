@@ -631,3 +631,44 @@ def test_the_publish_latency_is_split_into_the_plant_s_part_and_the_ros_side_s()
                            'publish_latency_plant_max_ms', 'publish_latency_ros_p99_ms',
                            'publish_latency_ros_max_ms'}
     assert all(math.isnan(float(v)) for v in latency_values(np.array([]), np.array([])).values())
+
+
+def test_a_window_taken_while_ticks_are_published_keeps_each_tick_s_two_latencies_together():
+    """
+    The executor takes a window while the publisher thread goes on publishing.
+
+    Each tick's latency and its ROS part are one entry, so however the two threads
+    interleave, a window holds as many of one as of the other. (Kept in two lists, a take
+    between the two swaps parted them: the node died on a shape mismatch in its
+    /diagnostics, 2026-12-25, pmn_pt_noisy.yaml. With the switch interval at 1 us, as
+    here, two lists parted in 65 of 1 784 takes.) A tick can be lost to a take only if the
+    publisher held the old list when it was taken: one per take at most.
+    """
+    import threading
+
+    from hybrid_actuator_sim.nodes._tick_publisher import LATENCY_BINS, TickPublisher
+    ticks = TickPublisher.__new__(TickPublisher)  # only the window's bookkeeping
+    ticks.latencies, ticks.compute, ticks.window_peaks = [], [], {}
+    ticks.slowest_call, ticks.latency_max = (0.0, ''), 0.0
+    ticks._histogram = np.zeros(LATENCY_BINS, dtype=np.int64)
+    n, done = 200_000, threading.Event()
+
+    def publish():
+        for _ in range(n):
+            ticks.latencies.append((2e-3, 1e-3))
+        done.set()
+
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1e-6)  # the threads change hands as often as they can
+    try:
+        thread = threading.Thread(target=publish)
+        thread.start()
+        taken = takes = 0
+        while not done.is_set() or ticks.latencies:
+            latencies, ros_delays, *_ = ticks.take_window()
+            assert len(latencies) == len(ros_delays)
+            taken, takes = taken + len(latencies), takes + 1
+        thread.join()
+    finally:
+        sys.setswitchinterval(interval)
+    assert n - takes <= taken <= n and takes > 1

@@ -103,8 +103,9 @@ class TickPublisher:
         self._trace_wire = None
         # What the diagnostics read: the latest record, this window's figures, totals.
         self.latest = None
-        self.latencies = []  # [s], this window
-        self.ros_delays = []  # [s], publish minus the plant's commit: the ROS side's part
+        # [s], this window: (publish minus due, publish minus commit) per tick, one list so
+        # that a window taken while a tick is published cannot part the two.
+        self.latencies = []
         self.compute = []  # [s], the plant's compute time per tick, this window
         self._histogram = np.zeros(LATENCY_BINS, dtype=np.int64)  # of the whole run
         self.latency_max = 0.0  # [s], of the whole run
@@ -158,8 +159,8 @@ class TickPublisher:
         plant's lateness (commit minus due: it computed past the deadline) plus the ROS
         side's delay (publish minus commit).
         """
-        latencies, self.latencies = np.asarray(self.latencies), []
-        ros_delays, self.ros_delays = np.asarray(self.ros_delays), []
+        pairs, self.latencies = self.latencies, []
+        latencies, ros_delays = np.asarray(pairs, dtype=float).reshape(-1, 2).T
         compute, self.compute = np.asarray(self.compute), []
         peaks, self.window_peaks = self.window_peaks, {}
         slowest, self.slowest_call = self.slowest_call, (0.0, '')
@@ -222,8 +223,7 @@ class TickPublisher:
         stamp_ns = sec * 1_000_000_000 + nanosec
         self._send(self._joints, self._joints_wire.message(sec, nanosec, out), stamp_ns)
         now = time.monotonic()
-        self.latencies.append(now - rec[col['due_wall']])
-        self.ros_delays.append(now - rec[col['commit_wall']])
+        self.latencies.append((now - rec[col['due_wall']], now - rec[col['commit_wall']]))
         self.compute.append(rec[col['compute_s']])
         step_s = rec[col['step_s']]
         if rec[col['command_sequence']] != self._applied or step_s != self._applied_step:
