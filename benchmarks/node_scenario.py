@@ -314,6 +314,11 @@ def main():
         with (contextlib.nullcontext(args.keep) if args.keep else
               tempfile.TemporaryDirectory()) as folder:
             runs = [(config, preset) for config in configs for preset in presets or [None]]
+            kept = [os.path.join(folder, f'{preset or os.path.splitext(os.path.basename(c))[0]}'
+                                 '.mcap') for c, preset in runs]
+            if args.keep and any(map(os.path.exists, kept)):  # the recorder never overwrites
+                parser.error(f'--keep {args.keep}: it holds '
+                             f'{next(filter(os.path.exists, kept))} already; use another folder')
             for config, preset in runs:
                 label = os.path.basename(config) + (f' preset:={preset}' if preset else '')
                 extra = [f'preset:={preset}'] if preset else []
