@@ -14,8 +14,10 @@ readings see one fault state, and ``faults`` stamps the tick each change took ef
 
 A publish that the middleware refuses is counted per topic (``refused``), and the thread
 goes on. Per record it measures the publish latency, the wall time of its joint_states publish
-minus the tick's due wall time, for ``/diagnostics``; and per window the longest single
-publish call and its topic, which tells a stall inside DDS from one elsewhere in the node.
+minus the tick's due wall time, for ``/diagnostics``, and its ROS side's part, the publish
+minus the plant's commit (the rest is the plant's: it committed late); and per window the
+longest single publish call and its topic, which tells a stall inside DDS from one
+elsewhere in the node.
 """
 
 import collections
