@@ -117,7 +117,8 @@ class ActuatorParameters:
     piston_bypass_diameter: float = _p(
         0.0, 'm', 'D_bp', 'orifice-equivalent diameter of the leakage past the output '
         'piston, driving side to driven side (MODEL.md §7.3 candidate: seat leakage, at the '
-        'piston; README "The Terfenol-D stall"; 0: none)', high=2e-3, low_open=False)
+        'piston; docs/HARDWARE.md, "The Terfenol-D stall"; 0: none)', high=2e-3,
+        low_open=False)
     # §3.7-3.9 lines, ports, accumulator
     port_diameter: float = _p(0.15 * INCH, 'm', 'D_port', 'reed port diameter')
     port_length: float = _p(0.5 * INCH, 'm', 'L_port', 'reed port length')

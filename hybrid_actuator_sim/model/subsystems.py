@@ -217,8 +217,8 @@ def piston_bypass_flow(P_h, P_l1, d):
 
     The §7.1 orifice law at the piston's bypass (``piston_bypass_diameter``), with a leak
     orifice's transition pressure (§7.4): the seal leakage that stalls the Terfenol-D
-    prototype's shaft (README, "The Terfenol-D stall"). ``P_l1`` is the first driven-side
-    lump's pressure.
+    prototype's shaft (docs/HARDWARE.md, "The Terfenol-D stall"). ``P_l1`` is the first
+    driven-side lump's pressure.
     """
     return orifice_flow(d.bp_gain, 1.0, P_h - P_l1, d.bp_p_cr)
 
