@@ -114,6 +114,13 @@ def diagnostics(time_msg, level, message, values):
 _QUANTILES = {'p50': 50, 'p99': 99, 'max': 100}
 
 
+def quantiles(values, names=('p50', 'p99', 'max')):
+    """Return ``{name: quantile}`` of a window's ``values`` (NaN each when it has none)."""
+    figures = np.percentile(values, [_QUANTILES[n] for n in names]) if len(values) \
+        else (math.nan,) * len(names)
+    return dict(zip(names, figures))
+
+
 def latency_values(latencies, ros_delays):
     """
     Return a window's publish-latency figures for /diagnostics [ms], as text.
@@ -124,16 +131,11 @@ def latency_values(latencies, ros_delays):
     ``publish_latency_plant_*`` and ``publish_latency_ros_*`` say which side made a window
     late; each quantile is of its own part, and they do not add.
     """
-    def quantiles_ms(d, names):
-        figures = np.percentile(d, [_QUANTILES[n] for n in names]) * 1e3 if len(d) \
-            else (math.nan,) * len(names)
-        return zip(names, figures)
-
-    values = {f'publish_latency_{n}_ms': f'{v:.3f}'
-              for n, v in quantiles_ms(latencies, ('p50', 'p99', 'max'))}
+    values = {f'publish_latency_{n}_ms': f'{v * 1e3:.3f}'
+              for n, v in quantiles(latencies).items()}
     for part, d in (('plant', latencies - ros_delays), ('ros', ros_delays)):
-        values.update({f'publish_latency_{part}_{n}_ms': f'{v:.3f}'
-                       for n, v in quantiles_ms(d, ('p99', 'max'))})
+        values.update({f'publish_latency_{part}_{n}_ms': f'{v * 1e3:.3f}'
+                       for n, v in quantiles(d, ('p99', 'max')).items()})
     return values
 
 

@@ -84,7 +84,7 @@ class ActuatorNode(Node):
             self.get_logger().warning(facts.priority_note)
         # The first np.percentile imports numpy.ma: 30 ms with the GIL held, in the first
         # /diagnostics under the running plant, were it not done here.
-        np.percentile(np.zeros(2), [50, 99, 100])
+        msgs.quantiles(np.zeros(2))
 
     def begin(self):
         """
@@ -325,8 +325,7 @@ class ActuatorNode(Node):
                                       '(the middleware held the node: its messages go late)')
         # The plant's own cost per tick, as a fraction of the tick: near 1 it cannot keep
         # real time whatever ROS does.
-        load = (np.percentile(compute, [50, 99, 100]) / facts.tick_s if len(compute)
-                else (math.nan,) * 3)
+        load = {q: v / facts.tick_s for q, v in msgs.quantiles(compute).items()}
         balance, step = rec[col('mass_balance_error')], rec[col('step_s')]
         if step != self._step_seen:  # the overload step taken or given back: say it once
             self.get_logger().warning(
@@ -337,7 +336,7 @@ class ActuatorNode(Node):
         level, text = msgs.diagnostic_level(
             healthy=rec[col('healthy')] == 1.0, error='drive stopped, call ~/reset',
             dropped_in_window=dropped - last[2], lost_in_window=lost - last[3],
-            refused_in_window=refused - last[4], plant_load=load[0],
+            refused_in_window=refused - last[4], plant_load=load['p50'],
             mass_balance_error=balance, mass_balance_limit=facts.mass_balance_limit,
             peaks=peaks, rating=facts.pressure_rating_pa, faults=self._faults_text(),
             log_failure=self.log.failure_text,
@@ -361,8 +360,7 @@ class ActuatorNode(Node):
                   'publish_latency_run_p50_ms': f'{self._ticks.run_latency_ms(0.5):.1f}',
                   'publish_latency_run_p99_ms': f'{self._ticks.run_latency_ms(0.99):.1f}',
                   'publish_latency_run_max_ms': f'{self._ticks.latency_max * 1e3:.3f}',
-                  **{f'plant_load_{q}': f'{v:.3f}'
-                     for q, v in zip(('p50', 'p99', 'max'), load)},
+                  **{f'plant_load_{q}': f'{v:.3f}' for q, v in load.items()},
                   'mass_balance_error': f'{balance:.3e}',
                   'pressure_rating_pa': f'{facts.pressure_rating_pa:.6g}',
                   'stroke_m': f'{facts.stroke_m:.9g}',  # where the end stops are, for logs
