@@ -219,8 +219,8 @@ def replay(run, events, last_tick, sink=None, progress=None, faults=None):
     out = np.empty((last_tick, len(fields_)))
     t = np.empty(last_tick)
     for k in range(1, last_tick + 1):
-        changed = k in events or k == 1
         event = Event(*events[k]) if k in events else None
+        changed = event is not None or k == 1
         if event is not None:
             if run.step_s and event.step_s is not None and event.step_s != sim.step_s:
                 try:
