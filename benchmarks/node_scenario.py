@@ -94,6 +94,11 @@ def _start(cmd, log):
                             cwd=REPO, start_new_session=True)
 
 
+def run_name(config, preset=None):
+    """Return the name of a run's files: its preset's (``-p preset:=``), else its config's."""
+    return preset or os.path.splitext(os.path.basename(config))[0]
+
+
 def run(config, duration, folder, node_args=(), name=None, writer='recorder',
         recorder_args=()):
     """
@@ -102,7 +107,7 @@ def run(config, duration, folder, node_args=(), name=None, writer='recorder',
     ``writer``: 'recorder' (recorder_node writes the MCAP) or 'node' (log.output).
     ``recorder_args``: further recorder_node arguments (``-p name:=value``).
     """
-    name = name or os.path.splitext(os.path.basename(config))[0]
+    name = run_name(config, name)
     mcap = os.path.join(folder, f'{name}.mcap')
     logs = {k: open(os.path.join(folder, f'{name}.{k}.log'), 'wb')
             for k in ('recorder', 'node', 'controller')}
@@ -314,8 +319,7 @@ def main():
         with (contextlib.nullcontext(args.keep) if args.keep else
               tempfile.TemporaryDirectory()) as folder:
             runs = [(config, preset) for config in configs for preset in presets or [None]]
-            kept = [os.path.join(folder, f'{preset or os.path.splitext(os.path.basename(c))[0]}'
-                                 '.mcap') for c, preset in runs]
+            kept = [os.path.join(folder, f'{run_name(c, preset)}.mcap') for c, preset in runs]
             if args.keep and any(map(os.path.exists, kept)):  # the recorder never overwrites
                 parser.error(f'--keep {args.keep}: it holds '
                              f'{next(filter(os.path.exists, kept))} already; use another folder')
