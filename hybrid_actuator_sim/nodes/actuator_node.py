@@ -13,7 +13,6 @@ import sys
 import threading
 import time
 
-import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from std_msgs.msg import Float64, Int8
@@ -26,6 +25,7 @@ from ..plant import CLOCK_MODES, PlantProcess, PlantSpec
 from ..plant.priority import raise_process_priority
 from . import _messages as msgs
 from ._declare import declare, declare_physics
+from ._diagnostics import DiagnosticsWindow
 from ._faults import PlantFaultParameters
 from ._node_log import NO_LOG, NodeLog
 from ._sensors import SensorFaultParameters, declare_sensors
@@ -37,7 +37,6 @@ __all__ = ['ActuatorNode', 'main']
 DIAGNOSTICS_PERIOD_S = 1.0  # wall seconds between /diagnostics messages
 REFUSAL_LOG_PERIOD_S = 1.0  # wall seconds between log lines for one refused input
 RESET_WAIT_S = 1.0  # wall seconds ~/reset waits for the plant to confirm
-SLOW_PUBLISH_S = 0.1  # a publish call this long [s] is logged: the middleware stalled the node
 
 
 class ActuatorNode(Node):
@@ -76,15 +75,12 @@ class ActuatorNode(Node):
         self.create_subscription(Float64, 'valve/return', self._on_return_valve, 10)
         self.create_subscription(Int8, 'valve/direction', self._on_direction, 10)
         self.create_service(Trigger, '~/reset', self._on_reset)
-        # (commit wall, sim time, dropped, lost, refused, log dropped) at the last diagnostics
-        self._window = None
-        self._step_seen = facts.step_s  # the step of the last window's tick: a switch is logged
+        self._diagnostics = DiagnosticsWindow(self.plant, self._ticks, self.log,
+                                              self._plant_faults, self._clock_mode,
+                                              self.get_logger())
         self._diag_timer = self.create_timer(DIAGNOSTICS_PERIOD_S, self._on_diagnostics)
         if facts.priority_note:
             self.get_logger().warning(facts.priority_note)
-        # The first np.percentile imports numpy.ma: 30 ms with the GIL held, in the first
-        # /diagnostics under the running plant, were it not done here.
-        msgs.quantiles(np.zeros(2))
 
     def begin(self):
         """
@@ -305,78 +301,7 @@ class ActuatorNode(Node):
 
     def _on_diagnostics(self):
         if self._ticks.latest is not None and not self.finished.is_set():
-            self._publish_diagnostics(*self._window_values())
-
-    def _window_values(self):
-        """Return ``(level, message, values)`` of the last window (see INTERFACE.md)."""
-        facts, shared, rec = self.plant.facts, self.plant.shared, self._ticks.latest
-        col = facts.layout.column
-        wall, sim_t = rec[col('commit_wall')], rec[col('t')]
-        dropped, lost = int(shared.get('dropped')), self.plant.lost
-        refused = sum(self._ticks.refused.values())
-        log = self.log.diagnostic_values()
-        log_dropped = log['log_dropped']
-        last = self._window or (shared.get('wall_origin'), 0.0, 0, 0, 0, 0)
-        self._window = (wall, sim_t, dropped, lost, refused, log_dropped)
-        latencies, ros_delays, compute, peaks, (slowest, slowest_topic) = \
-            self._ticks.take_window()
-        if slowest > SLOW_PUBLISH_S:
-            self.get_logger().warning(f'a publish on {slowest_topic} took {slowest * 1e3:.0f} ms '
-                                      '(the middleware held the node: its messages go late)')
-        # The plant's own cost per tick, as a fraction of the tick: near 1 it cannot keep
-        # real time whatever ROS does.
-        load = {q: v / facts.tick_s for q, v in msgs.quantiles(compute).items()}
-        balance, step = rec[col('mass_balance_error')], rec[col('step_s')]
-        if step != self._step_seen:  # the overload step taken or given back: say it once
-            self.get_logger().warning(
-                f'the plant runs at its overload step {step:g} s: the host is too slow for '
-                f'{facts.step_s:g} s' if step != facts.step_s else
-                f'the plant is back at its step {step:g} s')
-            self._step_seen = step
-        level, text = msgs.diagnostic_level(
-            healthy=rec[col('healthy')] == 1.0, error='drive stopped, call ~/reset',
-            dropped_in_window=dropped - last[2], lost_in_window=lost - last[3],
-            refused_in_window=refused - last[4], plant_load=load['p50'],
-            mass_balance_error=balance, mass_balance_limit=facts.mass_balance_limit,
-            peaks=peaks, rating=facts.pressure_rating_pa, faults=self._faults_text(),
-            log_failure=self.log.failure_text,
-            log_dropped_in_window=log_dropped - last[5],
-            overload_step=step if step != facts.step_s else 0.0, step=facts.step_s)
-        values = {'real_time_factor': f'{(sim_t - last[1]) / max(wall - last[0], 1e-9):.3f}',
-                  'clock_mode': self._clock_mode, 'method': facts.method,
-                  'step_s': f'{step:g}',  # the step of the last tick (the overload step?)
-                  'substeps_per_tick': round(facts.tick_s / step),
-                  'overload_step_s': f'{self.plant.spec.overload_step_s:g}',
-                  'overload_ticks': int(rec[col('overload_ticks')]),
-                  'ticks': int(rec[col('tick')]), 'overruns': int(shared.get('overruns')),
-                  'dropped_ticks': dropped, 'dropped_ticks_window': dropped - last[2],
-                  'lost_messages': lost, 'lost_messages_window': lost - last[3],
-                  'publish_refused': refused, 'publish_refused_window': refused - last[4],
-                  **msgs.latency_values(latencies, ros_delays),
-                  # the longest single publish call, and its topic: a stall inside DDS
-                  'publish_call_max_ms': f'{slowest * 1e3:.3f}',
-                  'publish_call_max_topic': slowest_topic or 'none',
-                  # the same over the whole run (quantiles to 0.1 ms)
-                  'publish_latency_run_p50_ms': f'{self._ticks.run_latency_ms(0.5):.1f}',
-                  'publish_latency_run_p99_ms': f'{self._ticks.run_latency_ms(0.99):.1f}',
-                  'publish_latency_run_max_ms': f'{self._ticks.latency_max * 1e3:.3f}',
-                  **{f'plant_load_{q}': f'{v:.3f}' for q, v in load.items()},
-                  'mass_balance_error': f'{balance:.3e}',
-                  'pressure_rating_pa': f'{facts.pressure_rating_pa:.6g}',
-                  'stroke_m': f'{facts.stroke_m:.9g}',  # where the end stops are, for logs
-                  **{f'peak_{name}_pa': f'{value:.6g}' for name, value in peaks.items()},
-                  'integrator_status': 'running' if rec[col('healthy')] == 1.0 else 'failed',
-                  'plant_pid': self.plant.pid, 'plant_status': self.plant.status,
-                  # CLOCK_MONOTONIC [s] at which simulation time 0 is due (wall mode)
-                  'wall_clock_origin_s': f'{shared.get("wall_origin"):.6f}',
-                  'simulation_time_s': f'{sim_t:.6f}',
-                  'faults': self._faults_text() or 'none',
-                  **log}  # the node's own log: its path, what it dropped, what waits
-        return level, text, values
-
-    def _faults_text(self):
-        """Return the active faults as 'fault.name=value, ...' ('' when none)."""
-        return msgs.faults_text(self._plant_faults.faults, self._ticks.sensors.active_faults())
+            self._publish_diagnostics(*self._diagnostics.take())
 
     def _publish_diagnostics(self, level, text, values=None):
         sim_t = self._ticks.latest[self.plant.facts.layout.column('t')] \
