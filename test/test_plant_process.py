@@ -633,6 +633,67 @@ def test_the_publish_latency_is_split_into_the_plant_s_part_and_the_ros_side_s()
     assert all(math.isnan(float(v)) for v in latency_values(np.array([]), np.array([])).values())
 
 
+def test_a_diagnostics_window_reports_the_differences_since_the_window_before():
+    """
+    /diagnostics figures each window from its records, the plant's and the publisher's.
+
+    Two windows over a running plant (a sim clock, so no tick is dropped): each takes the
+    ticks committed since the last, of which the publisher recorded every one 2 ms late,
+    0.5 ms of that after the commit. The second window's real-time factor is then the
+    simulation time between the two windows' last records over their commit wall times,
+    (t2 - t1) / (w2 - w1); its tick count is the last record's; its dropped ticks the
+    plant's counter less the first window's (0); the plant's part of the latency 1.5 ms,
+    the ROS side's 0.5 ms; its plant load p50 the median compute time of its own ticks
+    over the tick. No ROS: the window is the node's arithmetic, not its middleware.
+    """
+    import collections
+    from types import SimpleNamespace
+
+    from hybrid_actuator_sim.model.faults import Faults
+    from hybrid_actuator_sim.nodes._diagnostics import DiagnosticsWindow
+    from hybrid_actuator_sim.nodes._messages import OK
+    from hybrid_actuator_sim.nodes._node_log import NO_LOG
+    from hybrid_actuator_sim.nodes._tick_publisher import LATENCY_BINS, TickPublisher
+    ticks = TickPublisher.__new__(TickPublisher)  # only the window's bookkeeping
+    ticks.latencies, ticks.compute, ticks.window_peaks = [], [], {}
+    ticks.slowest_call, ticks.latency_max = (0.0, ''), 0.0
+    ticks._histogram = np.zeros(LATENCY_BINS, dtype=np.int64)
+    ticks.refused, ticks.sensors = collections.Counter(), SimpleNamespace(active_faults=dict)
+    spec = PlantSpec(load_preset('pmn_pt'), tick_s=TICK_S, clock_mode='sim',
+                     commands=dict(START, frequency_hz=600.0, amplitude=1.0))
+    plant = PlantProcess(spec)
+    said = []
+    try:
+        window = DiagnosticsWindow(plant, ticks, NO_LOG, SimpleNamespace(faults=Faults()),
+                                   'sim', SimpleNamespace(warning=said.append))
+        col = plant.facts.layout.column
+        plant.start()
+        taken = []
+        for _ in range(2):
+            records, _ = _collect(plant, 0.3)
+            for rec in records:
+                ticks.latencies.append((2e-3, 0.5e-3))
+                ticks.compute.append(rec[col('compute_s')])
+            ticks.latest = records[-1]
+            taken.append((records, window.take()))
+    finally:
+        plant.close()
+    (first, _), (second, (level, text, values)) = taken
+    w1, w2 = first[-1][col('commit_wall')], second[-1][col('commit_wall')]
+    t1, t2 = first[-1][col('t')], second[-1][col('t')]
+    assert len(first) > 10 and len(second) > 10
+    assert float(values['real_time_factor']) == pytest.approx((t2 - t1) / (w2 - w1), abs=6e-4)
+    assert values['ticks'] == int(second[-1][col('tick')])
+    assert values['dropped_ticks'] == 0 and values['dropped_ticks_window'] == 0
+    assert float(values['publish_latency_plant_max_ms']) == pytest.approx(1.5)
+    assert float(values['publish_latency_ros_max_ms']) == pytest.approx(0.5)
+    assert float(values['publish_latency_max_ms']) == pytest.approx(2.0)
+    load = np.median(second[:, col('compute_s')]) / TICK_S
+    assert float(values['plant_load_p50']) == pytest.approx(load, abs=6e-4)
+    assert values['clock_mode'] == 'sim' and values['faults'] == 'none'
+    assert level == OK and not said, (level, text, said)
+
+
 def test_a_window_taken_while_ticks_are_published_keeps_each_tick_s_two_latencies_together():
     """
     The executor takes a window while the publisher thread goes on publishing.
