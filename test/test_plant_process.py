@@ -633,6 +633,20 @@ def test_the_publish_latency_is_split_into_the_plant_s_part_and_the_ros_side_s()
     assert all(math.isnan(float(v)) for v in latency_values(np.array([]), np.array([])).values())
 
 
+def _window_only_publisher():
+    """Return a TickPublisher with only its window's bookkeeping: no node, no publishers."""
+    import collections
+    from types import SimpleNamespace
+
+    from hybrid_actuator_sim.nodes._tick_publisher import LATENCY_BINS, TickPublisher
+    ticks = TickPublisher.__new__(TickPublisher)
+    ticks.latencies, ticks.compute, ticks.window_peaks = [], [], {}
+    ticks.slowest_call, ticks.latency_max = (0.0, ''), 0.0
+    ticks._histogram = np.zeros(LATENCY_BINS, dtype=np.int64)
+    ticks.refused, ticks.sensors = collections.Counter(), SimpleNamespace(active_faults=dict)
+    return ticks
+
+
 def test_a_diagnostics_window_reports_the_differences_since_the_window_before():
     """
     /diagnostics figures each window from its records, the plant's and the publisher's.
@@ -646,19 +660,13 @@ def test_a_diagnostics_window_reports_the_differences_since_the_window_before():
     the ROS side's 0.5 ms; its plant load p50 the median compute time of its own ticks
     over the tick. No ROS: the window is the node's arithmetic, not its middleware.
     """
-    import collections
     from types import SimpleNamespace
 
     from hybrid_actuator_sim.model.faults import Faults
     from hybrid_actuator_sim.nodes._diagnostics import DiagnosticsWindow
     from hybrid_actuator_sim.nodes._messages import OK
     from hybrid_actuator_sim.nodes._node_log import NO_LOG
-    from hybrid_actuator_sim.nodes._tick_publisher import LATENCY_BINS, TickPublisher
-    ticks = TickPublisher.__new__(TickPublisher)  # only the window's bookkeeping
-    ticks.latencies, ticks.compute, ticks.window_peaks = [], [], {}
-    ticks.slowest_call, ticks.latency_max = (0.0, ''), 0.0
-    ticks._histogram = np.zeros(LATENCY_BINS, dtype=np.int64)
-    ticks.refused, ticks.sensors = collections.Counter(), SimpleNamespace(active_faults=dict)
+    ticks = _window_only_publisher()
     spec = PlantSpec(load_preset('pmn_pt'), tick_s=TICK_S, clock_mode='sim',
                      commands=dict(START, frequency_hz=600.0, amplitude=1.0))
     plant = PlantProcess(spec)
@@ -707,11 +715,7 @@ def test_a_window_taken_while_ticks_are_published_keeps_each_tick_s_two_latencie
     """
     import threading
 
-    from hybrid_actuator_sim.nodes._tick_publisher import LATENCY_BINS, TickPublisher
-    ticks = TickPublisher.__new__(TickPublisher)  # only the window's bookkeeping
-    ticks.latencies, ticks.compute, ticks.window_peaks = [], [], {}
-    ticks.slowest_call, ticks.latency_max = (0.0, ''), 0.0
-    ticks._histogram = np.zeros(LATENCY_BINS, dtype=np.int64)
+    ticks = _window_only_publisher()
     n, done = 200_000, threading.Event()
 
     def publish():
