@@ -55,6 +55,8 @@ class DiagnosticsWindow:
         # real time whatever ROS does.
         load = {q: v / facts.tick_s for q, v in msgs.quantiles(compute).items()}
         balance, step = rec[col('mass_balance_error')], rec[col('step_s')]
+        healthy = rec[col('healthy')] == 1.0
+        faults = msgs.faults_text(self._plant_faults.faults, self._ticks.sensors.active_faults())
         if step != self._step_seen:  # the overload step taken or given back: say it once
             self._logger.warning(
                 f'the plant runs at its overload step {step:g} s: the host is too slow for '
@@ -62,11 +64,11 @@ class DiagnosticsWindow:
                 f'the plant is back at its step {step:g} s')
             self._step_seen = step
         level, text = msgs.diagnostic_level(
-            healthy=rec[col('healthy')] == 1.0, error='drive stopped, call ~/reset',
+            healthy=healthy, error='drive stopped, call ~/reset',
             dropped_in_window=dropped - last[2], lost_in_window=lost - last[3],
             refused_in_window=refused - last[4], plant_load=load['p50'],
             mass_balance_error=balance, mass_balance_limit=facts.mass_balance_limit,
-            peaks=peaks, rating=facts.pressure_rating_pa, faults=self.faults_text(),
+            peaks=peaks, rating=facts.pressure_rating_pa, faults=faults,
             log_failure=self._log.failure_text,
             log_dropped_in_window=log_dropped - last[5],
             overload_step=step if step != facts.step_s else 0.0, step=facts.step_s)
@@ -93,15 +95,11 @@ class DiagnosticsWindow:
                   'pressure_rating_pa': f'{facts.pressure_rating_pa:.6g}',
                   'stroke_m': f'{facts.stroke_m:.9g}',  # where the end stops are, for logs
                   **{f'peak_{name}_pa': f'{value:.6g}' for name, value in peaks.items()},
-                  'integrator_status': 'running' if rec[col('healthy')] == 1.0 else 'failed',
+                  'integrator_status': 'running' if healthy else 'failed',
                   'plant_pid': self._plant.pid, 'plant_status': self._plant.status,
                   # CLOCK_MONOTONIC [s] at which simulation time 0 is due (wall mode)
                   'wall_clock_origin_s': f'{shared.get("wall_origin"):.6f}',
                   'simulation_time_s': f'{sim_t:.6f}',
-                  'faults': self.faults_text() or 'none',
+                  'faults': faults or 'none',
                   **log}  # the node's own log: its path, what it dropped, what waits
         return level, text, values
-
-    def faults_text(self):
-        """Return the active faults as 'fault.name=value, ...' ('' when none)."""
-        return msgs.faults_text(self._plant_faults.faults, self._ticks.sensors.active_faults())
