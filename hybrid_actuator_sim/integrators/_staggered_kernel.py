@@ -185,9 +185,14 @@ def _oil_volumes(d):
             + (['P_vp', 'P_vb'] if d.layout.has_directional_valve else []))
 
 
-def _contents_to_pressures(d, h):
-    """Start a step: the acting pressures E* (§5b) from the contents, and the accumulator's."""
-    fixed = [f'P{j}' for j in range(d.pump_lumps.stop)]
+def _contents_to_pressures(d, h, faults):
+    """
+    Start a step: the acting pressures E* (§5b) from the contents, and the accumulator's.
+
+    Those the piston leak carries over from the step before (:func:`_leak_carried`) are
+    not formed again.
+    """
+    skip = [f'P{j}' for j in range(d.pump_lumps.stop)] + _leak_carried(d, faults)
     return fragment(
         '''
         # Pressures from the contents. Below the cavitation floor a content is short of
@@ -195,9 +200,9 @@ def _contents_to_pressures(d, h):
         {effective}
         E_acc = {acc}
         {fixed_lumps}
-        ''', effective=_acting_from_content([n for n in _oil_volumes(d) if n not in fixed], d),
+        ''', effective=_acting_from_content([n for n in _oil_volumes(d) if n not in skip], d),
         acc=Code(_floored('P_acc', d.P_floor)),  # gas, not oil: it cannot run dry
-        fixed_lumps=_lines(_fixed_lump_effective(d, h, j) for j in range(len(fixed))))
+        fixed_lumps=_lines(_fixed_lump_effective(d, h, j) for j in range(d.pump_lumps.stop)))
 
 
 def _fixed_lump_effective(d, h, j):
@@ -548,6 +553,17 @@ def _leaks(d, h, faults):
     return _lines(lines)
 
 
+def _leak_carried(d, faults):
+    """
+    Return the pressure states whose acting pressure the piston leak hands to the next step.
+
+    The leak forms them from the contents at the step's end (:func:`_piston_leak_drift`),
+    so the next step's start does not form them again: with the set's bypass that was a
+    tenth of the 51 mm hardware set's step.
+    """
+    return ['P_h', f'P{d.segment_first[3]}'] if _piston_leak_gain(d, faults) else []
+
+
 def _piston_leak_drift(d, h, faults):
     """
     Take the leak past the output piston at the step's end, after every other flow.
@@ -561,6 +577,11 @@ def _piston_leak_drift(d, h, faults):
     flow, ``_leak``) moves content between them: the shaft's next step sees the evened-out
     difference. Near the far stop (no directional valve) the driven side's implicit pass
     solves the leak with its lumps instead (:func:`_driven_lumps_implicit`).
+
+    The next step reads the two pressures from here (:func:`_leak_carried`): each moved
+    by its modulus times the content the leak moved, the difference the leak's own solve
+    left (dP - h k q). That is first order in the move; the step after forms them exactly
+    again, so the second-order rest never adds up, and the contents stay exact.
     """
     gain = _piston_leak_gain(d, faults)
     if not gain:
@@ -569,17 +590,27 @@ def _piston_leak_drift(d, h, faults):
     # several times lower near the bias than at the rating, and a stiff leak passes
     # dP / (h k) a step, so the rating's value would throttle it.
     p3 = d.segment_first[3]
+    carried = _leak_carried(d, faults)
     stiffness = Code(f'B_h / ({_lit(d.A_o)} * x_L) + B{p3} * {_lit(d.n_return / d.A_o)} / '
                      f'({_lit(d.L_o)} - x_L)')
+    floor = _lit(d.P_floor)
     leak = fragment(
         '''
         {end_pressures}
         dP = E_h - E{p3}
         {leak}
-        D_h -= {h} * q_pl / ({A_o} * x_L)  # out of the driving side ...
-        D{p3} += {h} * q_pl / ({A_o} * L_ret)  # ... into the first driven-side lump
-        ''', end_pressures=_acting_from_content(['P_h', f'P{p3}'], d, moduli=True), p3=p3,
-        leak=_leak('q_pl', 'G_pl', gain, h, stiffness), h=h, A_o=d.A_o)
+        dD = {h_A_o} * q_pl / x_L
+        D_h -= dD  # out of the driving side ...
+        E_h -= B_h * dD
+        if E_h < {floor}:
+            E_h = {floor}
+        dD = {h_A_o} * q_pl / L_ret
+        D{p3} += dD  # ... into the first driven-side lump
+        E{p3} += B{p3} * dD
+        if E{p3} < {floor}:
+            E{p3} = {floor}
+        ''', end_pressures=_acting_from_content(carried, d, moduli=True), p3=p3,
+        leak=_leak('q_pl', 'G_pl', gain, h, stiffness), h_A_o=h / d.A_o, floor=Code(floor))
     if d.layout.has_directional_valve:
         return fragment(
             '''
@@ -589,10 +620,14 @@ def _piston_leak_drift(d, h, faults):
     return fragment(
         '''
         # Past the output piston (the set's bypass, a worn seal), at the step's end; near
-        # the far stop the implicit pass of the driven side took it with its lumps.
+        # the far stop the implicit pass of the driven side took it with its lumps, and the
+        # next step's two pressures are formed here.
         if L_ret >= {L_crit}:
             {leak}
-        ''', leak=leak, L_crit=_return_lump_critical(d, h))
+        else:
+            {end_pressures}
+        ''', leak=leak, L_crit=_return_lump_critical(d, h),
+        end_pressures=_acting_from_content(carried, d))
 
 
 def _shaft(d, h):
@@ -1048,7 +1083,7 @@ def generate_kernel(d, h, reed_transition, faults=Faults()):
     state = Code(', '.join([f'P{j}' for j in range(n)] + [f'Q{j}' for j in range(n)]
                            + (['P_vp', 'P_vb'] if d.layout.has_directional_valve else [])))
     sections = [
-        _contents_to_pressures(d, h), _held_commands(d, faults), _input_lag(d, h),
+        _contents_to_pressures(d, h, faults), _held_commands(d, faults), _input_lag(d, h),
         _reeds(reed_transition, faults),
         _pump_piston(d, h), _discharge_port(d, h), _intake_path(d, h),
         _fixed_lump_flows(d, h), _leaks(d, h, faults), _shaft(d, h), _driven_side(d, h, faults),
@@ -1072,6 +1107,7 @@ def generate_kernel(d, h, reed_transition, faults=Faults()):
             try:
                 # Each volume's oil as its density ratio D = rho/rho0 (model/conservation.py).
                 {to_content}
+                {carried}
                 for k in range(1, n_steps + 1):
                     {step}
             except (OverflowError, ZeroDivisionError) as exc:
@@ -1085,6 +1121,7 @@ def generate_kernel(d, h, reed_transition, faults=Faults()):
                      r_out, rdot_out, r_in, rdot_in, {state}], phase, c_v, spool, k, ts, ys,
                     overflow)
         ''', state=state, to_content=_to_content(_oil_volumes(d), d), step=step,
+        carried=_acting_from_content(_leak_carried(d, faults), d),
         from_content=_from_content(_oil_volumes(d), d)) + '\n'
     namespace = {'_sqrt': math.sqrt, '_cos': math.cos, '_ran_dry': _ran_dry}
     return source, namespace
