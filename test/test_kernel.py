@@ -138,8 +138,10 @@ def test_a_stiff_leak_settles_where_its_orifice_law_passes_the_inflow():
     one the §7.1 law passes Q at: f(dP) = Q, f = K dP / (dP^2 + p_cr^2)^(1/4). Here Q is
     f(20 kPa) and k makes h k G = 1 there, as on that set at 6.25 us. Backward Euler solved
     by the law's tangent alone settles at 12.7 kPa instead, where f is 0.78 Q: the law is
-    concave, so the tangent over-passes (the 1.55 % it cost that set at 100 Hz). One Newton
-    step on the law leaves 0.65 % of f.
+    concave, so the tangent over-passes (the 1.55 % it cost that set at 100 Hz); one Newton
+    step on the law from there left 0.65 % of f. The fragment starts from the root for the
+    law's square-root part instead, close here (20 kPa is four p_cr), and its Newton step
+    leaves 3e-5 of f.
     """
     d = RunSpec.of(load_preset('terfenol_51mm_hardware'), 'staggered').derived
     gain, p_cr, h, x_star = d.bp_gain, gen.LEAK_TRANSITION_PA, 6.25e-6, 20e3
@@ -150,15 +152,15 @@ def test_a_stiff_leak_settles_where_its_orifice_law_passes_the_inflow():
     den = x_star ** 2 + p_cr ** 2
     slope = gain * (den - 0.5 * x_star ** 2) / den ** 1.25
     inflow, k = law(x_star), 1.0 / (h * slope)
-    code = compile(gen._leak('q', 'G', gain, h, 'k'), 'leak', 'exec')
+    code = compile(gen._leak('q', gain, h, 'k'), 'leak', 'exec')
     dP = 0.0
     for _ in range(200):
         scope = {'sqrt': math.sqrt, 'k': k, 'dP': dP + h * k * inflow}
         exec(code, scope)
         dP += h * k * (inflow - scope['q'])
     assert scope['q'] == pytest.approx(inflow, rel=1e-9)
-    assert law(dP) == pytest.approx(inflow, rel=0.01)
-    assert dP == pytest.approx(x_star, rel=0.02)
+    assert law(dP) == pytest.approx(inflow, rel=1e-3)
+    assert dP == pytest.approx(x_star, rel=2e-3)
 
 
 @pytest.mark.parametrize('name, faults', [

@@ -481,7 +481,7 @@ def _fixed_lump_flows(d, h):
         ''', flows=Code(_acting(_lines(lines))))
 
 
-def _leak(q, G, gain, h, stiffness):
+def _leak(q, gain, h, stiffness):
     """
     Return one leak orifice's flow ``q`` [m^3/s] at the local dP, implicit in its ends.
 
@@ -493,23 +493,27 @@ def _leak(q, G, gain, h, stiffness):
     51 mm hardware set at 6.25 us), so it runs on the balance with the step's other flows:
     at a steady inflow, backward Euler leaves just the difference that passes it,
     q = f(dP_end), as the hardware does. Only if it is solved on f: the tangent at dP
-    (slope G) over-passes, f being concave (on a square-root law at h k G = 1, by 21 %). So
-    the tangent's solution takes one Newton step on f at the end difference it leaves. On
-    the 51 mm hardware set (1/3/1/2, 6.25 us) the tangent alone was 1.55 % slow at 100 Hz,
-    first order in h, and the Newton step makes it +0.12 % (two more move no point of that
-    set by over 0.01 %; the exact solution of the leak alone over the step, sub-cycled,
-    passes more still: -5.11 %. README, "Real-time integration").
+    (slope G) over-passes, f being concave (on a square-root law at h k G = 1, by 21 %;
+    on the 51 mm hardware set, 1.55 % slow at 100 Hz).
+
+    So it starts from the equation's root for the law's square-root part, K sqrt|dP|: a
+    quadratic in q, one root and one division, and exact where |dP| is well past p_cr.
+    One Newton step on f from there leaves 3e-5 of f at 20 kPa, where the tangent's solution and a
+    Newton step left 0.65 % (``test_kernel``), and costs a root and two divisions less.
+    (The exact solution of the leak alone over the step, sub-cycled, passes more still:
+    -5.11 % on that set. README, "Real-time integration".)
     """
     return fragment(
         '''
-        k_s = {stiffness}
-        {orifice}
-        {q} /= 1.0 + {h} * {G} * k_s
-        dP -= {h} * k_s * {q}  # the difference that flow leaves at the step's end
+        a_s = {h} * ({stiffness})
+        s_q = {gain_sq} * a_s
+        abs_dP = dP if dP > 0.0 else -dP
+        {q} = {two_gain_sq} * dP / (s_q + sqrt(s_q * s_q + {four_gain_sq} * abs_dP))
+        dP -= a_s * {q}  # the difference that flow leaves at the step's end
         {orifice_end}
-        {q} -= ({q} - q_end) / (1.0 + {h} * G_end * k_s)
-        ''', orifice=_orifice(q, G, Code('1.0'), gain, LEAK_TRANSITION_PA), q=q, G=G,
-        h=h, stiffness=stiffness,
+        {q} -= ({q} - q_end) / (1.0 + a_s * G_end)
+        ''', q=q, h=h, stiffness=stiffness, gain_sq=gain * gain, two_gain_sq=2.0 * gain * gain,
+        four_gain_sq=4.0 * gain * gain,
         orifice_end=_orifice('q_end', 'G_end', Code('1.0'), gain, LEAK_TRANSITION_PA))
 
 
@@ -539,14 +543,14 @@ def _leaks(d, h, faults):
     if faults.discharge_reed == 'leaky':
         k_port = d.beta / (d.A_port * float(d.lump_length[p0]))
         lines += [fragment('dP = P_ch - P{p0}', acting=True, p0=p0),
-                  _leak('q_lo', 'G_lo', orifice_gain(faults.reed_leak_diameter, d.rho0), h,
+                  _leak('q_lo', orifice_gain(faults.reed_leak_diameter, d.rho0), h,
                         k_ch + k_port),
                   fragment('m_out_d += {rho0} * q_lo  # §7.4 past the leaky discharge reed',
                            rho0=d.rho0)]
     if faults.intake_reed == 'leaky':
         k_acc = d.K_acc / (d.A_acc * d.A_acc)
         lines += [fragment('dP = P_acc - P_ch', acting=True),
-                  _leak('q_li', 'G_li', orifice_gain(faults.reed_leak_diameter, d.rho0), h,
+                  _leak('q_li', orifice_gain(faults.reed_leak_diameter, d.rho0), h,
                         k_ch + k_acc),
                   fragment('m_in_d += {rho0} * q_li  # §7.4 past the leaky intake reed',
                            rho0=d.rho0)]
@@ -610,7 +614,7 @@ def _piston_leak_drift(d, h, faults):
         if E{p3} < {floor}:
             E{p3} = {floor}
         ''', end_pressures=_acting_from_content(carried, d, moduli=True), p3=p3,
-        leak=_leak('q_pl', 'G_pl', gain, h, stiffness), h_A_o=h / d.A_o, floor=Code(floor))
+        leak=_leak('q_pl', gain, h, stiffness), h_A_o=h / d.A_o, floor=Code(floor))
     if d.layout.has_directional_valve:
         return fragment(
             '''
