@@ -127,7 +127,8 @@ def test_a_reed_shut_and_pushed_shut_skips_its_transition_and_stays_exactly_shut
     assert 'if r_out > 0.0 or rdot_out > 0.0 or rc_out > 0.0:' in full
 
 
-def test_a_stiff_leak_settles_where_its_orifice_law_passes_the_inflow():
+@pytest.mark.parametrize('x_star, tolerance', [(2e3, 1e-4), (20e3, 1e-4), (1e6, 1e-9)])
+def test_a_stiff_leak_settles_where_its_orifice_law_passes_the_inflow(x_star, tolerance):
     """
     The leak fragment (``_leak``), fed a steady inflow, settles where f(dP) = Q.
 
@@ -136,15 +137,16 @@ def test_a_stiff_leak_settles_where_its_orifice_law_passes_the_inflow():
     step dP += h k Q, the fragment's flow q, then dP -= h k q. Settled, q = Q (the contents'
     balance), and the difference left at the step's end, which the shaft sees next, is the
     one the §7.1 law passes Q at: f(dP) = Q, f = K dP / (dP^2 + p_cr^2)^(1/4). Here Q is
-    f(20 kPa) and k makes h k G = 1 there, as on that set at 6.25 us. Backward Euler solved
-    by the law's tangent alone settles at 12.7 kPa instead, where f is 0.78 Q: the law is
-    concave, so the tangent over-passes (the 1.55 % it cost that set at 100 Hz); one Newton
-    step on the law from there left 0.65 % of f. The fragment starts from the root for the
-    law's square-root part instead, close here (20 kPa is four p_cr), and its Newton step
-    leaves 3e-5 of f.
+    f(x*) and k makes h k G = 1 there, as on that set at 6.25 us; x* is below p_cr (5 kPa),
+    four p_cr, and 200 p_cr. Backward Euler solved by the law's tangent alone settles at
+    12.7 kPa for x* = 20 kPa, where f is 0.78 Q: the law is concave, so the tangent
+    over-passes (the 1.55 % it cost that set at 100 Hz); a Newton step from there left
+    3.9e-4, 0.65 % and 0.57 % of f at the three. The fragment starts from the smaller of
+    the roots for the law's square-root part and for its laminar slope, each exact in its
+    limit, and its Newton step leaves 3.4e-5, 3.3e-5 and 5e-12.
     """
     d = RunSpec.of(load_preset('terfenol_51mm_hardware'), 'staggered').derived
-    gain, p_cr, h, x_star = d.bp_gain, gen.LEAK_TRANSITION_PA, 6.25e-6, 20e3
+    gain, p_cr, h = d.bp_gain, gen.LEAK_TRANSITION_PA, 6.25e-6
 
     def law(x):
         return gain * x / (x * x + p_cr * p_cr) ** 0.25
@@ -159,8 +161,7 @@ def test_a_stiff_leak_settles_where_its_orifice_law_passes_the_inflow():
         exec(code, scope)
         dP += h * k * (inflow - scope['q'])
     assert scope['q'] == pytest.approx(inflow, rel=1e-9)
-    assert law(dP) == pytest.approx(inflow, rel=1e-3)
-    assert dP == pytest.approx(x_star, rel=2e-3)
+    assert law(dP) == pytest.approx(inflow, rel=tolerance)
 
 
 @pytest.mark.parametrize('name, faults', [

@@ -496,24 +496,37 @@ def _leak(q, gain, h, stiffness):
     (slope G) over-passes, f being concave (on a square-root law at h k G = 1, by 21 %;
     on the 51 mm hardware set, 1.55 % slow at 100 Hz).
 
-    So it starts from the equation's root for the law's square-root part, K sqrt|dP|: a
-    quadratic in q, one root and one division, and exact where |dP| is well past p_cr.
-    One Newton step on f from there leaves 3e-5 of f at 20 kPa, where the tangent's solution and a
-    Newton step left 0.65 % (``test_kernel``), and costs a root and two divisions less.
+    So it starts from the smaller of two roots of that equation: for the law's square-root
+    part K sqrt|dP| (a quadratic in q), and for its laminar slope at zero, K / sqrt(p_cr).
+    f lies below both, so both roots over-pass, and the smaller is exact in each limit.
+    Put the laminar root q_l = G0 |dP| / u, u = 1 + h k G0, G0 = K / sqrt(p_cr), into the
+    quadratic q^2 + K^2 h k q - K^2 |dP| (K^2 = G0^2 p_cr): it is below zero, so q_l is
+    the smaller root, exactly when |dP| < p_cr u. One comparison picks it, and one root is
+    formed.
+    One Newton step on f from there leaves, settled on a steady inflow, 3e-5 of f at 20 kPa
+    (where the tangent's solution and a Newton step left 0.65 %, ``test_kernel``), at most
+    0.33 % at p_cr, and costs a root and a division less.
     (The exact solution of the leak alone over the step, sub-cycled, passes more still:
     -5.11 % on that set. README, "Real-time integration".)
     """
     return fragment(
         '''
         a_s = {h} * ({stiffness})
-        s_q = {gain_sq} * a_s
         abs_dP = dP if dP > 0.0 else -dP
-        {q} = {two_gain_sq} * dP / (s_q + sqrt(s_q * s_q + {four_gain_sq} * abs_dP))
+        u_lam = 1.0 + a_s * {G_lam}
+        if abs_dP < {p_cr} * u_lam:  # the laminar root is the smaller one
+            {q} = {G_lam} * abs_dP / u_lam
+        else:
+            s_q = {gain_sq} * a_s
+            {q} = {two_gain_sq} * abs_dP / (s_q + sqrt(s_q * s_q + {four_gain_sq} * abs_dP))
+        if dP < 0.0:
+            {q} = -{q}
         dP -= a_s * {q}  # the difference that flow leaves at the step's end
         {orifice_end}
         {q} -= ({q} - q_end) / (1.0 + a_s * G_end)
         ''', q=q, h=h, stiffness=stiffness, gain_sq=gain * gain, two_gain_sq=2.0 * gain * gain,
-        four_gain_sq=4.0 * gain * gain,
+        four_gain_sq=4.0 * gain * gain, G_lam=gain / math.sqrt(LEAK_TRANSITION_PA),
+        p_cr=LEAK_TRANSITION_PA,
         orifice_end=_orifice('q_end', 'G_end', Code('1.0'), gain, LEAK_TRANSITION_PA))
 
 
@@ -595,20 +608,21 @@ def _piston_leak_drift(d, h, faults):
     # dP / (h k) a step, so the rating's value would throttle it.
     p3 = d.segment_first[3]
     carried = _leak_carried(d, faults)
-    stiffness = Code(f'B_h / ({_lit(d.A_o)} * x_L) + B{p3} * {_lit(d.n_return / d.A_o)} / '
-                     f'({_lit(d.L_o)} - x_L)')
+    # Per unit length: 1 / x_L here, and the driven side's 1 / L_ret of this step (inv_L).
+    stiffness = Code(f'(B_h * inv_xL + B{p3} * inv_L) * {_lit(1.0 / d.A_o)}')
     floor = _lit(d.P_floor)
     leak = fragment(
         '''
         {end_pressures}
         dP = E_h - E{p3}
+        inv_xL = 1.0 / x_L
         {leak}
-        dD = {h_A_o} * q_pl / x_L
+        dD = {h_A_o} * q_pl * inv_xL
         D_h -= dD  # out of the driving side ...
         E_h -= B_h * dD
         if E_h < {floor}:
             E_h = {floor}
-        dD = {h_A_o} * q_pl / L_ret
+        dD = {h_A_o} * q_pl * inv_L
         D{p3} += dD  # ... into the first driven-side lump
         E{p3} += B{p3} * dD
         if E{p3} < {floor}:
@@ -689,14 +703,19 @@ def _shaft(d, h):
 # --- §3.8 driven side, §7.1 return valve, §7.2 directional valve --------------------------
 
 def _orifice(q, G, c, gain, p_cr):
-    """§7.1's regularised orifice law for opening ``c``: flow ``q`` and slope dQ/d(dP) ``G``."""
+    """
+    §7.1's regularised orifice law for opening ``c``: flow ``q`` and slope dQ/d(dP) ``G``.
+
+    q = K c dP / den^(1/4) with den = dP^2 + p_cr^2, so G = K c (den - dP^2 / 2) / den^(5/4),
+    and den - dP^2 / 2 = (den + p_cr^2) / 2: two operations fewer.
+    """
     return fragment(
         '''
         den = dP * dP + {p_cr_sq}
         root = sqrt(sqrt(den))
         {q} = {gain} * {c} * dP / root
-        {G} = {gain} * {c} * (den - 0.5 * dP * dP) / (den * root)
-        ''', q=q, G=G, c=c, gain=gain, p_cr_sq=p_cr * p_cr)
+        {G} = {half_gain} * {c} * (den + {p_cr_sq}) / (den * root)
+        ''', q=q, G=G, c=c, gain=gain, half_gain=0.5 * gain, p_cr_sq=p_cr * p_cr)
 
 
 def _return_valve_orifice(d):
