@@ -575,8 +575,8 @@ def _leak_carried(d, faults):
     Return the pressure states whose acting pressure the piston leak hands to the next step.
 
     The leak forms them from the contents at the step's end (:func:`_piston_leak_drift`),
-    so the next step's start does not form them again: with the set's bypass that was a
-    tenth of the 51 mm hardware set's step.
+    so the next step's start does not form them again (4 % of the 51 mm hardware set's
+    tick, docs/REALTIME.md "Slow hours").
     """
     return ['P_h', f'P{d.segment_first[3]}'] if _piston_leak_gain(d, faults) else []
 
