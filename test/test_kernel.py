@@ -154,10 +154,10 @@ def test_a_stiff_leak_settles_where_its_orifice_law_passes_the_inflow(x_star, to
     den = x_star ** 2 + p_cr ** 2
     slope = gain * (den - 0.5 * x_star ** 2) / den ** 1.25
     inflow, k = law(x_star), 1.0 / (h * slope)
-    code = compile(gen._leak('q', gain, h, 'k'), 'leak', 'exec')
+    code = compile(gen._leak('q', gain, h * k), 'leak', 'exec')
     dP = 0.0
     for _ in range(200):
-        scope = {'sqrt': math.sqrt, 'k': k, 'dP': dP + h * k * inflow}
+        scope = {'sqrt': math.sqrt, 'dP': dP + h * k * inflow}
         exec(code, scope)
         dP += h * k * (inflow - scope['q'])
     assert scope['q'] == pytest.approx(inflow, rel=1e-9)

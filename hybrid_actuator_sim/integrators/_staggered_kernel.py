@@ -481,14 +481,14 @@ def _fixed_lump_flows(d, h):
         ''', flows=Code(_acting(_lines(lines))))
 
 
-def _leak(q, gain, h, stiffness):
+def _leak(q, gain, step_stiffness):
     """
     Return one leak orifice's flow ``q`` [m^3/s] at the local dP, implicit in its ends.
 
     A §7.4 fault's or the piston bypass's (``gain``: C_d A sqrt(2/rho0)). Backward Euler in
     the flow's own pressure change: q = f(dP - h k q), with f the §7.1 orifice law and
-    k = k1 + k2 the dP/dV of the two end volumes (``stiffness``: a number, or the text of
-    one), so a leak into a small volume (a port lump) stays stable at h. A bypass of a
+    k = k1 + k2 the dP/dV of the two end volumes (``step_stiffness``: h k, a number or the
+    text of one), so a leak into a small volume (a port lump) stays stable at h. A bypass of a
     millimetre halves the difference across the piston in a step (h k G up to 1.2 on the
     51 mm hardware set at 6.25 us), so it runs on the balance with the step's other flows:
     at a steady inflow, backward Euler leaves just the difference that passes it,
@@ -511,7 +511,7 @@ def _leak(q, gain, h, stiffness):
     """
     return fragment(
         '''
-        a_s = {h} * ({stiffness})
+        a_s = {step_stiffness}
         abs_dP = dP if dP > 0.0 else -dP
         u_lam = 1.0 + a_s * {G_lam}
         if abs_dP < {p_cr} * u_lam:  # the laminar root is the smaller one
@@ -524,9 +524,9 @@ def _leak(q, gain, h, stiffness):
         dP -= a_s * {q}  # the difference that flow leaves at the step's end
         {orifice_end}
         {q} -= ({q} - q_end) / (1.0 + a_s * G_end)
-        ''', q=q, h=h, stiffness=stiffness, gain_sq=gain * gain, two_gain_sq=2.0 * gain * gain,
-        four_gain_sq=4.0 * gain * gain, G_lam=gain / math.sqrt(LEAK_TRANSITION_PA),
-        p_cr=LEAK_TRANSITION_PA,
+        ''', q=q, step_stiffness=step_stiffness, gain_sq=gain * gain,
+        two_gain_sq=2.0 * gain * gain, four_gain_sq=4.0 * gain * gain,
+        G_lam=gain / math.sqrt(LEAK_TRANSITION_PA), p_cr=LEAK_TRANSITION_PA,
         orifice_end=_orifice('q_end', 'G_end', Code('1.0'), gain, LEAK_TRANSITION_PA))
 
 
@@ -556,15 +556,15 @@ def _leaks(d, h, faults):
     if faults.discharge_reed == 'leaky':
         k_port = d.beta / (d.A_port * float(d.lump_length[p0]))
         lines += [fragment('dP = P_ch - P{p0}', acting=True, p0=p0),
-                  _leak('q_lo', orifice_gain(faults.reed_leak_diameter, d.rho0), h,
-                        k_ch + k_port),
+                  _leak('q_lo', orifice_gain(faults.reed_leak_diameter, d.rho0),
+                        h * (k_ch + k_port)),
                   fragment('m_out_d += {rho0} * q_lo  # §7.4 past the leaky discharge reed',
                            rho0=d.rho0)]
     if faults.intake_reed == 'leaky':
         k_acc = d.K_acc / (d.A_acc * d.A_acc)
         lines += [fragment('dP = P_acc - P_ch', acting=True),
-                  _leak('q_li', orifice_gain(faults.reed_leak_diameter, d.rho0), h,
-                        k_ch + k_acc),
+                  _leak('q_li', orifice_gain(faults.reed_leak_diameter, d.rho0),
+                        h * (k_ch + k_acc)),
                   fragment('m_in_d += {rho0} * q_li  # §7.4 past the leaky intake reed',
                            rho0=d.rho0)]
     return _lines(lines)
@@ -608,16 +608,18 @@ def _piston_leak_drift(d, h, faults):
     # dP / (h k) a step, so the rating's value would throttle it.
     p3 = d.segment_first[3]
     carried = _leak_carried(d, faults)
-    # Per unit length: 1 / x_L here, and the driven side's 1 / L_ret of this step (inv_L).
-    stiffness = Code(f'(B_h * inv_xL + B{p3} * inv_L) * {_lit(1.0 / d.A_o)}')
+    # h k from h over the driving side's volume A_o x_L (h_V, formed by _driving_side, or
+    # here where the valve's sub-cycles solve that side) and the driven side's 1 / L_ret
+    # of this step (inv_L).
+    step_stiffness = Code(f'B_h * h_V + B{p3} * inv_L * {_lit(h / d.A_o)}')
     floor = _lit(d.P_floor)
     leak = fragment(
         '''
         {end_pressures}
         dP = E_h - E{p3}
-        inv_xL = 1.0 / x_L
+        {h_V}
         {leak}
-        dD = {h_A_o} * q_pl * inv_xL
+        dD = q_pl * h_V
         D_h -= dD  # out of the driving side ...
         E_h -= B_h * dD
         if E_h < {floor}:
@@ -628,7 +630,9 @@ def _piston_leak_drift(d, h, faults):
         if E{p3} < {floor}:
             E{p3} = {floor}
         ''', end_pressures=_acting_from_content(carried, d, moduli=True), p3=p3,
-        leak=_leak('q_pl', gain, h, stiffness), h_A_o=h / d.A_o, floor=Code(floor))
+        h_V=Code(f'h_V = {_lit(h)} / ({_lit(d.A_o)} * x_L)' if d.layout.has_directional_valve
+                 else ''),
+        leak=_leak('q_pl', gain, step_stiffness), h_A_o=h / d.A_o, floor=Code(floor))
     if d.layout.has_directional_valve:
         return fragment(
             '''
@@ -999,22 +1003,23 @@ def _driving_side(d, h):
     """
     if d.layout.has_directional_valve:
         return Code('# §7.2 P_vp, P_h, P_vb: solved in the sub-cycles above.')
+    # h_V is read by the piston leak too (_piston_leak_drift).
     return fragment(
         '''
+        h_V = {h} / ({A_o} * x_L)  # h over its new volume
         if c_v > 0.0:
             # §7.1 return valve: the orifice law linearised about P_h, implicit in the
             # small driving-side volume (explicit it is marginal at 10 us).
             dP = E_h - E_acc
             {rv_orifice}
-            inv_V = 1.0 / ({A_o} * x_L)
-            g = {h_beta} * inv_V
+            g = {beta} * h_V
             q = Q{l2} - q_in * D_h
             Q_rv += G_rv * g * (q - Q_rv) / (1.0 + g * G_rv)
-            D_h += {h} * (q - Q_rv) * inv_V
+            D_h += (q - Q_rv) * h_V
         else:
             Q_rv = 0.0
-            D_h += {h} * (Q{l2} - q_in * D_h) / ({A_o} * x_L)
-        ''', rv_orifice=_return_valve_orifice(d), A_o=d.A_o, h_beta=h * d.beta, h=h,
+            D_h += (Q{l2} - q_in * D_h) * h_V
+        ''', rv_orifice=_return_valve_orifice(d), A_o=d.A_o, beta=d.beta, h=h,
         l2=d.segment_last[2])
 
 
