@@ -43,6 +43,27 @@ def test_terfenol_input_fits_match_their_table(name, omega_n, zeta):
     assert g_ac == pytest.approx(p.input_gain) and g_dc == pytest.approx(p.input_gain_dc)
 
 
+@pytest.mark.parametrize('name, omega_n, zeta, zeta_digit', [
+    ('terfenol_51mm_lvc5050_load',  2.6e3, 1.0, 0.1),
+    ('terfenol_102mm_lvc5050_load', 2.0e3, 0.47, 0.01),
+])
+def test_the_load_tests_input_fits_match_the_dissertations_table(
+        name, omega_n, zeta, zeta_digit):
+    """
+    The load tests' input models are the dissertation's Table 3.1 (LVC5050), to its digits.
+
+    Its code keeps them beside the no-load fits ('load, 2" 5050', 'load, 4" 5050'), and its
+    table gives omega_n to two digits (2.6e3 and 2.0e3 rad/s) and zeta as 1.0 and 0.47: each
+    holds to half a unit of its last digit.
+    """
+    p = load_preset(name)
+    assert 1 / math.sqrt(p.input_c2) == pytest.approx(omega_n, abs=50.0)
+    assert p.input_c1 / math.sqrt(p.input_c2) / 2 == pytest.approx(zeta, abs=zeta_digit / 2)
+    changed = {k for k, v in p.as_dict().items()
+               if v != load_preset(name[:-len('_load')]).as_dict()[k]}
+    assert changed <= {'input_gain', 'input_gain_dc', 'input_c2', 'input_c1'}
+
+
 def test_pmn_input_polynomial_and_unit_conversions():
     p = load_preset('pmn_pt')
     assert input_gains(p, 0.0)[0] == pytest.approx(0.9877)
