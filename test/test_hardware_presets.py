@@ -43,14 +43,14 @@ KNOWN_MISSES = {
         'the trend has the right direction (the 100 psi peak is below the 300 psi one) but '
         'sits at 363 Hz, 137 Hz below the measured 500-600 Hz'),
     ('terfenol_51mm_hardware', 'LVC623, 100 psi', 'frequency_hz'): (
-        'the LVC623 curve has a local peak of 68 mm/s at 350 Hz and rises on to 92 mm/s near '
-        '725 Hz'),
+        'the LVC623 curve has a local peak of 67 mm/s at 350 Hz and rises on to 92 mm/s near '
+        '720 Hz'),
     ('terfenol_51mm_hardware', 'LVC5050, 200 psi', 'frequency_hz'): _BROAD,
     ('terfenol_102mm_hardware', 'LVC623, 100 psi', 'frequency_hz'): _BROAD,
     ('terfenol_102mm_hardware', 'LVC623, 100 psi', 'velocity'): (
-        '-13.1 %: the bypass that gives this rod its 89 N stall (1.40 mm) costs it 3.6 '
-        'points of no-load flow, and its two amplifiers\' peaks err in opposite directions '
-        '(LVC5050 +6.3 %), so no common flow parameter wins it back'),
+        '-11.5 %: its two amplifiers\' peaks err in opposite directions (LVC5050 +8.4 %); '
+        'their ratio is 0.80 in the model against 0.98 measured, so no common flow '
+        'parameter brings both within 10 %'),
     ('terfenol_102mm_hardware', 'LVC5050, 200 psi', 'frequency_hz'): _BROAD,
 }
 
@@ -117,6 +117,21 @@ def test_a_hardware_preset_holds_the_lumps_its_anchors_were_met_with(preset):
     own = {name: getattr(p, name) for name in
            ('lumps_port', 'lumps_tube', 'lumps_exit', 'lumps_return')}
     assert realtime_lumps(d, realtime_step_s(d)) == own
+
+
+def test_both_rods_leak_through_one_bypass_past_the_output_piston():
+    """
+    The two rods drive one pump body and one output cylinder, so one seal leaks for both.
+
+    MODEL.md §4: the rods differ only in L_a, the pump body is otherwise the same. Both
+    stalled at 89 N although one rod is twice as stiff; a leak past the output piston,
+    which grows with a hung load's pressure, gives that (docs/HARDWARE.md). With each
+    blocked force taken at its load tests' own input model, one orifice meets both
+    anchors (``test_the_hardware_description_meets_the_anchor``).
+    """
+    d51, d102 = (load_preset(f'terfenol_{rod}_hardware').piston_bypass_diameter
+                 for rod in ('51mm', '102mm'))
+    assert d51 == d102 > 0.0
 
 
 @pytest.mark.parametrize('rod', ['51mm', '102mm'])

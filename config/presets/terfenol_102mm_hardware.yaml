@@ -4,6 +4,9 @@
 # 2026-12-24: realtime_step 5 -> 8 us, the largest step its oil keeps stable, and with it
 # lumps_tube 5 -> 3, so that its plant keeps real time beside ROS; the anchors, re-run,
 # keep their outcome (README, "Hardware presets" and "Real-time integration").
+# 2026-12-25: piston_bypass_diameter 1.40 -> 1.15 mm, the one bypass of both rods' pump body
+# once the blocked force takes the load tests' own input model (docs/HARDWARE.md, "One
+# bypass for one pump body").
 name: terfenol_102mm_hardware
 description: >-
   One hardware description of the Terfenol-D pump (first prototype), 102 mm rod, with its
@@ -82,7 +85,7 @@ provenance:
   warnings: []
 parameters:
   stick_model: hold              # a stuck shaft stays put (README, "A stuck shaft is held")
-  piston_bypass_diameter: 1.40e-3  # the leak past the output piston: the 89 N stall
+  piston_bypass_diameter: 1.15e-3  # the leak past the output piston (both rods): the 89 N stall
                                  # (docs/HARDWARE.md, "The Terfenol-D stall")
   bias_pressure: 689500.0
   realtime_step: 8.0e-06         # the largest stable candidate (realtime_step_s)

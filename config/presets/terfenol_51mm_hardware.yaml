@@ -4,6 +4,10 @@
 # 2026-12-24: realtime_step 5 -> 6.25 us, the largest step its oil keeps stable, and with it
 # lumps_tube 4 -> 3, so that its plant keeps real time beside ROS; the anchors, re-run,
 # keep their outcome (README, "Hardware presets" and "Real-time integration").
+# 2026-12-25: piston_bypass_diameter 1.25 -> 1.15 mm, the one bypass of both rods' pump body
+# once the blocked force takes the load tests' own input model, and discharge_loss
+# 67.43 -> 76.5 to keep both no-load peaks within target beside it (docs/HARDWARE.md,
+# "One bypass for one pump body").
 name: terfenol_51mm_hardware
 description: >-
   One hardware description of the Terfenol-D pump (first prototype), 51 mm rod, with its
@@ -85,7 +89,7 @@ provenance:
   - 'the residual did not improve: the chosen parameters do not move the model towards the data'
 parameters:
   stick_model: hold              # a stuck shaft stays put (README, "A stuck shaft is held")
-  piston_bypass_diameter: 1.25e-3  # the leak past the output piston: the 89 N stall
+  piston_bypass_diameter: 1.15e-3  # the leak past the output piston (both rods): the 89 N stall
                                  # (docs/HARDWARE.md, "The Terfenol-D stall")
   bias_pressure: 689500.0
   realtime_step: 6.25e-06        # the largest stable candidate (realtime_step_s)
@@ -97,6 +101,6 @@ parameters:
   reed_damping: 3.28
   reed_thickness: 0.0004300000000000001
   port_diameter: 0.004588000000000001
-  discharge_loss: 67.43          # 118.3 x 0.57: refitted beside the bypass to both peaks
+  discharge_loss: 76.5           # set by hand beside the bypass to both peaks
   bulk_modulus: 1793000000.0
   cavitation_pressure: -98325.0

@@ -87,15 +87,19 @@ TERFENOL_LOADS_KG = (1.4, 2.5, 3.6, 5.9, 8.2)
 def _terfenol(rod, f623, v623, f5050, v5050, f_load):
     lvc623 = Condition('LVC623, 100 psi', 1.0, _BIAS[100], amplifier=f'terfenol_{rod}_lvc623')
     lvc5050 = Condition('LVC5050, 200 psi', 1.0, _BIAS[200], amplifier=f'terfenol_{rod}_lvc5050')
+    # The load tests' own input model: the coil's flux was fitted again under the hung
+    # masses (the dissertation's Table 3.1 and its code's 'load' lines).
+    loaded = Condition('LVC5050 load tests, 200 psi', 1.0, _BIAS[200],
+                       amplifier=f'terfenol_{rod}_lvc5050_load')
     return [
         Anchor('peak', lvc623, v623, f623,
                note='measured at 50 and 100 psi; the model at 100 psi'),
         Anchor('peak', lvc5050, v5050, f5050,
                note='measured at 100 and 200 psi; the model at 200 psi'),
-        Anchor('blocked', lvc5050, force_n=89.0, frequency_hz=f_load, loads_kg=TERFENOL_LOADS_KG,
-               note=f'the load tests: LVC5050, the line through the five hung masses at '
-                    f'{f_load:g} Hz (Figures 2.14-2.15); their bias is not given, the model '
-                    'at 200 psi'),
+        Anchor('blocked', loaded, force_n=89.0, frequency_hz=f_load, loads_kg=TERFENOL_LOADS_KG,
+               note=f'the load tests: LVC5050 with its input model of those tests, the line '
+                    f'through the five hung masses at {f_load:g} Hz (Figures 2.14-2.15); '
+                    'their bias is not given, the model at 200 psi'),
     ]
 
 
