@@ -20,8 +20,9 @@ For a Terfenol-D hardware preset it runs that preset's whole anchor table instea
 (``analysis.hardware.anchor_table``: each amplifier's peak and its frequency over the
 frequency grid, the blocked force through the five hung masses), for TERFENOL_CANDIDATES.
 Both rods stalled at the same 89 N, and the dissertation built the second prototype with
-"improved seals to reduce leakage": a leak across the output piston is the candidate there.
-Usage::
+"improved seals to reduce leakage": a leak across the output piston is the candidate there
+(now the sets' one bypass; the rows vary it). The measured 4 mil reed is tried against the
+peak frequencies (docs/HARDWARE.md). Usage::
 
     python benchmarks/hardware_mechanisms.py [PRESET]
 """
@@ -66,23 +67,34 @@ CANDIDATES = [
 ]
 
 
-#: label -> faults, on a Terfenol-D hardware description (its whole anchor table)
+#: label -> (parameter changes, faults), on a Terfenol-D hardware description (its whole
+#: anchor table). A worn seal adds its area to the set's own bypass.
+_MEASURED_REED = {'reed_thickness': 1.0e-4, 'discharge_loss': 15.0}  # 4 mil; the reference loss
 TERFENOL_CANDIDATES = [
-    ('the fitted set', Faults()),
-    ('piston seal leak 0.6 mm', Faults(piston_leak_diameter=0.6e-3)),
-    ('piston seal leak 1.0 mm', Faults(piston_leak_diameter=1.0e-3)),
-    ('piston seal leak 1.3 mm', Faults(piston_leak_diameter=1.3e-3)),
-    ('piston seal leak 1.5 mm', Faults(piston_leak_diameter=1.5e-3)),
-    ('discharge reed seat leak 0.3 mm', Faults(discharge_reed='leaky',
-                                               reed_leak_diameter=0.3e-3)),
+    ('the fitted set', {}, Faults()),
+    ('piston seal leak 0.6 mm', {}, Faults(piston_leak_diameter=0.6e-3)),
+    ('piston seal leak 1.0 mm', {}, Faults(piston_leak_diameter=1.0e-3)),
+    ('discharge reed seat leak 0.3 mm', {}, Faults(discharge_reed='leaky',
+                                                   reed_leak_diameter=0.3e-3)),
+    ('bypass 1.10 mm', {'piston_bypass_diameter': 1.10e-3}, Faults()),
+    ('bypass 1.20 mm', {'piston_bypass_diameter': 1.20e-3}, Faults()),
+    ('bypass 1.25 mm', {'piston_bypass_diameter': 1.25e-3}, Faults()),
+    ('bypass 1.40 mm', {'piston_bypass_diameter': 1.40e-3}, Faults()),
+    ('measured reed, zeta 0.3, K_v 15', dict(_MEASURED_REED, reed_damping=0.3), Faults()),
+    ('measured reed, zeta 0.5, K_v 15', dict(_MEASURED_REED, reed_damping=0.5), Faults()),
+    ('measured reed, zeta 0.5, air 2 %', dict(_MEASURED_REED, reed_damping=0.5,
+                                              air_fraction=0.02), Faults()),
+    ('0.15 mm reed, zeta 0.6, air 2 %', {'reed_thickness': 1.5e-4, 'reed_damping': 0.6,
+                                         'air_fraction': 0.02}, Faults()),
 ]
 
 
 def terfenol_main(preset):
     """Print the anchor table's errors for each of TERFENOL_CANDIDATES on ``preset``."""
     header = None
-    for label, faults in TERFENOL_CANDIDATES:
-        rows, _ = anchor_table(preset, faults=faults)
+    base = load_preset(preset)
+    for label, changes, faults in TERFENOL_CANDIDATES:
+        rows, _ = anchor_table(preset, base.with_overrides(**changes), faults)
         if header is None:
             what = {'velocity': 'v', 'frequency_hz': 'f', 'force': 'F_block'}
             header = [f'{r["anchor"].condition.label.split(",")[0]} {what[r["quantity"]]}'
