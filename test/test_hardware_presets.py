@@ -46,11 +46,6 @@ KNOWN_MISSES = {
         'the LVC623 curve has a local peak of 67 mm/s at 350 Hz and rises on to 92 mm/s near '
         '720 Hz'),
     ('terfenol_51mm_hardware', 'LVC5050, 200 psi', 'frequency_hz'): _BROAD,
-    ('terfenol_102mm_hardware', 'LVC623, 100 psi', 'frequency_hz'): _BROAD,
-    ('terfenol_102mm_hardware', 'LVC623, 100 psi', 'velocity'): (
-        '-11.5 %: its two amplifiers\' peaks err in opposite directions (LVC5050 +8.4 %); '
-        'their ratio is 0.80 in the model against 0.98 measured, so no common flow '
-        'parameter brings both within 10 %'),
     ('terfenol_102mm_hardware', 'LVC5050, 200 psi', 'frequency_hz'): _BROAD,
 }
 

@@ -7,6 +7,9 @@
 # 2026-12-25: piston_bypass_diameter 1.40 -> 1.15 mm, the one bypass of both rods' pump body
 # once the blocked force takes the load tests' own input model (docs/HARDWARE.md, "One
 # bypass for one pump body").
+# 2026-12-25: discharge_loss and port_diameter refitted beside that bypass, by
+# hybrid-actuator-calibrate on the same two rows (provenance, "refit"; README, "Hardware
+# presets"): 16.5 -> 121.45 and 2.18 -> 2.98 mm (MODEL.md's port: 3.05 mm).
 name: terfenol_102mm_hardware
 description: >-
   One hardware description of the Terfenol-D pump (first prototype), 102 mm rod, with its
@@ -83,6 +86,46 @@ provenance:
     simulated_m_s: 0.09414310650128187
     residual: 0.04603451668090974
   warnings: []
+  refit:
+    data: config/calibration/terfenol_102mm_hardware.csv
+    date: '2026-12-25'
+    set: {}
+    step_s: 8.0e-06
+    fitted:
+      discharge_loss:
+        start: 16.49997883386201
+        value: 121.45084013351374
+        bounds:
+        - 5.0
+        - 400.0
+      port_diameter:
+        start: 0.0021770014712825646
+        value: 0.0029812418615646798
+        bounds:
+        - 0.0015
+        - 0.006
+    rms_residual_start: 0.1730006049819521
+    rms_residual_final: 0.04747659754451512
+    points:
+    - frequency_hz: 350.0
+      amplitude: 1.0
+      load_kg: 0.0
+      force_n: 0.0
+      bias_pressure_pa: 689500.0
+      amplifier: terfenol_102mm_lvc623
+      measured_m_s: 0.088
+      simulated_m_s: 0.07969899453858659
+      residual: -0.09432960751606145
+    - frequency_hz: 525.0
+      amplitude: 1.0
+      load_kg: 0.0
+      force_n: 0.0
+      bias_pressure_pa: 1379000.0
+      amplifier: terfenol_102mm_lvc5050
+      measured_m_s: 0.09
+      simulated_m_s: 0.09420984024423432
+      residual: 0.04677600271371474
+    warnings: []
 parameters:
   stick_model: hold              # a stuck shaft stays put (README, "A stuck shaft is held")
   piston_bypass_diameter: 1.15e-3  # the leak past the output piston (both rods): the 89 N stall
@@ -96,7 +139,7 @@ parameters:
   air_fraction: 0.04114840803259752
   reed_damping: 0.5690000403762341
   reed_thickness: 0.0004365008519698679
-  port_diameter: 0.0021770014712825646
-  discharge_loss: 16.49997883386201
+  port_diameter: 0.0029812418615646798  # refit (provenance, "refit")
+  discharge_loss: 121.45084013351374     # refit
   bulk_modulus: 1793000000.0
   cavitation_pressure: -98325.0
