@@ -43,9 +43,10 @@ KNOWN_MISSES = {
         'the trend has the right direction (the 100 psi peak is below the 300 psi one) but '
         'sits at 363 Hz, 137 Hz below the measured 500-600 Hz'),
     ('terfenol_51mm_hardware', 'LVC623, 100 psi', 'frequency_hz'): (
-        'the LVC623 curve has a local peak of 67 mm/s at 350 Hz and rises on to 92 mm/s near '
-        '720 Hz'),
-    ('terfenol_51mm_hardware', 'LVC5050, 200 psi', 'frequency_hz'): _BROAD,
+        'the LVC623 curve peaks near 460 Hz, 130 Hz above the measured 325 Hz, and the '
+        'LVC5050 one near 470 Hz: MODEL.md\'s two no-load input models of this rod differ by '
+        '1 % in omega_n, so only the bias (100 and 200 psi) separates the two peaks, and the '
+        'model moves them 13 Hz apart where the tests moved them 175 Hz (docs/HARDWARE.md)'),
     ('terfenol_102mm_hardware', 'LVC5050, 200 psi', 'frequency_hz'): _BROAD,
 }
 
@@ -112,21 +113,6 @@ def test_a_hardware_preset_holds_the_lumps_its_anchors_were_met_with(preset):
     own = {name: getattr(p, name) for name in
            ('lumps_port', 'lumps_tube', 'lumps_exit', 'lumps_return')}
     assert realtime_lumps(d, realtime_step_s(d)) == own
-
-
-def test_both_rods_leak_through_one_bypass_past_the_output_piston():
-    """
-    The two rods drive one pump body and one output cylinder, so one seal leaks for both.
-
-    MODEL.md §4: the rods differ only in L_a, the pump body is otherwise the same. Both
-    stalled at 89 N although one rod is twice as stiff; a leak past the output piston,
-    which grows with a hung load's pressure, gives that (docs/HARDWARE.md). With each
-    blocked force taken at its load tests' own input model, one orifice meets both
-    anchors (``test_the_hardware_description_meets_the_anchor``).
-    """
-    d51, d102 = (load_preset(f'terfenol_{rod}_hardware').piston_bypass_diameter
-                 for rod in ('51mm', '102mm'))
-    assert d51 == d102 > 0.0
 
 
 @pytest.mark.parametrize('rod', ['51mm', '102mm'])

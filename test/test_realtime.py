@@ -100,7 +100,7 @@ def test_agrees_with_rk4_within_the_real_time_tolerances(agreement_runs, case):
 @pytest.mark.parametrize('frequency_hz', [100.0, 600.0])
 def test_a_stiff_piston_bypass_is_taken_at_the_steps_end_pressures(frequency_hz):
     """
-    The 51 mm set's bypass (1.15 mm) evens its two sides out in about 2 us, under the step.
+    The 51 mm set's bypass (1.30 mm) evens its two sides out in about 2 us, under the step.
 
     Its laminar conductance C_d A sqrt(2/rho0)/sqrt(p_cr) against the two end volumes'
     stiffness beta_eff/V is a time constant of 2 us; the step is 6.25 us. Taken after the
@@ -114,7 +114,7 @@ def test_a_stiff_piston_bypass_is_taken_at_the_steps_end_pressures(frequency_hz)
     cycles = {100.0: 5, 600.0: 10}[frequency_hz]
     h = step_of(name)
     params = realtime(name, h)
-    assert params.piston_bypass_diameter == pytest.approx(1.15e-3)
+    assert params.piston_bypass_diameter == pytest.approx(1.30e-3)
     v_rt, v_fine = (figures(*simulate(params, 'staggered', cycles / frequency_hz, step,
                                       frequency_hz=frequency_hz))[0] for step in (h, 1e-6))
     assert v_rt == pytest.approx(v_fine, rel=0.02)
@@ -125,13 +125,14 @@ def test_a_bypass_does_not_slow_the_last_millimetres_to_the_far_stop():
     Near the far stop the bypass is solved with the short driven-side lumps.
 
     Started 4 mm short of the far stop at 800 Hz, the 51 mm set's shaft lands after
-    49.5 ms with the method at 1 us. Its two last lumps are then under 11.8 mm long, the
+    72.2 ms with the method at 1 us. Its two last lumps are then under 11.8 mm long, the
     implicit pass's range at 6.25 us. With the leak taken after that pass, each step it
     raised the first lump by h beta q / V, the lumps worked against that top, and the
     pressure the shaft pushed against stood high: with the set's earlier lumps (1/4/1/2)
     the shaft took 74.9 ms at 5 us against 49.4 ms (+52 %), and P_h peaked at 1.33
     against 1.18 MPa. Solved with the lumps, the real-time step lands within 5 % and peaks
-    within 2 % (now 50.8 ms and 1.174 against 1.180 MPa, with the 1.15 mm bypass).
+    within 2 % (now 72.7 ms and 1.157 against 1.176 MPa, with the set's refit of
+    2026-12-25; 50.8 against 49.5 ms before it).
     """
     params = load_preset('terfenol_51mm_hardware')
     arrivals, peaks = [], []

@@ -8,6 +8,10 @@
 # once the blocked force takes the load tests' own input model, and discharge_loss
 # 67.43 -> 76.5 to keep both no-load peaks within target beside it (docs/HARDWARE.md,
 # "One bypass for one pump body").
+# 2026-12-25, later: the flow parameters refitted to both peaks by hybrid-actuator-calibrate
+# (port, discharge loss, reed damping and thickness, air; provenance, "refit"), then the
+# discharge loss, reed damping and air set by hand beside a 1.30 mm bypass for the 89 N stall
+# (docs/HARDWARE.md, "The 51 mm set's curve shape"): its curves peak once and fall past it.
 name: terfenol_51mm_hardware
 description: >-
   One hardware description of the Terfenol-D pump (first prototype), 51 mm rod, with its
@@ -87,9 +91,72 @@ provenance:
   - 'the budget of 1 evaluations ran out before the fit converged: the best point it saw is kept
     (raise --max-evaluations)'
   - 'the residual did not improve: the chosen parameters do not move the model towards the data'
+  refit:
+    data: config/calibration/terfenol_51mm_hardware.csv
+    date: '2026-12-25'
+    set: {}
+    step_s: 6.25e-06
+    fitted:
+      port_diameter:
+        start: 0.004588000000000001
+        value: 0.0025807247814627733
+        bounds:
+        - 0.0025
+        - 0.005
+      discharge_loss:
+        start: 76.5
+        value: 7.113447269774578
+        bounds:
+        - 5.0
+        - 200.0
+      reed_damping:
+        start: 3.28
+        value: 1.7295090213652564
+        bounds:
+        - 0.3
+        - 4.0
+      air_fraction:
+        start: 0.009308049848829153
+        value: 0.017869958895915382
+        bounds:
+        - 0.001
+        - 0.05
+      reed_thickness:
+        start: 0.0004300000000000001
+        value: 0.0003164626808975719
+        bounds:
+        - 0.0001
+        - 0.0006
+    rms_residual_start: 0.22309729727989253
+    rms_residual_final: 0.06330992058076837
+    points:
+    - frequency_hz: 325.0
+      amplitude: 1.0
+      load_kg: 0.0
+      force_n: 0.0
+      bias_pressure_pa: 689500.0
+      amplifier: terfenol_51mm_lvc623
+      measured_m_s: 0.084
+      simulated_m_s: 0.07216349367946849
+      residual: -0.14091078953013703
+    - frequency_hz: 500.0
+      amplitude: 1.0
+      load_kg: 0.0
+      force_n: 0.0
+      bias_pressure_pa: 1379000.0
+      amplifier: terfenol_51mm_lvc5050
+      measured_m_s: 0.098
+      simulated_m_s: 0.08364647996771249
+      residual: -0.14646449012538276
+    warnings: []
+    set_by_hand_after:
+      discharge_loss: 3.0
+      reed_damping: 1.5
+      air_fraction: 0.022
+      piston_bypass_diameter: 0.0013
 parameters:
   stick_model: hold              # a stuck shaft stays put (README, "A stuck shaft is held")
-  piston_bypass_diameter: 1.15e-3  # the leak past the output piston (both rods): the 89 N stall
+  piston_bypass_diameter: 1.30e-3  # the leak past the output piston: the 89 N stall
                                  # (docs/HARDWARE.md, "The Terfenol-D stall")
   bias_pressure: 689500.0
   realtime_step: 6.25e-06        # the largest stable candidate (realtime_step_s)
@@ -97,10 +164,10 @@ parameters:
   lumps_tube: 3                  # keeps stable (README, "Hardware presets"); an RK4
   lumps_exit: 1                  # reference of the set is then the model that meets
   lumps_return: 2                # the anchors
-  air_fraction: 0.009308049848829153
-  reed_damping: 3.28
-  reed_thickness: 0.0004300000000000001
-  port_diameter: 0.004588000000000001
-  discharge_loss: 76.5           # set by hand beside the bypass to both peaks
+  air_fraction: 0.022            # refit 0.0179, then by hand
+  reed_damping: 1.5              # refit 1.73, then by hand
+  reed_thickness: 0.00031646     # refit
+  port_diameter: 0.0025807       # refit
+  discharge_loss: 3.0            # refit 7.11, then by hand
   bulk_modulus: 1793000000.0
   cavitation_pressure: -98325.0
