@@ -20,9 +20,9 @@ For a Terfenol-D hardware preset it runs that preset's whole anchor table instea
 (``analysis.hardware.anchor_table``: each amplifier's peak and its frequency over the
 frequency grid, the blocked force through the five hung masses), for TERFENOL_CANDIDATES.
 Both rods stalled at the same 89 N, and the dissertation built the second prototype with
-"improved seals to reduce leakage": a leak across the output piston is the candidate there
-(now the sets' one bypass; the rows vary it). The measured 4 mil reed is tried against the
-peak frequencies (docs/HARDWARE.md). Usage::
+"improved seals to reduce leakage": a leak across the output piston is the candidate
+there (now the sets' ``piston_bypass_diameter``; the rows vary it). The measured 4 mil
+reed is tried against the peak frequencies (docs/HARDWARE.md). Usage::
 
     python benchmarks/hardware_mechanisms.py [PRESET]
 """

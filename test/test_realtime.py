@@ -100,11 +100,12 @@ def test_agrees_with_rk4_within_the_real_time_tolerances(agreement_runs, case):
 @pytest.mark.parametrize('frequency_hz', [100.0, 600.0])
 def test_a_stiff_piston_bypass_is_taken_at_the_steps_end_pressures(frequency_hz):
     """
-    The 51 mm set's bypass (1.30 mm) evens its two sides out in about 2 us, under the step.
+    The 51 mm set's bypass (1.30 mm) evens its two sides out in a few us, under the step.
 
     Its laminar conductance C_d A sqrt(2/rho0)/sqrt(p_cr) against the two end volumes'
-    stiffness beta_eff/V is a time constant of 2 us; the step is 6.25 us. Taken after the
-    step's other flows, at the pressures they left and with the ends' own beta_eff, the
+    stiffness beta_eff/V is a time constant of a few us (2 us with the set's earlier air);
+    the step is 6.25 us. Taken after the step's other flows, at the pressures they left
+    and with the ends' own beta_eff, the
     real-time step agrees with the same method at 1 us (its lumps) within 2 % in mean
     velocity from rest. Taken at the step's start with the rating's modulus, as the §7.4
     leaks are, the 1.45 mm bypass of the first round was 19 % off at 100 Hz and 9 % at
