@@ -88,6 +88,39 @@ def test_with_air_the_stability_bound_is_the_largest_beta_eff_up_to_the_rating()
     assert d.c_wave == pytest.approx(np.sqrt(d.beta / p.oil_density))
 
 
+@pytest.mark.parametrize('alpha', [0.0, 0.0126, 0.055])
+def test_compliant_walls_add_their_give_in_series_with_the_oil(alpha):
+    """
+    Merritt's effective modulus: 1/beta_e = 1/beta_oil(P) + c_w, at every working pressure.
+
+    A volume whose walls give dV/V = c_w dP takes c_w more oil per pascal than a rigid one,
+    so the compliances add. Without air that is exact (the Pade law's beta in series). With
+    air the law folds the walls into the liquid's share, (1 - alpha)(1 - ...) of the
+    volume, so it is held to MODEL.md's beta_eff in series with c_w from 100 psi to the
+    rating within what the law's linear liquid term costs at the rating (the first test):
+    (p - p_atm)/beta' with beta' the liquid and walls in series, 1.1 % here; near vacuum
+    the air rules either way. Rigid walls (0) give the law of the bare oil, field for field.
+    """
+    c_w = 1.0e-9  # 1/Pa: walls as soft as a 1 GPa oil
+    base = load_preset('pmn_pt_hardware').with_overrides(air_fraction=alpha)
+    rigid, walled = (oil_law(base.with_overrides(wall_compliance=c)) for c in (0.0, c_w))
+    if alpha == 0.0:
+        assert rigid == PadeOil(base.bulk_modulus, base.bias_pressure)
+        assert walled.modulus(1e6) == pytest.approx(1 / (1 / base.bulk_modulus + c_w),
+                                                    rel=1e-15)
+        return
+    assert rigid == AeratedOil(base.bulk_modulus, alpha, base.bias_pressure,
+                               base.pressure_rating)
+    P = np.linspace(0.6895e6, RATING, 30)
+    merritt = 1.0 / (1.0 / model_md_beta_eff(P, alpha, base.bulk_modulus) + c_w)
+    linear_term = (RATING - P_ATM) * (1.0 / base.bulk_modulus + c_w)
+    np.testing.assert_allclose(walled.modulus(P), merritt, rtol=linear_term / (1 - linear_term))
+    # The walls' give does not fall with pressure, as the air's does: beta moves less.
+    lo, hi = 0.6895e6, 2.0685e6  # 100 and 300 psi
+    assert (walled.modulus(hi) / walled.modulus(lo)
+            < rigid.modulus(hi) / rigid.modulus(lo))
+
+
 def test_a_floor_below_absolute_vacuum_is_refused_with_air():
     p = load_preset('pmn_pt')  # its floor is in the reference sets' datum, below -1 atm
     with pytest.raises(ValueError, match=r'cavitation_pressure = .*above -101325 Pa'):

@@ -22,6 +22,10 @@ rho0 is the density at the bias pressure. Two laws, chosen by ``air_fraction``:
   a content short of its volume expands the air (the soft floor of §7.3), and the
   cavitation floor P_cav holds below that as in the reference model.
 
+Compliant walls (``wall_compliance`` c_w > 0) add their give to the oil's, in series
+(:func:`in_series_with_walls`): pressure-independent, where the air's compliance falls
+as 1/p^2, so they weaken how far the bias moves beta_eff.
+
 Each law gives the functions the RK4 reference and the analyses use (vectorised), and the
 text the real-time kernel is generated from (the same formulae, the constants folded):
 ``content_text``, ``pressure_lines``, ``acting_lines`` and ``density_series``, so the
@@ -33,7 +37,7 @@ import functools
 
 import numpy as np
 
-__all__ = ['P_ATM', 'PadeOil', 'AeratedOil', 'oil_law']
+__all__ = ['P_ATM', 'PadeOil', 'AeratedOil', 'in_series_with_walls', 'oil_law']
 
 P_ATM = 101325.0  # Pa, the atmosphere the air fraction is given at
 
@@ -235,13 +239,31 @@ class AeratedOil:
         return (self._k + self._c / (p * p)) / v_b, self._c / (p ** 3) / v_b
 
 
+def in_series_with_walls(beta, wall_compliance):
+    """
+    Return the modulus [Pa] of oil of modulus ``beta`` in walls of ``wall_compliance`` [1/Pa].
+
+    Merritt's effective bulk modulus, 1/beta_e = 1/beta + c_w: a volume whose walls give
+    dV/V = c_w dP holds, per unit of pressure, c_w more oil than rigid walls would. It is
+    folded into the liquid's term (the Pade law's beta, the aerated law's beta_l): the
+    walls then scale with the liquid's share of the volume, (1 - alpha)(1 - ...), which
+    differs from 1 only where the air rules the compliance anyway, and the closed-form
+    root stays. ``wall_compliance`` 0 returns ``beta`` itself, so rigid walls are the
+    reference arithmetic.
+    """
+    if wall_compliance == 0.0:
+        return beta
+    return 1.0 / (1.0 / beta + wall_compliance)
+
+
 def oil_law(params):
     """Return the content law of parameter set ``params`` (module text)."""
+    beta = in_series_with_walls(params.bulk_modulus, params.wall_compliance)
     if params.air_fraction == 0.0:
-        return PadeOil(params.bulk_modulus, params.bias_pressure)
+        return PadeOil(beta, params.bias_pressure)
     if params.cavitation_pressure <= -P_ATM:
         raise ValueError(f'cavitation_pressure = {params.cavitation_pressure:g} Pa: with '
                          f'air_fraction > 0 pressures are gauge against {P_ATM:g} Pa, so the '
                          f'floor must lie above {-P_ATM:g} Pa (absolute vacuum)')
-    return AeratedOil(params.bulk_modulus, params.air_fraction, params.bias_pressure,
+    return AeratedOil(beta, params.air_fraction, params.bias_pressure,
                       max(params.pressure_rating, params.bias_pressure))

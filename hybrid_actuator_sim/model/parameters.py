@@ -140,6 +140,12 @@ class ActuatorParameters:
                              'atmosphere (MODEL.md §7.3): 0 is the reference model, constant '
                              'beta; above 0, beta_eff follows the local pressure and P_b is '
                              'the real gauge bias', low_open=False, high=0.5)
+    wall_compliance: float = _p(
+        0.0, '1/Pa', 'c_w', "volume compliance of the oil's walls, per unit volume: the pump "
+        "body's internal parts, O-rings and lines (beyond MODEL.md §7.3's list; docs/HARDWARE.md, "
+        '"The walls\' compliance"). It acts in series with the oil, 1/beta = 1/beta_oil + c_w '
+        "(Merritt's effective bulk modulus), pressure-independent where the air is not; "
+        '0: rigid walls', low_open=False, high=1e-8)
     bias_pressure: float = _p(0.0, 'Pa', 'P_b', 'bias (pre-charge) pressure, gauge: the rest '
                               'pressure of every volume and the accumulator',
                               low_open=False, high=20e6)
