@@ -64,6 +64,10 @@ CANDIDATES = [
     ('pressed seal, mu 0.3', {'seal_friction_coefficient': 0.3}, Faults()),
     ('pressed seal, mu 0.5', {'seal_friction_coefficient': 0.5}, Faults()),
     ('pressed seal, mu 0.7', {'seal_friction_coefficient': 0.7}, Faults()),
+    # What the fit of 2026-12-25 added, taken out again (docs/HARDWARE.md, "The walls'
+    # compliance"): rigid walls with the air that keeps beta_eff at 300 psi, and no leak.
+    ('rigid walls, air 5.9 %', {'wall_compliance': 0.0, 'air_fraction': 0.0594}, Faults()),
+    ('no leak past the piston', {'piston_bypass_diameter': 0.0}, Faults()),
 ]
 
 

@@ -15,7 +15,7 @@
       step: 0.0               # s; 0: the preset's real-time step (6.25 us here)
       # A host too slow for 6.25 us (the plant's load past 0.9 of a tick): the plant keeps
       # real time at 8 us, 20 % cheaper, instead of dropping ticks, and /diagnostics warns
-      # while it does. Velocity within 0.9 % of RK4, chamber peaks within 1.2 % (README,
+      # while it does. Velocity within 2.2 % of RK4, chamber peaks within 1.5 % (README,
       # "Known gaps").
       overload_step: 8.0e-06  # s; 0: none, drop ticks instead
       lumps: realtime         # 'realtime' (what the step affords) or 'preset'

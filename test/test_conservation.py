@@ -205,7 +205,8 @@ def test_the_far_stop_settles_below_the_sealed_chamber_pressure():
     assert abs(sim.outputs().P_acc) < 0.05e6
 
 
-@pytest.mark.parametrize('preset', ['terfenol_51mm_hardware', 'terfenol_102mm_hardware'])
+@pytest.mark.parametrize('preset', ['terfenol_51mm_hardware', 'terfenol_102mm_hardware',
+                                    'pmn_pt_hardware'])
 def test_a_bypass_on_the_far_stop_holds_the_converged_pressure(preset):
     """
     On the far stop a bypass passes the pump's net flow on through a 2.5 mm lump.
@@ -218,7 +219,7 @@ def test_a_bypass_on_the_far_stop_holds_the_converged_pressure(preset):
     step, and P_h stood 8 % (51 mm) and 17 % (102 mm) above what the method holds at
     1 us (0.93 against 0.80 MPa on the 102 mm set). Solved with them, the real-time
     step holds the converged pressure within 1 %, and the first lump sits at the
-    accumulator's pressure.
+    accumulator's pressure; so too with pmn_pt_hardware's smaller bypass (0.55 mm).
     """
     params = load_preset(preset)
     real_time = stop_equilibrium(params, 'far', duration_s=0.2)
@@ -248,7 +249,8 @@ def test_a_trapped_driving_side_holds_any_pressure_above_the_chamber_peak():
     """
     With the discharge reed shut, a parked pump's held pressure is what its approach left.
 
-    pmn_pt_hardware has no bypass past the piston. On the far stop at 500 Hz, full drive,
+    pmn_pt_hardware, its leak past the piston closed (a leak passes the pump's flow on, as
+    in the bypass test above). On the far stop at 500 Hz, full drive,
     start the driving side and the discharge lines at k P_sealed (k = 1.05, 1.10), above
     any pressure the chamber reaches (it peaks 2 % below the sealed pressure). The reed's
     command (P_ch - P_port1) / P_open is then negative all cycle, so the reed stays shut,
@@ -258,7 +260,7 @@ def test_a_trapped_driving_side_holds_any_pressure_above_the_chamber_peak():
     pressure at or just above the chamber's peak (the lowest balance, the pump's own),
     below the bound. docs/CONSERVATION.md, "A trapped balance".
     """
-    params = load_preset('pmn_pt_hardware')
+    params = load_preset('pmn_pt_hardware', piston_bypass_diameter=0.0)
     d = RunSpec.of(params, 'staggered').derived  # the real-time lumps stop_balance runs
     lay = d.layout
     sealed = sealed_chamber_pressure(d, 500.0, 1.0, d.P_b)

@@ -19,29 +19,22 @@ from hybrid_actuator_sim.model import load_preset
 from hybrid_actuator_sim.model.derived import derive
 from hybrid_actuator_sim.model.parameters import INPUT_FIELDS, amplifier_overrides
 
-_RATIO = ('the 300 V peak: the model delivers 0.97 of the ideal displacement flow at 300 V, '
-          '600 Hz, where the prototype delivered 0.87 (and 0.63 against 0.72 at 400 V, '
-          '800 Hz); its peak ratio is 0.84 against 0.68, and no candidate mechanism brings '
-          'it below 0.82 without losing another anchor (benchmarks/hardware_mechanisms.py)')
-_FLAT = ('the PMN-PT curves are flat, within 3 % over 600-800 Hz (400 V) and 550-750 Hz '
-         '(300 V), with their maxima near 690 and 660 Hz: the model does not move the peak '
-         'with the voltage as the table does (the text says it "remains almost unchanged")')
+_FLAT = ('the PMN-PT curves are flat, within 3.5 % over 550-800 Hz (400 V) and 3 % over '
+         '550-750 Hz (300 V), with their maxima near 645 and 630 Hz: the model does not move '
+         'the peak with the voltage as the table does (the text says it "remains almost '
+         'unchanged")')
 _BROAD = ('the curve is broad and its maximum sits where the joint fit left it, not where '
           'the one measured condition puts it: the fit places the velocities')
-_STALL = ('the model holds about twice the stall force the prototype did (122 against '
-          '62.7 N). A seal pressed by the pressure across it (mu 0.29) takes it from 185 N; a '
-          'leak past the piston lowers it too (1.2 mm: 59 N) but costs 17 points of the 400 V '
-          'peak, and a refit with the bypass free ends at 0.65 mm and still +65 %: the second '
-          'prototype was built with improved seals (benchmarks/hardware_mechanisms.py)')
+_STALL = ('the model holds about twice the stall force the prototype did (124 against '
+          '62.7 N). The set has a seal pressed by the pressure across it (mu 0.22) and a '
+          'fitted leak past the piston (0.55 mm); a larger leak lowers the stall but costs the '
+          '400 V peak, and the fit with both free ends here: the second prototype was built '
+          'with improved seals (docs/HARDWARE.md, "The walls\' compliance")')
 #: (preset, condition, quantity) -> why the one description misses it (README, "Hardware
 #: presets": the mechanisms tried and what each did to the residuals).
 KNOWN_MISSES = {
-    ('pmn_pt_hardware', '300 V, 300 psi', 'velocity'): _RATIO,
     ('pmn_pt_hardware', '400 V, 300 psi', 'frequency_hz'): _FLAT,
     ('pmn_pt_hardware', '400 V, 200 psi, 0.54 kg fixture', 'force'): _STALL,
-    ('pmn_pt_hardware', '400 V, 100 psi', 'trend_hz'): (
-        'the trend has the right direction (the 100 psi peak is below the 300 psi one) but '
-        'sits at 363 Hz, 137 Hz below the measured 500-600 Hz'),
     ('terfenol_51mm_hardware', 'LVC623, 100 psi', 'frequency_hz'): (
         'the LVC623 curve peaks near 460 Hz, 130 Hz above the measured 325 Hz, and the '
         'LVC5050 one near 470 Hz: MODEL.md\'s two no-load input models of this rod differ by '

@@ -1,13 +1,17 @@
 # Written by hybrid-actuator-calibrate (see provenance); SI units.
+# 2026-12-25: refitted with the walls' compliance and a leak past the piston (provenance,
+# "refit"; docs/HARDWARE.md, "The walls' compliance"): wall_compliance set to 1.0e-9 1/Pa by
+# the 100 psi trend (the air matched at 300 psi, 5.5 -> 1.26 %), the six flow and seal
+# parameters refitted beside it (60 evaluations), then again with piston_bypass_diameter
+# free (80 evaluations, below); all eight free did not move it (69 evaluations).
 name: pmn_pt_hardware
 description: >-
   One hardware description of the PMN-32%PT pump (second prototype): its measured free strain
-  (1475 ppm at 400 V), 2.54 mm chamber and the oil datasheet modulus, with entrained air and
-  the bias pressure as a working input (MODEL.md §7.3) and a piston seal pressed by the
-  pressure across it, fitted jointly to the 300 V and 400 V peaks at 300 psi, the 200 psi
-  fixture point and the load line's 3.2 kg point (README, "Hardware presets"). Written back
-  by a one-evaluation run from a fit that started at seal_friction_coefficient 0.4 (66
-  evaluations).
+  (1475 ppm at 400 V), 2.54 mm chamber and the oil datasheet modulus, with entrained air, the
+  walls' compliance in series with the oil and the bias pressure as a working input (MODEL.md
+  §7.3), a piston seal pressed by the pressure across it and a leak past the piston, fitted
+  jointly to the 300 V and 400 V peaks at 300 psi, the 200 psi fixture point and the load
+  line's 3.2 kg point (README, "Hardware presets"); the walls set by the 100 psi trend.
 source: fitted from pmn_pt (MODEL.md §4 "PMN-32%PT pump (second prototype) - the validated reference
   set")
 base: pmn_pt
@@ -104,6 +108,92 @@ provenance:
   - 'the budget of 1 evaluations ran out before the fit converged: the best point it saw is kept
     (raise --max-evaluations)'
   - 'the residual did not improve: the chosen parameters do not move the model towards the data'
+  refit:
+    data: config/calibration/pmn_pt_hardware.csv
+    date: '2026-12-25'
+    set:
+      wall_compliance: 1.0e-09
+      piston_bypass_diameter: 0.0005
+    step_s: 6.25e-06
+    fitted:
+      seal_friction_coefficient:
+        start: 0.16378471411332002
+        value: 0.22189282704483365
+        bounds:
+        - 0.02
+        - 0.85
+      air_fraction:
+        start: 0.01619030107052581
+        value: 0.016069621249640766
+        bounds:
+        - 0.001
+        - 0.2
+      reed_damping:
+        start: 1.31623178571904
+        value: 1.0281729939166517
+        bounds:
+        - 0.3
+        - 4.0
+      reed_thickness:
+        start: 0.000514784353022418
+        value: 0.0005611563805516165
+        bounds:
+        - 6.0e-05
+        - 0.001
+      port_diameter:
+        start: 0.00458412119054132
+        value: 0.00475861412770519
+        bounds:
+        - 0.0015
+        - 0.008
+      discharge_loss:
+        start: 170.468639452397
+        value: 160.14995886078094
+        bounds:
+        - 5.0
+        - 400.0
+      piston_bypass_diameter:
+        start: 0.0005
+        value: 0.0005511907112317315
+        bounds:
+        - 0.0001
+        - 0.0015
+    rms_residual_start: 0.03238867727558094
+    rms_residual_final: 0.028874470750678716
+    points:
+    - frequency_hz: 800.0
+      amplitude: 1.0
+      load_kg: 0.0
+      force_n: 0.0
+      bias_pressure_pa: 2068500.0
+      measured_m_s: 0.3302
+      simulated_m_s: 0.29206498587862434
+      residual: -0.1154906545165828
+    - frequency_hz: 600.0
+      amplitude: 0.75
+      load_kg: 0.0
+      force_n: 0.0
+      bias_pressure_pa: 2068500.0
+      measured_m_s: 0.2235
+      simulated_m_s: 0.24222743324297102
+      residual: 0.08379164761955704
+    - frequency_hz: 600.0
+      amplitude: 1.0
+      load_kg: 0.54
+      force_n: 0.0
+      bias_pressure_pa: 1379000.0
+      measured_m_s: 0.185
+      simulated_m_s: 0.1909249122757282
+      residual: 0.032026552841774025
+    - frequency_hz: 600.0
+      amplitude: 1.0
+      load_kg: 3.2
+      force_n: 0.0
+      bias_pressure_pa: 1379000.0
+      measured_m_s: 0.101
+      simulated_m_s: 0.13650762662564542
+      residual: 0.3515606596598555
+    warnings: []
 parameters:
   stick_model: hold              # a stuck shaft stays put (README, "A stuck shaft is held")
   free_strain: 0.001475
@@ -116,9 +206,11 @@ parameters:
   lumps_return: 2                # the anchors
   bulk_modulus: 1793000000.0
   cavitation_pressure: -98325.0
-  seal_friction_coefficient: 0.28662749793460307
-  air_fraction: 0.05523085364360006
-  reed_damping: 1.7890932777956852
-  reed_thickness: 0.0003377515207194996
-  port_diameter: 0.004702791016555211
-  discharge_loss: 241.52875504421363
+  seal_friction_coefficient: 0.22189282704483365
+  wall_compliance: 1.0e-09        # the walls in series with the oil (docs/HARDWARE.md)
+  air_fraction: 0.016069621249640766
+  reed_damping: 1.0281729939166517
+  reed_thickness: 0.0005611563805516165
+  port_diameter: 0.00475861412770519
+  discharge_loss: 160.14995886078094
+  piston_bypass_diameter: 0.0005511907112317315
