@@ -90,6 +90,10 @@ TERFENOL_CANDIDATES = [
                                               air_fraction=0.02), Faults()),
     ('0.15 mm reed, zeta 0.6, air 2 %', {'reed_thickness': 1.5e-4, 'reed_damping': 0.6,
                                          'air_fraction': 0.02}, Faults()),
+    # The air alone (docs/HARDWARE.md, "The 51 mm set's air"): only the bias separates the
+    # two amplifiers' peaks, and the air sets how far it moves beta_eff between them.
+    *((f'air {100 * a:g} %', {'air_fraction': a}, Faults())
+      for a in (0.022, 0.04, 0.07, 0.095, 0.115, 0.14)),
 ]
 
 

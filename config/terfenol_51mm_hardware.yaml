@@ -18,7 +18,8 @@
       # A host too slow for 6.25 us (the plant's load past 0.9 of a tick): the plant keeps
       # real time at this coarser step, 30 % cheaper, instead of dropping ticks, and
       # /diagnostics warns while it does. 1/120 ms: whole steps per tick and per trace row.
-      # Velocity within 1.5 % of RK4, chamber peaks less accurate (README, "Known gaps").
+      # Velocity within 1 % of RK4 below 1000 Hz, chamber peaks less accurate (README,
+      # "Known gaps").
       overload_step: 8.333333333333333e-06  # s; 0: none, drop ticks instead
       lumps: realtime         # 'realtime' (what the step affords) or 'preset'
     trace:

@@ -35,11 +35,6 @@ _STALL = ('the model holds about twice the stall force the prototype did (124 ag
 KNOWN_MISSES = {
     ('pmn_pt_hardware', '400 V, 300 psi', 'frequency_hz'): _FLAT,
     ('pmn_pt_hardware', '400 V, 200 psi, 0.54 kg fixture', 'force'): _STALL,
-    ('terfenol_51mm_hardware', 'LVC623, 100 psi', 'frequency_hz'): (
-        'the LVC623 curve peaks near 460 Hz, 130 Hz above the measured 325 Hz, and the '
-        'LVC5050 one near 470 Hz: MODEL.md\'s two no-load input models of this rod differ by '
-        '1 % in omega_n, so only the bias (100 and 200 psi) separates the two peaks, and the '
-        'model moves them 13 Hz apart where the tests moved them 175 Hz (docs/HARDWARE.md)'),
     ('terfenol_102mm_hardware', 'LVC5050, 200 psi', 'frequency_hz'): _BROAD,
 }
 

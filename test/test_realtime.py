@@ -126,14 +126,15 @@ def test_a_bypass_does_not_slow_the_last_millimetres_to_the_far_stop():
     Near the far stop the bypass is solved with the short driven-side lumps.
 
     Started 4 mm short of the far stop at 800 Hz, the 51 mm set's shaft lands after
-    72.2 ms with the method at 1 us. Its two last lumps are then under 11.8 mm long, the
-    implicit pass's range at 6.25 us. With the leak taken after that pass, each step it
-    raised the first lump by h beta q / V, the lumps worked against that top, and the
-    pressure the shaft pushed against stood high: with the set's earlier lumps (1/4/1/2)
-    the shaft took 74.9 ms at 5 us against 49.4 ms (+52 %), and P_h peaked at 1.33
-    against 1.18 MPa. Solved with the lumps, the real-time step lands within 5 % and peaks
-    within 2 % (now 72.7 ms and 1.157 against 1.176 MPa, with the set's refit of
-    2026-12-25; 50.8 against 49.5 ms before it).
+    176.5 ms with the method at 1 us (72.2 ms before its air went 2.2 -> 10.5 %). Its two
+    last lumps are then under 11.8 mm long, the implicit pass's range at 6.25 us. With
+    the leak taken after that pass, each step it raised the first lump by h beta q / V,
+    the lumps worked against that top, and the pressure the shaft pushed against stood
+    high: with the set's earlier lumps (1/4/1/2) the shaft took 74.9 ms at 5 us against
+    49.4 ms (+52 %), and P_h peaked at 1.33 against 1.18 MPa. Solved with the lumps, the
+    real-time step lands within 5 % and peaks within 2 % (now 176.45 against 176.49 ms and
+    0.900 against 0.908 MPa; with 2.2 % air 72.7 ms and 1.157 against 1.176 MPa, and 50.8
+    against 49.5 ms before the set's refit).
     """
     params = load_preset('terfenol_51mm_hardware')
     arrivals, peaks = [], []
@@ -144,7 +145,7 @@ def test_a_bypass_does_not_slow_the_last_millimetres_to_the_far_stop():
         y0 = run.integrator(Commands.make(800.0, 1.0)).y
         y0[0, lay.x_L] = far - 4e-3
         integ = run.integrator(Commands.make(800.0, 1.0), y0=y0)
-        t, y = integ.advance(0.08, record_every=int(round(1e-5 / step)))
+        t, y = integ.advance(0.2, record_every=int(round(1e-5 / step)))
         landed = y[:, 0, lay.x_L] >= far - 1e-9
         assert landed.any()
         arrivals.append(t[np.argmax(landed)])

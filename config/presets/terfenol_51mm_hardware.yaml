@@ -12,6 +12,10 @@
 # (port, discharge loss, reed damping and thickness, air; provenance, "refit"), then the
 # discharge loss, reed damping and air set by hand beside a 1.30 mm bypass for the 89 N stall
 # (docs/HARDWARE.md, "The 51 mm set's curve shape"): its curves peak once and fall past it.
+# 2026-12-25, last: air_fraction 0.022 -> 0.105 by hand, the middle of the window (0.095 to
+# 0.11) where both amplifiers' peak frequencies are in place: only the bias separates the
+# LVC623 (100 psi) and LVC5050 (200 psi) peaks, and more air moves beta_eff further between
+# them (docs/HARDWARE.md, "The 51 mm set's air").
 name: terfenol_51mm_hardware
 description: >-
   One hardware description of the Terfenol-D pump (first prototype), 51 mm rod, with its
@@ -164,7 +168,7 @@ parameters:
   lumps_tube: 3                  # keeps stable (README, "Hardware presets"); an RK4
   lumps_exit: 1                  # reference of the set is then the model that meets
   lumps_return: 2                # the anchors
-  air_fraction: 0.022            # refit 0.0179, then by hand
+  air_fraction: 0.105            # refit 0.0179, then by hand (0.022, then 0.105)
   reed_damping: 1.5              # refit 1.73, then by hand
   reed_thickness: 0.00031646     # refit
   port_diameter: 0.0025807       # refit
