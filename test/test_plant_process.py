@@ -419,10 +419,18 @@ def test_a_plant_crash_is_an_error_and_a_nonzero_exit(probe, tmp_path):
     assert 'plant process exited unexpectedly (exit code -9)' in status.message
 
 
-def _coarse_window(probe):
-    """Return the first /diagnostics window past 500 overload ticks with no drop, or None."""
+def _coarse_window(probe, rating_pa=load_preset('terfenol_51mm_hardware').pressure_rating):
+    """
+    Return the first /diagnostics window past 500 overload ticks, or None.
+
+    One with no tick dropped and no pressure above the rating in it: either WARN comes
+    first, and at 600 Hz the set's chamber can pass the rating in a transient (7.3 MPa
+    against 6.89 seen; RK4's start from rest peaks at 7.2 MPa, with its 10.5 % air).
+    """
     return next(((v, status) for v, status in _diagnostics(probe)
-                 if int(v.get('overload_ticks', 0)) > 500 and v['dropped_ticks_window'] == '0'),
+                 if int(v.get('overload_ticks', 0)) > 500 and v['dropped_ticks_window'] == '0'
+                 and all(float(value) <= rating_pa for key, value in v.items()
+                         if key.startswith('peak_') and key.endswith('_pa'))),
                 None)
 
 
