@@ -419,7 +419,14 @@ def test_a_plant_crash_is_an_error_and_a_nonzero_exit(probe, tmp_path):
     assert 'plant process exited unexpectedly (exit code -9)' in status.message
 
 
-def _coarse_window(probe, rating_pa=load_preset('terfenol_51mm_hardware').pressure_rating):
+def _below_rating(values):
+    """Return whether a /diagnostics window's pressure peaks stay at its reported rating."""
+    rating = float(values['pressure_rating_pa'])
+    return all(float(value) <= rating for key, value in values.items()
+               if key.startswith('peak_') and key.endswith('_pa'))
+
+
+def _coarse_window(probe):
     """
     Return the first /diagnostics window past 500 overload ticks, or None.
 
@@ -429,8 +436,7 @@ def _coarse_window(probe, rating_pa=load_preset('terfenol_51mm_hardware').pressu
     """
     return next(((v, status) for v, status in _diagnostics(probe)
                  if int(v.get('overload_ticks', 0)) > 500 and v['dropped_ticks_window'] == '0'
-                 and all(float(value) <= rating_pa for key, value in v.items()
-                         if key.startswith('peak_') and key.endswith('_pa'))),
+                 and _below_rating(v)),
                 None)
 
 
