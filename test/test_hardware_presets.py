@@ -22,14 +22,16 @@ from hybrid_actuator_sim.model.parameters import INPUT_FIELDS, amplifier_overrid
 _FLAT = ('the PMN-PT curves are flat, within 3.5 % over 550-800 Hz (400 V) and 3 % over '
          '550-750 Hz (300 V), with their maxima near 645 and 630 Hz: the model does not move '
          'the peak with the voltage as the table does (the text says it "remains almost '
-         'unchanged")')
+         'unchanged"; its summary has the peak "close to 700 Hz", line 8483)')
 _BROAD = ('the curve is broad and its maximum sits where the joint fit left it, not where '
           'the one measured condition puts it: the fit places the velocities')
 _STALL = ('the model holds about twice the stall force the prototype did (124 against '
           '62.7 N). The set has a seal pressed by the pressure across it (mu 0.22) and a '
           'fitted leak past the piston (0.55 mm); a larger leak lowers the stall but costs the '
           '400 V peak, and the fit with both free ends here: the second prototype was built '
-          'with improved seals (docs/HARDWARE.md, "The walls\' compliance")')
+          'with improved seals (docs/HARDWARE.md, "The walls\' compliance"). Its 8.0 W '
+          '(P = F v / 4) on the fixture\'s line would need 158 N: the published figures '
+          'do not lie on one line')
 #: (preset, condition, quantity) -> why the one description misses it (README, "Hardware
 #: presets": the mechanisms tried and what each did to the residuals).
 KNOWN_MISSES = {
