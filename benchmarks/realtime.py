@@ -10,7 +10,8 @@ preset's own lumps: over the run, which from rest is mostly the first strokes' s
 over its last half, the steady cycle's (``steady_peak_chamber_pressure_pa`` of the sweep).
 With entrained air
 (MODEL.md §7.3: the hardware presets) the oil is up to 5x stiffer at pressure, and RK4 at
-1 us diverges on the short lumps: the reference runs at 0.5 us there (``rk4_step_s``).
+1 us diverges on the short lumps: the reference runs at 0.5 us there (``rk4_step_s``), and
+at half that where 0.5 us diverges too (``_rk4_figures``; the step that ran is printed).
 
 The RK4 reference is slow (about 10 minutes for all presets, as a batch per preset); it is
 cached in ``benchmarks/rk4_reference.json`` under a key that hashes the parameter set, the
@@ -93,17 +94,36 @@ def reference(presets, refresh):
         if key in cached:
             results[name] = cached[key]['figures']
             continue
-        params = load_preset(name)
-        print(f'computing RK4 {1e6 * rk4_step_s(params):g} us reference for {name} '
-              f'(key {key}) ...', file=sys.stderr)
-        rows = run_sweep(params, FREQUENCIES, cycles=CYCLES, method='rk4',
-                         step_s=rk4_step_s(params), preset=name)
-        results[name] = {str(r['frequency_hz']): [r['mean_velocity_m_s'],
-                                                  r['peak_chamber_pressure_pa'],
-                                                  r['steady_peak_chamber_pressure_pa']]
-                         for r in rows}
+        results[name] = _rk4_figures(name, load_preset(name), key)
         _store(key, name, results[name])
     return results
+
+
+def _rk4_figures(name, params, key):
+    """
+    Return a preset's RK4 figures at rk4_step_s, or at half of it where that diverged.
+
+    Explicit RK4 has the stiff K_v/r loss of a reed that reopens with flow in it (MODEL.md
+    §5): pmn_pt_hardware's Table 4.2 set (K_v,out 284) diverges at 0.5 us after 12 cycles
+    at 400 Hz and not at 0.25 us. A diverged reference would compare nothing, so the step
+    is halved (at most twice) and the step that ran is stored with the figures.
+    """
+    step_s = rk4_step_s(params)
+    for _ in range(3):
+        print(f'computing RK4 {1e6 * step_s:g} us reference for {name} (key {key}) ...',
+              file=sys.stderr)
+        with np.errstate(all='ignore'):
+            rows = run_sweep(params, FREQUENCIES, cycles=CYCLES, method='rk4', step_s=step_s,
+                             preset=name)
+        figures = {str(r['frequency_hz']): [r['mean_velocity_m_s'],
+                                            r['peak_chamber_pressure_pa'],
+                                            r['steady_peak_chamber_pressure_pa']]
+                   for r in rows}
+        if np.all(np.isfinite(list(figures.values()))):
+            figures['rk4_step_s'] = step_s
+            return figures
+        step_s *= 0.5
+    raise RuntimeError(f'{name}: RK4 diverges down to {2e6 * step_s:g} us')
 
 
 def _store(key, name, figures):
@@ -184,6 +204,10 @@ def main(argv=None):
         run = RunSpec.of(params, 'staggered', args.step, lumps)
         step = run.step_s
         lump_text = '/'.join(str(v) for v in run.derived.layout.lumps)
+        ref_step = ref[name].get('rk4_step_s', rk4_step_s(params))
+        if ref_step != rk4_step_s(params):
+            print(f'{name}: its RK4 reference ran at {1e6 * ref_step:g} us '
+                  f'({1e6 * rk4_step_s(params):g} us diverged)')
         for f in FREQUENCIES:
             v_ref, p_ref, ps_ref = ref[name][str(f)]
             v, p, ps, rtf = fast_run(run, f)
