@@ -1,8 +1,9 @@
 """
 What each candidate mechanism does to the PMN-PT hardware description's residuals.
 
-The one description (``pmn_pt_hardware``) misses the 300 V / 400 V ratio and the blocked
-force (README, "Hardware presets"). MODEL.md §7.3 lists candidates: an amplifier current
+The one description (``pmn_pt_hardware``) misses the 300 V / 400 V ratio, and missed the
+blocked force until it took the dissertation's Table 4.2 (README, "Hardware presets"; the
+last row takes MODEL.md §4's values back). MODEL.md §7.3 lists candidates: an amplifier current
 limit, preload, seat leakage; a seal whose friction grows with the pressure across it
 (``seal_friction_coefficient``). Each is applied on top of the fitted set, one at a time, and
 the four anchors the fit uses are re-run at their measured frequency (no refit):
@@ -34,7 +35,7 @@ from hybrid_actuator_sim.analysis.hardware import ANCHORS as HARDWARE_ANCHORS, a
 from hybrid_actuator_sim.analysis.metrics import blocked_force
 from hybrid_actuator_sim.model import load_preset
 from hybrid_actuator_sim.model.faults import Faults
-from hybrid_actuator_sim.model.parameters import PSI
+from hybrid_actuator_sim.model.parameters import LBF, PSI
 
 #: (frequency [Hz], amplitude, bias [Pa], hung mass [kg], measured [m/s])
 ANCHORS = [(800.0, 1.0, 300 * PSI, 0.0, 0.3302), (600.0, 0.75, 300 * PSI, 0.0, 0.2235),
@@ -68,6 +69,10 @@ CANDIDATES = [
     # compliance"): rigid walls with the air that keeps beta_eff at 300 psi, and no leak.
     ('rigid walls, air 5.9 %', {'wall_compliance': 0.0, 'air_fraction': 0.0594}, Faults()),
     ('no leak past the piston', {'piston_bypass_diameter': 0.0}, Faults()),
+    # What Table 4.2 changed (docs/HARDWARE.md, "The published table"), back to MODEL.md §4.
+    ('MODEL.md §4 friction, stack, piston',
+     {'static_friction': 3 * LBF, 'dynamic_friction': LBF, 'active_modulus': 15e9,
+      'piston_mass': 0.1044, 'preload_stiffness': 1.6e6}, Faults()),
 ]
 
 

@@ -258,7 +258,9 @@ def test_a_trapped_driving_side_holds_any_pressure_above_the_chamber_peak():
     content, and so P_h, stay as they started, to round-off. Each start is a balance. From
     rest the pump fills the driving side until the reed stops opening: there it holds a
     pressure at or just above the chamber's peak (the lowest balance, the pump's own),
-    below the bound. docs/CONSERVATION.md, "A trapped balance".
+    near the bound. The discharge line's momentum at the reed's last openings may carry
+    it past the quasi-static bound by a few per cent (1.6-1.7 % on this set at 6.25, 2
+    and 1 us alike: the model's, not the step's). docs/CONSERVATION.md, "A trapped balance".
     """
     params = load_preset('pmn_pt_hardware', piston_bypass_diameter=0.0)
     d = RunSpec.of(params, 'staggered').derived  # the real-time lumps stop_balance runs
@@ -276,7 +278,7 @@ def test_a_trapped_driving_side_holds_any_pressure_above_the_chamber_peak():
         assert held.chamber_peak_pa < sealed
     from_rest = stop_balance(params, 'far', duration_s=0.2, frequency_hz=500.0)
     assert from_rest.trapped
-    assert from_rest.chamber_peak_pa <= from_rest.pressure_pa * (1.0 + 1e-3) < sealed
+    assert from_rest.chamber_peak_pa <= from_rest.pressure_pa * (1.0 + 1e-3) < 1.03 * sealed
 
 
 def test_a_landing_traps_the_oil_it_rams_into_the_pump_side():

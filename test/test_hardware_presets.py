@@ -19,24 +19,16 @@ from hybrid_actuator_sim.model import load_preset
 from hybrid_actuator_sim.model.derived import derive
 from hybrid_actuator_sim.model.parameters import INPUT_FIELDS, amplifier_overrides
 
-_FLAT = ('the PMN-PT curves are flat, within 3.5 % over 550-800 Hz (400 V) and 3 % over '
-         '550-750 Hz (300 V), with their maxima near 645 and 630 Hz: the model does not move '
+_FLAT = ('the PMN-PT curves are flat, within 4 % over 550-750 Hz (400 V) and 2 % over '
+         '550-700 Hz (300 V), with their maxima near 570 and 610 Hz: the model does not move '
          'the peak with the voltage as the table does (the text says it "remains almost '
          'unchanged"; its summary has the peak "close to 700 Hz", line 8483)')
 _BROAD = ('the curve is broad and its maximum sits where the joint fit left it, not where '
           'the one measured condition puts it: the fit places the velocities')
-_STALL = ('the model holds about twice the stall force the prototype did (124 against '
-          '62.7 N). The set has a seal pressed by the pressure across it (mu 0.22) and a '
-          'fitted leak past the piston (0.55 mm); a larger leak lowers the stall but costs the '
-          '400 V peak, and the fit with both free ends here: the second prototype was built '
-          'with improved seals (docs/HARDWARE.md, "The walls\' compliance"). Its 8.0 W '
-          '(P = F v / 4) on the fixture\'s line would need 158 N: the published figures '
-          'do not lie on one line')
 #: (preset, condition, quantity) -> why the one description misses it (README, "Hardware
 #: presets": the mechanisms tried and what each did to the residuals).
 KNOWN_MISSES = {
     ('pmn_pt_hardware', '400 V, 300 psi', 'frequency_hz'): _FLAT,
-    ('pmn_pt_hardware', '400 V, 200 psi, 0.54 kg fixture', 'force'): _STALL,
     ('terfenol_102mm_hardware', 'LVC5050, 200 psi', 'frequency_hz'): _BROAD,
 }
 
@@ -74,13 +66,17 @@ def test_a_hardware_preset_keeps_the_measured_values(preset):
 
     The liquid's bulk modulus is the oil's datasheet value without air (1.793 GPa, MODEL.md
     §6), the free strain the stack's or rod's measured one, the PMN-PT chamber its measured
-    2.54 mm; the bias is a working input, so the floor is the vapour pressure, in gauge.
+    2.54 mm, its static friction the 22.3 N its hung weights measured and the rest of the
+    dissertation's Table 4.2 as published (F_d 17.8 N, E_a 12 GPa, m_p 0.075 kg, K_s
+    0.18 MN/m); the bias is a working input, so the floor is the vapour pressure, in gauge.
     """
     p = load_preset(preset)
     assert p.bulk_modulus == 1.793e9 and p.air_fraction > 0.0
     assert p.cavitation_pressure == pytest.approx(3e3 - 101325.0)
     if preset.startswith('pmn_pt'):
         assert p.free_strain == 1475e-6 and p.chamber_length == 2.54e-3
+        assert (p.static_friction, p.dynamic_friction, p.active_modulus, p.piston_mass,
+                p.preload_stiffness) == (22.3, 17.8, 12e9, 0.075, 0.18e6)
     else:
         assert p.free_strain == 1600e-6
 

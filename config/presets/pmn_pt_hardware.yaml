@@ -4,14 +4,19 @@
 # the 100 psi trend (the air matched at 300 psi, 5.5 -> 1.26 %), the six flow and seal
 # parameters refitted beside it (60 evaluations), then again with piston_bypass_diameter
 # free (80 evaluations, below); all eight free did not move it (69 evaluations).
+# Later that day: the dissertation's Table 4.2 values (friction, stack modulus, piston
+# mass, preload) set, the seven refitted (80 evaluations, provenance "table_4_2"), then
+# the seal and the air set by hand on the anchors the fit does not see.
 name: pmn_pt_hardware
 description: >-
   One hardware description of the PMN-32%PT pump (second prototype): its measured free strain
-  (1475 ppm at 400 V), 2.54 mm chamber and the oil datasheet modulus, with entrained air, the
+  (1475 ppm at 400 V), 2.54 mm chamber and the oil datasheet modulus, the friction, stack
+  modulus, piston mass and preload of the dissertation's Table 4.2, with entrained air, the
   walls' compliance in series with the oil and the bias pressure as a working input (MODEL.md
   §7.3), a piston seal pressed by the pressure across it and a leak past the piston, fitted
   jointly to the 300 V and 400 V peaks at 300 psi, the 200 psi fixture point and the load
-  line's 3.2 kg point (README, "Hardware presets"); the walls set by the 100 psi trend.
+  line's 3.2 kg point, the seal and the air then set on the fixture's peak and the 100 psi
+  trend (README, "Hardware presets"); the walls set by the 100 psi trend.
 source: fitted from pmn_pt (MODEL.md §4 "PMN-32%PT pump (second prototype) - the validated reference
   set")
 base: pmn_pt
@@ -194,6 +199,103 @@ provenance:
       simulated_m_s: 0.13650762662564542
       residual: 0.3515606596598555
     warnings: []
+  table_4_2:
+    data: config/calibration/pmn_pt_hardware.csv
+    date: '2026-12-25'
+    set:
+      static_friction: 22.3
+      dynamic_friction: 17.8
+      active_modulus: 12000000000.0
+      preload_stiffness: 180000.0
+      piston_mass: 0.075
+    step_s: 6.25e-06
+    fitted:
+      seal_friction_coefficient:
+        start: 0.22189282704483365
+        value: 0.12531655511553463
+        bounds:
+        - 0.005
+        - 0.85
+      air_fraction:
+        start: 0.016069621249640766
+        value: 0.013518289278191062
+        bounds:
+        - 0.001
+        - 0.2
+      reed_damping:
+        start: 1.0281729939166517
+        value: 0.7748321071960323
+        bounds:
+        - 0.3
+        - 4.0
+      reed_thickness:
+        start: 0.0005611563805516165
+        value: 0.0004396773439979017
+        bounds:
+        - 6.0e-05
+        - 0.001
+      port_diameter:
+        start: 0.00475861412770519
+        value: 0.0065523163671317025
+        bounds:
+        - 0.0015
+        - 0.008
+      discharge_loss:
+        start: 160.14995886078094
+        value: 283.6347846836713
+        bounds:
+        - 5.0
+        - 400.0
+      piston_bypass_diameter:
+        start: 0.0005511907112317315
+        value: 0.0009519856623127897
+        bounds:
+        - 0.0001
+        - 0.0015
+    rms_residual_start: 0.09436970070873084
+    rms_residual_final: 0.022875761145682703
+    points:
+    - frequency_hz: 800.0
+      amplitude: 1.0
+      load_kg: 0.0
+      force_n: 0.0
+      bias_pressure_pa: 2068500.0
+      measured_m_s: 0.3302
+      simulated_m_s: 0.29789820593000454
+      residual: -0.09782493661415947
+    - frequency_hz: 600.0
+      amplitude: 0.75
+      load_kg: 0.0
+      force_n: 0.0
+      bias_pressure_pa: 2068500.0
+      measured_m_s: 0.2235
+      simulated_m_s: 0.22806591960074796
+      residual: 0.020429170473145186
+    - frequency_hz: 600.0
+      amplitude: 1.0
+      load_kg: 0.54
+      force_n: 0.0
+      bias_pressure_pa: 1379000.0
+      measured_m_s: 0.185
+      simulated_m_s: 0.20178839280492034
+      residual: 0.0907480692157856
+    - frequency_hz: 600.0
+      amplitude: 1.0
+      load_kg: 3.2
+      force_n: 0.0
+      bias_pressure_pa: 1379000.0
+      measured_m_s: 0.101
+      simulated_m_s: 0.11431642444656422
+      residual: 0.13184578659964563
+    warnings:
+    - 'the budget of 80 evaluations ran out before the fit converged: the best point it saw is kept (raise
+      --max-evaluations)'
+    by_hand:
+      seal_friction_coefficient: 0.17
+      air_fraction: 0.009
+      why: the four-row fit does not see the fixture curve's maximum over frequency nor the 100 psi trend;
+        a grid of these two about the fit (mu 0.15-0.18, air 0.7-1.6 %) put 6 of 7 anchors in over mu 0.17-0.18,
+        air 0.8-1.0 %; the middle is kept
 parameters:
   stick_model: hold              # a stuck shaft stays put (README, "A stuck shaft is held")
   free_strain: 0.001475
@@ -206,11 +308,20 @@ parameters:
   lumps_return: 2                # the anchors
   bulk_modulus: 1793000000.0
   cavitation_pressure: -98325.0
-  seal_friction_coefficient: 0.22189282704483365
+  # The dissertation's Table 4.2 for this prototype (MODEL.md §4 names it): the static
+  # friction measured with hung weights, its dynamic friction, stack modulus, piston mass
+  # and preload spring. Its m_a 0.10 kg is not kept: a 12 x 60 mm stack at 7900 kg/m^3
+  # weighs 0.054 kg, which the model forms from those.
+  static_friction: 22.3
+  dynamic_friction: 17.8
+  active_modulus: 12000000000.0
+  piston_mass: 0.075
+  preload_stiffness: 180000.0
+  seal_friction_coefficient: 0.17  # by hand about the fit's 0.125 (provenance, table_4_2)
   wall_compliance: 1.0e-09        # the walls in series with the oil (docs/HARDWARE.md)
-  air_fraction: 0.016069621249640766
-  reed_damping: 1.0281729939166517
-  reed_thickness: 0.0005611563805516165
-  port_diameter: 0.00475861412770519
-  discharge_loss: 160.14995886078094
-  piston_bypass_diameter: 0.0005511907112317315
+  air_fraction: 0.009             # by hand about the fit's 1.35 % (provenance, table_4_2)
+  reed_damping: 0.7748321071960323
+  reed_thickness: 0.0004396773439979017
+  port_diameter: 0.0065523163671317025
+  discharge_loss: 283.6347846836713
+  piston_bypass_diameter: 0.0009519856623127897
