@@ -12,10 +12,10 @@
     publish_rate: 1000.0      # Hz, ticks and state messages per simulated second
     integrator:
       method: staggered       # 'staggered' (real time) or 'rk4' (reference, ~400x slower)
-      step: 0.0               # s; 0: the preset's real-time step (6.25 us here)
-      # A host too slow for 6.25 us (the plant's load past 0.9 of a tick): the plant keeps
-      # real time at 8 us, 20 % cheaper, instead of dropping ticks, and /diagnostics warns
-      # while it does. Velocity within 2.2 % of RK4, chamber peaks within 1.5 % (README,
+      step: 0.0               # s; 0: the preset's real-time step (5 us here)
+      # A host too slow for 5 us (the plant's load past 0.9 of a tick): the plant keeps
+      # real time at 8 us, 37 % cheaper, instead of dropping ticks, and /diagnostics warns
+      # while it does. Velocity within 2.9 % of RK4, chamber peaks within 1.3 % (README,
       # "Known gaps").
       overload_step: 8.0e-06  # s; 0: none, drop ticks instead
       lumps: realtime         # 'realtime' (what the step affords) or 'preset'

@@ -259,7 +259,7 @@ def test_a_trapped_driving_side_holds_any_pressure_above_the_chamber_peak():
     rest the pump fills the driving side until the reed stops opening: there it holds a
     pressure at or just above the chamber's peak (the lowest balance, the pump's own),
     near the bound. The discharge line's momentum at the reed's last openings may carry
-    it past the quasi-static bound by a few per cent (1.6-1.7 % on this set at 6.25, 2
+    it past the quasi-static bound by a few per cent (1.6-1.7 % on this set at 6.25, 5, 2
     and 1 us alike: the model's, not the step's). docs/CONSERVATION.md, "A trapped balance".
     """
     params = load_preset('pmn_pt_hardware', piston_bypass_diameter=0.0)
