@@ -14,10 +14,10 @@
       method: staggered       # 'staggered' (real time) or 'rk4' (reference, ~400x slower)
       step: 0.0               # s; 0: the preset's real-time step (5 us here)
       # A host too slow for 5 us (the plant's load past 0.9 of a tick): the plant keeps
-      # real time at 8 us, 37 % cheaper, instead of dropping ticks, and /diagnostics warns
-      # while it does. Velocity within 2.9 % of RK4, chamber peaks within 1.3 % (README,
+      # real time at 10 us, half the cost, instead of dropping ticks, and /diagnostics warns
+      # while it does. Velocity within 2.8 % of RK4, chamber peaks within 1.1 % (README,
       # "Known gaps").
-      overload_step: 8.0e-06  # s; 0: none, drop ticks instead
+      overload_step: 1.0e-05  # s; 0: none, drop ticks instead
       lumps: realtime         # 'realtime' (what the step affords) or 'preset'
     trace:
       rate: 20000.0           # Hz, high-rate trace topic; 0 turns it off

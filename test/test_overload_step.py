@@ -143,7 +143,7 @@ def test_a_step_the_run_cannot_take_is_refused_and_changes_nothing():
     sim.set_step(1e-5)
     hardware = ActuatorSimulator(load_preset('pmn_pt_hardware'), tick_s=1e-3)
     with pytest.raises(ValueError, match='chamber-port mode .* is unstable'):
-        hardware.set_step(2e-5)  # h omega 3.1: its walls soften the oil, 1e-5 s is stable
+        hardware.set_step(2e-5)  # h omega 3.3 (stable to 12.1 us): 1e-5 s is stable
     reference = ActuatorSimulator(load_preset('pmn_pt'), method='rk4', step_s=1e-6,
                                   tick_s=1e-3)
     with pytest.raises(ValueError, match='only the staggered method'):
