@@ -75,9 +75,13 @@ def test_one_fit_over_rows_at_several_biases_recovers_the_air_fraction():
 
     With entrained air (MODEL.md §7.3) the bias sets the oil's stiffness, so the two rows
     see one description at two stiffnesses; a fit that ignored the column would see two
-    points of one condition and could not match both.
+    points of one condition and could not match both. The truth is the PMN-PT hardware set
+    with 3 % air: at the set's own 0.9 % the 600 Hz velocity hardly moves with the air at
+    either bias (within 4 % over 0.1-1.5 %, not monotonic: its walls carry most of the
+    compliance), so no fit could tell the air from those rows; at 2-6 % the 100 psi row
+    falls about 8 % per point of air while the 300 psi row stays within 3 %.
     """
-    true = load_preset('pmn_pt_hardware')
+    true = load_preset('pmn_pt_hardware').with_overrides(air_fraction=0.03)
     start = true.with_overrides(air_fraction=0.5 * true.air_fraction)
     points = []
     for bias in (0.69e6, 2.07e6):
