@@ -33,13 +33,20 @@ START = dict(frequency_hz=0.0, amplitude=0.0, external_force_n=0.0, load_mass_kg
 SLEEP_OVERSHOOT_S = 2e-3  # how late a sleeping plant may wake on a busy 2-core machine
 
 
-def _collect(plant, seconds, act=None):
-    """Take records for ``seconds`` of wall time; call ``act()`` once, halfway."""
-    chunks, end, half = [], time.monotonic() + seconds, time.monotonic() + seconds / 2
-    acted = None
-    while time.monotonic() < end:
+def _collect(plant, seconds, act=None, at_least=0):
+    """
+    Take records for ``seconds`` of wall time; call ``act()`` once, halfway.
+
+    With ``at_least``, go on until that many records came, for up to 30 s more: a plant
+    process still starting beside a busy suite may commit its first tick late.
+    """
+    now = time.monotonic()
+    chunks, end, half, limit = [], now + seconds, now + seconds / 2, now + seconds + 30.0
+    acted, taken = None, 0
+    while time.monotonic() < end or (taken < at_least and time.monotonic() < limit):
         plant.wait(0.05)
         chunks.append(plant.take())
+        taken += len(chunks[-1])
         if act is not None and acted is None and time.monotonic() > half:
             acted = act()
     chunks.append(plant.take())
@@ -692,7 +699,7 @@ def test_a_diagnostics_window_reports_the_differences_since_the_window_before():
         plant.start()
         taken = []
         for _ in range(2):
-            records, _ = _collect(plant, 0.3)
+            records, _ = _collect(plant, 0.3, at_least=20)  # asserted > 10 below
             for rec in records:
                 ticks.latencies.append((2e-3, 0.5e-3))
                 ticks.compute.append(rec[col('compute_s')])
