@@ -301,7 +301,7 @@ parameters:
   free_strain: 0.001475
   chamber_length: 0.00254
   bias_pressure: 2068500.0
-  realtime_step: 5.0e-06           # 6.25 us until 2026-12-25: +2.29 % off RK4 at 900 Hz with Table 4.2
+  realtime_step: 5.0e-06         # 6.25 us until Table 4.2 put it 2.29 % off RK4 (900 Hz)
   lumps_port: 1                  # the lumps its fit and anchors ran with: what its step
   lumps_tube: 3                  # keeps stable (README, "Hardware presets"); an RK4
   lumps_exit: 1                  # reference of the set is then the model that meets
